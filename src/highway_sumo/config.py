@@ -1,0 +1,308 @@
+"""Typed, validated configuration of the highway scenario.
+
+Every model parameter lives here. The defaults are the paper scenario (Liao et al., section II and
+III.D); ``configs/env/paper.yaml`` spells the same values out and a test keeps the two identical.
+Unknown keys and out-of-range values raise one :class:`ConfigError` that names the key.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal, Mapping
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from highway_sumo.errors import ConfigError
+
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _range_ok(lo_hi: tuple[float, float], name: str) -> None:
+    lo, hi = lo_hi
+    if lo > hi:
+        raise ValueError(f"{name}: lower bound {lo} is above upper bound {hi}")
+
+
+class RoadConfig(_Section):
+    """A straight highway of one edge; SUMO lane 0 is the rightmost."""
+
+    lanes: int = Field(3, ge=1, le=8)
+    length_m: float = Field(5000.0, gt=100)
+    lane_width_m: float = Field(4.0, gt=2, le=6)
+    speed_limit_mps: float = Field(50.0, gt=0, description="above every desired speed, so IDM's v0 rules")
+    destination_m: float | None = Field(
+        None, gt=0, description="ego arrival position along the road; null = 50 m before its end"
+    )
+
+    @model_validator(mode="after")
+    def _destination_on_road(self) -> "RoadConfig":
+        if self.destination_m is not None and self.destination_m > self.length_m:
+            raise ValueError(f"destination_m {self.destination_m} lies beyond length_m {self.length_m}")
+        return self
+
+    @property
+    def destination(self) -> float:
+        return self.destination_m if self.destination_m is not None else self.length_m - 50.0
+
+
+class SimulationConfig(_Section):
+    step_s: float = Field(0.05, gt=0, le=1, description="SUMO step: 20 Hz in the paper")
+    policy_period_s: float = Field(1.0, gt=0, description="one meta-action per period: 1 Hz")
+    episode_s: float = Field(100.0, gt=0, description="truncation time")
+    lane_change_duration_s: float = Field(
+        1.0, gt=0, le=5, description="SUMO --lanechange.duration: a lane change moves sideways over this time"
+    )
+
+    @model_validator(mode="after")
+    def _whole_steps(self) -> "SimulationConfig":
+        for name in ("policy_period_s", "episode_s"):
+            ratio = getattr(self, name) / self.step_s
+            if abs(ratio - round(ratio)) > 1e-6:
+                raise ValueError(f"{name} ({getattr(self, name)}) must be a whole number of step_s ({self.step_s})")
+        ratio = self.episode_s / self.policy_period_s
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(f"episode_s must be a whole number of policy_period_s ({self.policy_period_s})")
+        return self
+
+    @property
+    def steps_per_action(self) -> int:
+        return round(self.policy_period_s / self.step_s)
+
+    @property
+    def max_policy_steps(self) -> int:
+        return round(self.episode_s / self.policy_period_s)
+
+
+class VehicleConfig(_Section):
+    length_m: float = Field(5.0, gt=0)
+    width_m: float = Field(2.0, gt=0)
+
+
+class IdmConfig(_Section):
+    """IDM, eq. (1)-(2). Mapped onto SUMO's carFollowModel="IDM" attributes (see sim/network.py).
+
+    SUMO's ``minGap`` is a bumper-to-bumper distance. The paper's d0 = 10 m comes from highway-env,
+    where DISTANCE_WANTED = 10 m is measured centre to centre of 5 m cars, i.e. 5 m bumper to bumper;
+    ``d0_centre_to_centre: true`` applies that reading (minGap = d0 - vehicle length).
+    """
+
+    a_max: float = Field(6.0, gt=0, description="maximum acceleration, m/s2 (SUMO accel)")
+    b: float = Field(5.0, gt=0, description="comfortable deceleration, m/s2 (SUMO decel)")
+    emergency_decel: float = Field(9.0, gt=0, description="SUMO emergencyDecel: the hardest braking allowed")
+    time_headway_s: float = Field(1.5, gt=0, description="T (SUMO tau)")
+    d0_m: float = Field(10.0, ge=0, description="minimum distance d0")
+    d0_centre_to_centre: bool = True
+    delta: float = Field(4.0, gt=0, description="acceleration exponent (SUMO delta)")
+
+    @model_validator(mode="after")
+    def _decels(self) -> "IdmConfig":
+        if self.emergency_decel < self.b:
+            raise ValueError("emergency_decel must be at least b")
+        return self
+
+
+class MobilConfig(_Section):
+    """MOBIL, eq. (3)-(4), decided in our code; ``lc2013`` hands lane changing to SUMO instead."""
+
+    model: Literal["mobil", "lc2013"] = "mobil"
+    politeness: float = Field(0.001, ge=0, le=1, description="z")
+    b_safe: float = Field(2.0, gt=0, description="maximum braking imposed on the new follower, m/s2")
+    a_threshold: float = Field(0.2, ge=0, description="a_th, m/s2")
+    decision_period_s: float = Field(1.0, gt=0, description="LANE_CHANGE_DELAY: one decision per vehicle per period")
+    decision_slots: int = Field(
+        4, ge=1, description="vehicles decide in this many staggered groups per period (fewer = faster)"
+    )
+
+
+class TrafficConfig(_Section):
+    vehicles_per_lane: int = Field(10, ge=0, le=200, description="M; 3M surrounding vehicles in all")
+    initial_speed_mps: tuple[float, float] = (20.0, 23.0)
+    desired_speed_mps: tuple[float, float] | None = Field(
+        None, description="IDM v0 drawn per vehicle; null = each keeps its initial speed (as highway-env)"
+    )
+    first_gap_m: tuple[float, float] = Field(
+        (20.0, 50.0), description="bumper gap from the ego's front to the first vehicle of each lane"
+    )
+    gap_m: tuple[float, float] = Field((20.0, 50.0), description="bumper gap between consecutive vehicles")
+
+    @model_validator(mode="after")
+    def _ranges(self) -> "TrafficConfig":
+        for name in ("initial_speed_mps", "desired_speed_mps", "first_gap_m", "gap_m"):
+            value = getattr(self, name)
+            if value is not None:
+                _range_ok(value, name)
+                if value[0] < 0:
+                    raise ValueError(f"{name} must not be negative")
+        return self
+
+
+class EgoConfig(_Section):
+    driver: Literal["agent", "reference"] = Field(
+        "agent", description="agent: meta-actions drive the ego; reference: IDM + MOBIL drive it (actions ignored)"
+    )
+    initial_speed_mps: tuple[float, float] = (23.0, 25.0)
+    max_speed_mps: float = Field(40.0, gt=0)
+    start_lane: int | None = Field(None, ge=0, description="SUMO lane index; null = the middle lane")
+    start_position_m: float = Field(50.0, ge=0)
+    preferred_lane: int = Field(0, ge=0, description="SUMO lane index where L = 1 (0 = rightmost)")
+    target_speeds_mps: tuple[float, ...] = Field(
+        (10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0), description="FASTER/SLOWER step along this grid"
+    )
+    speed_time_constant_s: float = Field(0.6, gt=0, description="1 / Kp of eq. (5) (highway-env KP_A = 1/0.6)")
+    accel_limit: float = Field(5.0, gt=0, description="|a| bound of eq. (21), m/s2")
+
+    @property
+    def speed_gain(self) -> float:
+        return 1.0 / self.speed_time_constant_s
+
+    @model_validator(mode="after")
+    def _speeds(self) -> "EgoConfig":
+        _range_ok(self.initial_speed_mps, "initial_speed_mps")
+        grid = self.target_speeds_mps
+        if len(grid) < 1 or list(grid) != sorted(set(grid)):
+            raise ValueError("target_speeds_mps must be strictly increasing and not empty")
+        if grid[0] < 0 or grid[-1] > self.max_speed_mps:
+            raise ValueError("target_speeds_mps must lie in [0, max_speed_mps]")
+        if self.initial_speed_mps[1] > self.max_speed_mps:
+            raise ValueError("initial_speed_mps exceeds max_speed_mps")
+        return self
+
+
+ObservationFeature = Literal["presence", "x", "y", "vx", "vy"]
+
+
+class ObservationConfig(_Section):
+    """Rows: the ego, then its ``vehicles`` nearest neighbours by longitudinal distance (see env/observation.py)."""
+
+    vehicles: int = Field(5, ge=0, le=60, description="N nearest surrounding vehicles observed")
+    features: tuple[ObservationFeature, ...] = ("presence", "x", "y", "vx", "vy")
+    perception_m: float = Field(200.0, gt=0, description="vehicles farther than this are not seen")
+    x_scale_m: float = Field(100.0, gt=0, description="relative x is divided by this, then clipped to [-1, 1]")
+    v_scale_mps: float = Field(20.0, gt=0, description="relative speeds are divided by this, then clipped")
+    absolute_differences: bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
+
+    @model_validator(mode="after")
+    def _features(self) -> "ObservationConfig":
+        if not self.features or len(set(self.features)) != len(self.features):
+            raise ValueError("features must be a non-empty list without repeats")
+        return self
+
+
+class RewardConfig(_Section):
+    """Eq. (27): r = -w_c*collision - w_v*(v - v_max)^2 - w_L*(L - 1)^2 (see env/reward.py)."""
+
+    collision_weight: float = Field(1.0, ge=0)
+    speed_weight: float = Field(0.1, ge=0)
+    lane_weight: float = Field(0.4, ge=0)
+    normalise: bool = Field(True, description="map each step linearly to [0, 1]; false = raw eq. (27)")
+    credit_remaining_on_arrival: bool = Field(
+        True, description="on arrival, credit the remaining steps at the arrival step's reward"
+    )
+
+
+class EnvConfig(_Section):
+    road: RoadConfig = RoadConfig()
+    simulation: SimulationConfig = SimulationConfig()
+    vehicle: VehicleConfig = VehicleConfig()
+    idm: IdmConfig = IdmConfig()
+    mobil: MobilConfig = MobilConfig()
+    traffic: TrafficConfig = TrafficConfig()
+    ego: EgoConfig = EgoConfig()
+    observation: ObservationConfig = ObservationConfig()
+    reward: RewardConfig = RewardConfig()
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> "EnvConfig":
+        lanes = self.road.lanes
+        if self.ego.start_lane is not None and self.ego.start_lane >= lanes:
+            raise ValueError(f"ego.start_lane {self.ego.start_lane} does not exist on a {lanes}-lane road")
+        if self.ego.preferred_lane >= lanes:
+            raise ValueError(f"ego.preferred_lane {self.ego.preferred_lane} does not exist on a {lanes}-lane road")
+        if self.idm.d0_centre_to_centre and self.idm.d0_m < self.vehicle.length_m:
+            raise ValueError("idm.d0_m measured centre to centre must be at least vehicle.length_m")
+        if self.ego.max_speed_mps > self.road.speed_limit_mps:
+            raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
+        return self
+
+    @property
+    def ego_start_lane(self) -> int:
+        return self.ego.start_lane if self.ego.start_lane is not None else self.road.lanes // 2
+
+    @property
+    def min_gap_m(self) -> float:
+        """SUMO minGap (bumper to bumper) from the paper's d0."""
+        d0 = self.idm.d0_m
+        return d0 - self.vehicle.length_m if self.idm.d0_centre_to_centre else d0
+
+    @property
+    def lane_change_steps(self) -> int:
+        return math.ceil(self.simulation.lane_change_duration_s / self.simulation.step_s - 1e-9)
+
+
+def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Deep-merge ``overrides`` into ``base``; a dotted key ``"a.b"`` addresses ``base["a"]["b"]``."""
+    out = dict(base)
+    for key, value in overrides.items():
+        head, _, rest = key.partition(".")
+        if rest:
+            value = {rest: value}
+        if isinstance(value, Mapping) and isinstance(out.get(head), Mapping):
+            out[head] = _merge(out[head], value)
+        else:
+            out[head] = value
+    return out
+
+
+def _format_error(err: ValidationError, source: str) -> str:
+    lines = []
+    for e in err.errors():
+        key = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        msg = e["msg"]
+        if e["type"] == "extra_forbidden":
+            msg = "unknown key"
+        lines.append(f"{key}: {msg}")
+    return f"invalid configuration ({source}): " + "; ".join(lines)
+
+
+def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides", **overrides: Any) -> EnvConfig:
+    """Build an EnvConfig from a nested mapping plus keyword overrides (nested dicts or dotted keys)."""
+    merged = _merge(dict(data or {}), overrides)
+    try:
+        return EnvConfig.model_validate(merged)
+    except ValidationError as err:
+        raise ConfigError(_format_error(err, source)) from None
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping, with errors naming the file (and line, where YAML says it)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ConfigError(f"cannot read config file {path}: {err.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ConfigError(f"{path}:{where} is not valid YAML: {getattr(err, 'problem', err)}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of sections at the top level")
+    return data
+
+
+def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
+    """The env config from a YAML file (or the paper defaults) with overrides on top."""
+    data = load_yaml(path) if path is not None else {}
+    return make_config(data, source=str(path) if path else "overrides", **overrides)
+
+
+def config_to_dict(config: EnvConfig) -> dict[str, Any]:
+    return config.model_dump(mode="json")

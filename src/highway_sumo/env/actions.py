@@ -1,0 +1,70 @@
+"""The five meta-actions and the upper level that turns one into a target lane and speed.
+
+Lanes count as SUMO counts them: 0 is the rightmost, so LANE_LEFT raises the index. FASTER and
+SLOWER step along the target-speed grid. An action that cannot do anything (a lane change off the
+road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom) acts as IDLE;
+``action_mask`` tells which actions are meaningful.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+
+
+class MetaAction(IntEnum):
+    LANE_LEFT = 0
+    IDLE = 1
+    LANE_RIGHT = 2
+    FASTER = 3
+    SLOWER = 4
+
+
+N_ACTIONS = len(MetaAction)
+
+
+def nearest_speed_index(grid: tuple[float, ...], speed: float) -> int:
+    return int(np.argmin([abs(g - speed) for g in grid]))
+
+
+class UpperLevel:
+    """Holds the ego's target lane and target-speed index between meta-actions."""
+
+    def __init__(self, lanes: int, target_speeds: tuple[float, ...]):
+        self.lanes = lanes
+        self.grid = target_speeds
+        self.lane = 0
+        self.speed_index = 0
+
+    def reset(self, lane: int, speed: float) -> None:
+        self.lane = lane
+        self.speed_index = nearest_speed_index(self.grid, speed)
+
+    @property
+    def target_speed(self) -> float:
+        return self.grid[self.speed_index]
+
+    def action_mask(self, changing_lane: bool) -> np.ndarray:
+        mask = np.ones(N_ACTIONS, dtype=bool)
+        mask[MetaAction.LANE_LEFT] = not changing_lane and self.lane + 1 < self.lanes
+        mask[MetaAction.LANE_RIGHT] = not changing_lane and self.lane > 0
+        mask[MetaAction.FASTER] = self.speed_index + 1 < len(self.grid)
+        mask[MetaAction.SLOWER] = self.speed_index > 0
+        return mask
+
+    def apply(self, action: int, current_lane: int, changing_lane: bool) -> MetaAction:
+        """Update the targets; returns the action actually executed (IDLE where it was meaningless)."""
+        self.lane = current_lane if not changing_lane else self.lane
+        action = MetaAction(action)
+        if not self.action_mask(changing_lane)[action]:
+            return MetaAction.IDLE
+        if action == MetaAction.LANE_LEFT:
+            self.lane += 1
+        elif action == MetaAction.LANE_RIGHT:
+            self.lane -= 1
+        elif action == MetaAction.FASTER:
+            self.speed_index += 1
+        elif action == MetaAction.SLOWER:
+            self.speed_index -= 1
+        return action

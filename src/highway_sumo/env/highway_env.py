@@ -1,0 +1,135 @@
+"""``HighwaySumo-v0``: the Gymnasium environment of the paper scenario on SUMO.
+
+One ``step`` is one policy period (1 s): the meta-action sets the ego's targets, then the
+simulation runs at 20 Hz with the lower-level controller and MOBIL traffic. The episode
+terminates on an ego collision or arrival, and is truncated after ``episode_s`` (100 s).
+
+With ``ego.driver: reference`` the paper's reference model (IDM + MOBIL, same parameters as the
+traffic) drives the ego and the action passed to ``step`` is ignored; ``info["action"]`` then
+records the meta-action that matches what the reference did, so both compare one to one.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from highway_sumo.config import EnvConfig, load_config, make_config
+from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
+from highway_sumo.env.observation import Observer
+from highway_sumo.env.reward import Reward, RewardTerms
+from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
+
+# A reference step counts as FASTER / SLOWER when its speed changed by more than this.
+REFERENCE_SPEED_CHANGE_MPS = 0.5
+
+
+class HighwaySumoEnv(gym.Env):
+    metadata = {"render_modes": []}
+
+    def __init__(self, config: EnvConfig | str | Path | None = None, fcd_output: str | Path | None = None,
+                 **overrides: Any):
+        if isinstance(config, EnvConfig):
+            config = make_config(config.model_dump(), **overrides) if overrides else config
+        else:
+            config = load_config(config, **overrides)
+        self.config = config
+        self.observer = Observer(config)
+        self.observation_space = self.observer.space
+        self.action_space = gym.spaces.Discrete(N_ACTIONS)
+        self.reward_model = Reward(config)
+        self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
+        self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output)
+        self._policy_steps = 0
+
+    # --------------------------------------------------------------------------------- api
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        sim = self._simulation()
+        sim.reset(self.np_random)
+        self.upper.reset(sim.ego_lane(), sim.ego_speed())
+        sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
+        self._policy_steps = 0
+        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
+        return obs, self._info(None, AdvanceResult(), None)
+
+    def step(self, action):
+        sim = self._simulation()
+        if not self.action_space.contains(action) and not self.action_space.contains(int(action)):
+            raise ValueError(f"action {action!r} is not one of 0..{N_ACTIONS - 1}")
+        speed_before = sim.ego_speed()
+        if self.config.ego.driver == "reference":
+            executed = None
+        else:
+            executed = self.upper.apply(int(action), sim.ego_lane(), sim.ego_changing_lane())
+            sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
+        result = sim.advance(self.config.simulation.steps_per_action)
+        self._policy_steps += 1
+        if executed is None:
+            executed = self._reference_action(result, speed_before, sim.ego_speed())
+
+        speed, lane = sim.ego_speed(), sim.ego_lane()
+        terms = self.reward_model.terms(result.collision is not None, speed, lane)
+        reward = self.reward_model.step_reward(terms)
+        remaining = self.config.simulation.max_policy_steps - self._policy_steps
+        arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
+        terminated = result.collision is not None or result.arrived
+        truncated = not terminated and remaining <= 0
+        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
+        info = self._info(executed, result, terms)
+        info["arrival_bonus"] = arrival_bonus
+        return obs, float(reward + arrival_bonus), terminated, truncated, info
+
+    def close(self):
+        if self.sim is not None:
+            self.sim.close()
+            self.sim = None
+
+    # ----------------------------------------------------------------------------- helpers
+    def _simulation(self) -> HighwaySimulation:
+        if self.sim is None:
+            raise RuntimeError("the environment is closed")
+        return self.sim
+
+    def action_mask(self) -> np.ndarray:
+        sim = self._simulation()
+        if self.config.ego.driver == "reference":
+            return np.ones(N_ACTIONS, dtype=bool)
+        self.upper.lane = sim.ego_lane() if not sim.ego_changing_lane() else self.upper.lane
+        return self.upper.action_mask(sim.ego_changing_lane())
+
+    def _reference_action(self, result: AdvanceResult, before: float, after: float) -> MetaAction:
+        if result.lane_changes:
+            from_lane, to_lane = result.lane_changes[-1]
+            return MetaAction.LANE_LEFT if to_lane > from_lane else MetaAction.LANE_RIGHT
+        if after - before > REFERENCE_SPEED_CHANGE_MPS:
+            return MetaAction.FASTER
+        if before - after > REFERENCE_SPEED_CHANGE_MPS:
+            return MetaAction.SLOWER
+        return MetaAction.IDLE
+
+    def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None) -> dict:
+        sim = self._simulation()
+        c = result.collision
+        return {
+            "time": sim.time,
+            "speed": sim.ego_speed(),
+            "lane": sim.ego_lane(),
+            "distance": sim.ego_distance(),
+            "target_lane": self.upper.lane if self.config.ego.driver == "agent" else sim.target_lane,
+            "target_speed": self.upper.target_speed,
+            "action": None if executed is None else int(executed),
+            "action_mask": self.action_mask(),
+            "collision": c is not None,
+            "collision_partner": c.partner if c else None,
+            "collision_type": c.kind if c else None,
+            "arrived": result.arrived,
+            "lane_changes": len(result.lane_changes),
+            "normalised_reward": None if terms is None else self.reward_model.normalised(terms),
+            "reward_terms": None if terms is None else {
+                "collision": terms.collision, "speed": terms.speed, "lane": terms.lane,
+            },
+        }

@@ -1,0 +1,65 @@
+"""The reward of eq. (27) and its normalisation.
+
+Raw: r = -w_c * collision - w_v * (v - v_max)^2 - w_L * (L - 1)^2, with L = 1 + |lane - preferred|
+(so L = 1 on the preferred lane). Every raw step is negative and the speed term (down to
+-w_v * v_max^2 = -160 at rest) dwarfs the collision term (-1): under raw eq. (27) ending the
+episode early by crashing *raises* the return. It stays available (``normalise: false``) for
+reproducing the paper's formula, documented as such.
+
+Normalised (the default): each step is mapped linearly from [r_min, 0] to [0, 1], r_min being
+the worst step (a collision at rest on the farthest lane). Every step the ego survives then earns
+a positive reward, a crash forfeits the rest of the episode, and a perfect 100-step episode
+scores 100 (as the paper's Fig. 11 reads).
+
+Arrival: with a positive step reward, reaching the destination early would lose the remaining
+steps. With ``credit_remaining_on_arrival`` (default) the arrival step also earns the remaining
+steps at its own reward, so arriving is worth what driving on like that would have been. The
+paper road (5000 m) is not reached within 100 s at 40 m/s anyway.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from highway_sumo.config import EnvConfig
+
+
+@dataclass(frozen=True)
+class RewardTerms:
+    collision: float
+    speed: float
+    lane: float
+
+    @property
+    def raw(self) -> float:
+        return self.collision + self.speed + self.lane
+
+
+class Reward:
+    def __init__(self, config: EnvConfig):
+        self.weights = config.reward
+        self.v_max = config.ego.max_speed_mps
+        self.preferred_lane = config.ego.preferred_lane
+        farthest = max(self.preferred_lane, config.road.lanes - 1 - self.preferred_lane)
+        w = self.weights
+        self.worst = -(w.collision_weight + w.speed_weight * self.v_max**2 + w.lane_weight * farthest**2)
+
+    def terms(self, collided: bool, speed: float, lane: int) -> RewardTerms:
+        w = self.weights
+        big_l = 1 + abs(lane - self.preferred_lane)
+        return RewardTerms(
+            collision=-w.collision_weight * float(collided),
+            speed=-w.speed_weight * (speed - self.v_max) ** 2,
+            lane=-w.lane_weight * (big_l - 1) ** 2,
+        )
+
+    def normalised(self, terms: RewardTerms) -> float:
+        return 1.0 if self.worst == 0 else 1.0 - terms.raw / self.worst
+
+    def step_reward(self, terms: RewardTerms) -> float:
+        return self.normalised(terms) if self.weights.normalise else terms.raw
+
+    def arrival_bonus(self, step_reward: float, remaining_steps: int) -> float:
+        if not self.weights.credit_remaining_on_arrival:
+            return 0.0
+        return step_reward * remaining_steps

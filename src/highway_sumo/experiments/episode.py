@@ -1,0 +1,68 @@
+"""Run whole episodes of a fixed policy and summarise each (the default main job until agents exist)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from highway_sumo.env.actions import MetaAction
+from highway_sumo.env.highway_env import HighwaySumoEnv
+
+Policy = Callable[[np.ndarray, dict], int]
+
+
+def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
+    """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
+    if name == "reference":
+        return (lambda obs, info: int(MetaAction.IDLE)), {"ego.driver": "reference"}
+    if name == "idle":
+        return (lambda obs, info: int(MetaAction.IDLE)), {}
+    if name == "random":
+        rng = np.random.default_rng(seed)
+        return (lambda obs, info: int(rng.integers(len(MetaAction)))), {}
+    raise ValueError(f"unknown policy {name!r}")
+
+
+def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
+    last = infos[-1]
+    steps = len(infos) - 1  # infos[0] is the reset info
+    return {
+        "return": float(np.sum(rewards)),
+        "normalised_return": float(np.sum([i["normalised_reward"] for i in infos[1:]])),
+        "steps": steps,
+        "mean_speed": float(np.mean([i["speed"] for i in infos[1:]])) if steps else float("nan"),
+        "distance": last["distance"],
+        "collision": bool(last["collision"]),
+        "collision_partner": last["collision_partner"],
+        "arrived": bool(last["arrived"]),
+        "lane_changes": int(np.sum([i["lane_changes"] for i in infos[1:]])),
+    }
+
+
+def run_episode(env: HighwaySumoEnv, policy: Policy, seed: int) -> tuple[dict, list[dict]]:
+    obs, info = env.reset(seed=seed)
+    rewards, infos = [], [info]
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(policy(obs, info))
+        rewards.append(reward)
+        infos.append(info)
+        done = terminated or truncated
+    return summarise_episode(rewards, infos), infos
+
+
+def run_episodes(config: str | Path | None, policy: str = "reference", episodes: int = 1, seed: int = 0,
+                 fcd_output: str | None = None) -> pd.DataFrame:
+    act, overrides = fixed_policy(policy, seed)
+    env = HighwaySumoEnv(config, fcd_output=fcd_output, **overrides)
+    rows = []
+    try:
+        for k in range(episodes):
+            summary, _ = run_episode(env, act, seed + k)
+            rows.append({"policy": policy, "seed": seed + k, **summary})
+    finally:
+        env.close()
+    return pd.DataFrame(rows)

@@ -1,0 +1,39 @@
+"""The IDM acceleration, eq. (1)-(2), as SUMO's carFollowModel="IDM" evaluates it.
+
+SUMO moves the surrounding cars with its own IDM; this function is the same formula in Python,
+used where our code needs IDM for a state SUMO is not in: MOBIL's hypothetical gaps, and the
+ego when the reference model drives it. As in SUMO, the dynamic part of the desired gap is
+clipped at zero, and ``gap`` is bumper to bumper.
+"""
+
+from __future__ import annotations
+
+import math
+
+from highway_sumo.config import EnvConfig
+
+FREE_ROAD_GAP = 1e6  # "no leader": a gap so large that the interaction term vanishes
+
+
+class Idm:
+    def __init__(self, config: EnvConfig):
+        idm = config.idm
+        self.a_max = idm.a_max
+        self.delta = idm.delta
+        self.time_headway = idm.time_headway_s
+        self.min_gap = config.min_gap_m
+        self.two_sqrt_ab = 2.0 * math.sqrt(idm.a_max * idm.b)
+
+    def desired_gap(self, speed: float, leader_speed: float) -> float:
+        """d_tar of eq. (2), bumper to bumper."""
+        dynamic = speed * self.time_headway + speed * (speed - leader_speed) / self.two_sqrt_ab
+        return self.min_gap + max(0.0, dynamic)
+
+    def acceleration(self, speed: float, desired_speed: float, gap: float = FREE_ROAD_GAP,
+                     leader_speed: float = 0.0) -> float:
+        """Eq. (1): a = a_max [1 - (v / v_tar)^delta - (d_tar / gap)^2]."""
+        free = (speed / max(desired_speed, 1e-9)) ** self.delta
+        if gap >= FREE_ROAD_GAP:
+            return self.a_max * (1.0 - free)
+        gap = max(gap, 1e-6)
+        return self.a_max * (1.0 - free - (self.desired_gap(speed, leader_speed) / gap) ** 2)

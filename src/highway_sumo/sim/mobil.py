@@ -1,0 +1,58 @@
+"""MOBIL lane-change decisions, eq. (3)-(4), evaluated with IDM over a traffic snapshot.
+
+For vehicle c moving from its lane to an adjacent one (o: old follower, n: new follower):
+- safety (3): n's IDM acceleration behind c must stay >= -b_safe, and c must fit in the gap;
+- incentive (4): (a_c_new - a_c_old) + z [(a_n_new - a_n_old) + (a_o_new - a_o_old)] > a_th.
+Of the adjacent lanes that pass both, the one with the larger incentive wins.
+"""
+
+from __future__ import annotations
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.idm import Idm
+from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
+
+
+class Mobil:
+    def __init__(self, config: EnvConfig, idm: Idm):
+        self.idm = idm
+        self.politeness = config.mobil.politeness
+        self.b_safe = config.mobil.b_safe
+        self.a_threshold = config.mobil.a_threshold
+
+    def follow_accel(self, snap: TrafficSnapshot, follower: VehicleState | None, leader: VehicleState | None) -> float:
+        if follower is None:
+            return 0.0
+        if leader is None:
+            return self.idm.acceleration(follower.speed, follower.desired_speed)
+        return self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, leader), leader.speed)
+
+    def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
+        """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""
+        c = snap.by_id[vid]
+        new_leader = snap.leader(target_lane, c.position, exclude=vid)
+        new_follower = snap.follower(target_lane, c.position, exclude=vid)
+        if new_leader is not None and snap.gap(c, new_leader) <= 0:
+            return None
+        if new_follower is not None and snap.gap(new_follower, c) <= 0:
+            return None
+        a_n_new = self.follow_accel(snap, new_follower, c)
+        if a_n_new < -self.b_safe:
+            return None
+        old_leader = snap.leader(c.lane, c.position, exclude=vid)
+        old_follower = snap.follower(c.lane, c.position, exclude=vid)
+        gain_self = self.follow_accel(snap, c, new_leader) - self.follow_accel(snap, c, old_leader)
+        gain_new = a_n_new - self.follow_accel(snap, new_follower, new_leader)
+        gain_old = self.follow_accel(snap, old_follower, old_leader) - self.follow_accel(snap, old_follower, c)
+        return gain_self + self.politeness * (gain_new + gain_old)
+
+    def decide(self, snap: TrafficSnapshot, vid: str) -> int | None:
+        """The lane MOBIL sends ``vid`` to, or None to stay."""
+        lane = snap.by_id[vid].lane
+        best, best_gain = None, self.a_threshold
+        for target in (lane + 1, lane - 1):
+            if 0 <= target < snap.lanes:
+                gain = self.incentive(snap, vid, target)
+                if gain is not None and gain > best_gain:
+                    best, best_gain = target, gain
+        return best

@@ -1,0 +1,189 @@
+"""The SUMO files of the scenario: the highway network and the vehicle types.
+
+The straight highway is written as plain-XML sources (nodes, edges, a netconvert configuration)
+and compiled by the ``netconvert`` that ships with the eclipse-sumo wheel. The paper road is
+committed in ``sumo_net/``; any other road is built on the fly into a cache folder.
+
+IDM parameters map onto SUMO's ``carFollowModel="IDM"`` vType attributes as
+a_max -> accel, b -> decel (also the b of sqrt(a*b) in eq. 2), T -> tau, delta -> delta and
+d0 -> minGap (bumper to bumper; see IdmConfig for the centre-to-centre reading of the paper's 10 m).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from highway_sumo.config import EnvConfig, RoadConfig
+from highway_sumo.errors import SumoError
+
+EDGE_ID = "highway"
+ROUTE_ID = "highway_route"
+TRAFFIC_TYPE = "traffic"
+EGO_TYPE = "ego"
+EGO_ID = "ego"
+
+NET_BASENAME = "highway"
+REPO_NET_DIR = Path(__file__).resolve().parents[3] / "sumo_net"
+
+
+def sumo_home() -> Path:
+    """The SUMO install of the eclipse-sumo wheel, or one clear error."""
+    try:
+        import sumo  # the eclipse-sumo wheel
+    except ImportError:
+        raise SumoError(
+            "SUMO is not installed: the Python package 'eclipse-sumo' is missing "
+            "(pip install eclipse-sumo==1.28.0, or pip install -e . in this repository)"
+        ) from None
+    return Path(sumo.SUMO_HOME)
+
+
+def sumo_binary(name: str) -> Path:
+    path = sumo_home() / "bin" / name
+    if not path.exists():
+        raise SumoError(f"the SUMO binary '{name}' is missing: expected it at {path}")
+    return path
+
+
+def network_sources(road: RoadConfig) -> dict[str, str]:
+    """The plain-XML sources of the highway, by file name."""
+    nodes = (
+        "<nodes>\n"
+        '    <node id="start" x="0.00" y="0.00"/>\n'
+        f'    <node id="end" x="{road.length_m:.2f}" y="0.00"/>\n'
+        "</nodes>\n"
+    )
+    edges = (
+        "<edges>\n"
+        f'    <edge id="{EDGE_ID}" from="start" to="end" numLanes="{road.lanes}" '
+        f'speed="{road.speed_limit_mps:.2f}" width="{road.lane_width_m:.2f}"/>\n'
+        "</edges>\n"
+    )
+    netccfg = (
+        "<netconvertConfiguration>\n"
+        "    <input>\n"
+        f'        <node-files value="{NET_BASENAME}.nod.xml"/>\n'
+        f'        <edge-files value="{NET_BASENAME}.edg.xml"/>\n'
+        "    </input>\n"
+        "    <output>\n"
+        f'        <output-file value="{NET_BASENAME}.net.xml"/>\n'
+        "    </output>\n"
+        "    <junctions>\n"
+        '        <no-turnarounds value="true"/>\n'
+        "    </junctions>\n"
+        "    <report>\n"
+        '        <no-warnings value="true"/>\n'
+        "    </report>\n"
+        "</netconvertConfiguration>\n"
+    )
+    return {
+        f"{NET_BASENAME}.nod.xml": nodes,
+        f"{NET_BASENAME}.edg.xml": edges,
+        f"{NET_BASENAME}.netccfg": netccfg,
+    }
+
+
+def routes_xml(config: EnvConfig) -> str:
+    """The vehicle types (IDM with the paper's parameters) and the one route."""
+    idm, veh = config.idm, config.vehicle
+    common = (
+        f'carFollowModel="IDM" accel="{idm.a_max:g}" decel="{idm.b:g}" '
+        f'emergencyDecel="{idm.emergency_decel:g}" tau="{idm.time_headway_s:g}" '
+        f'minGap="{config.min_gap_m:g}" delta="{idm.delta:g}" stepping="{config.simulation.step_s:g}" '
+        f'length="{veh.length_m:g}" width="{veh.width_m:g}" speedDev="0" collisionMinGapFactor="0"'
+    )
+    # Surrounding cars get their own desired speed per vehicle (vehicle.setMaxSpeed at reset).
+    return (
+        "<routes>\n"
+        f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{config.road.speed_limit_mps:g}" color="0.2,0.7,0.3"/>\n'
+        f'    <vType id="{EGO_TYPE}" {common} maxSpeed="{config.ego.max_speed_mps:g}" color="1,0.5,0"/>\n'
+        f'    <route id="{ROUTE_ID}" edges="{EDGE_ID}"/>\n'
+        "</routes>\n"
+    )
+
+
+def strip_generated_header(net_xml: str) -> str:
+    """netconvert's output without its leading comment (which holds the date)."""
+    return re.sub(r"<!--.*?-->\s*", "", net_xml, count=1, flags=re.S)
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def build_network(road: RoadConfig, out_dir: Path) -> Path:
+    """Write the sources into ``out_dir`` and compile them with netconvert; returns the .net.xml."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sources = network_sources(road)
+    with tempfile.TemporaryDirectory(dir=out_dir) as tmp:
+        # Build in a private folder, then move the files in: parallel builders never see half a net.
+        for name, text in sources.items():
+            (Path(tmp) / name).write_text(text)
+        proc = subprocess.run(
+            [str(sumo_binary("netconvert")), "-c", f"{NET_BASENAME}.netccfg"],
+            cwd=tmp, capture_output=True, text=True,
+        )
+        if proc.returncode != 0:
+            raise SumoError(f"netconvert failed in {out_dir}: {proc.stderr.strip() or proc.stdout.strip()}")
+        net = out_dir / f"{NET_BASENAME}.net.xml"
+        for name in [*sources, net.name]:
+            os.replace(Path(tmp) / name, out_dir / name)
+    return net
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("HIGHWAY_SUMO_CACHE", Path.home() / ".cache" / "highway-sumo"))
+
+
+def _digest(*texts: str) -> str:
+    return hashlib.sha256("\0".join(texts).encode()).hexdigest()[:16]
+
+
+def _committed_net_matches(road: RoadConfig) -> bool:
+    sources = network_sources(road)
+    try:
+        return all((REPO_NET_DIR / n).read_text() == t for n, t in sources.items()) and (
+            REPO_NET_DIR / f"{NET_BASENAME}.net.xml"
+        ).exists()
+    except OSError:
+        return False
+
+
+@dataclass(frozen=True)
+class ScenarioFiles:
+    net: Path
+    routes: Path
+
+
+def scenario_files(config: EnvConfig) -> ScenarioFiles:
+    """The net and routes for ``config``: the committed net when the road is the paper's, else a cached build."""
+    if _committed_net_matches(config.road):
+        net = REPO_NET_DIR / f"{NET_BASENAME}.net.xml"
+    else:
+        folder = cache_dir() / "nets" / _digest(*network_sources(config.road).values())
+        net = folder / f"{NET_BASENAME}.net.xml"
+        if not net.exists():
+            build_network(config.road, folder)
+    routes_text = routes_xml(config)
+    routes = cache_dir() / "routes" / f"{_digest(routes_text)}.rou.xml"
+    if not routes.exists():
+        _atomic_write(routes, routes_text)
+    return ScenarioFiles(net=net, routes=routes)
+
+
+def write_committed_files(config: EnvConfig, out_dir: Path = REPO_NET_DIR) -> list[Path]:
+    """Regenerate ``sumo_net/``: sources, net and vehicle types (the ``build-net`` command)."""
+    net = build_network(config.road, out_dir)
+    routes = out_dir / f"{NET_BASENAME}.rou.xml"
+    _atomic_write(routes, routes_xml(config))
+    return [out_dir / n for n in network_sources(config.road)] + [net, routes]

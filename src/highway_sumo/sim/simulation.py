@@ -1,0 +1,252 @@
+"""The highway co-simulation: SUMO plus our MOBIL traffic decisions plus the ego controller.
+
+This is the whole ``sim`` layer behind one object. The environment resets it, gives the ego a
+target lane and speed (or lets the reference model drive), and advances it a number of
+simulation steps; it reports collisions, arrival and the state of every vehicle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.errors import SumoError
+from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
+from highway_sumo.sim.idm import Idm
+from highway_sumo.sim.mobil import Mobil
+from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.session import SumoSession, sumo_arguments
+from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
+from highway_sumo.sim.traffic import (
+    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, SpawnedVehicle, plan_traffic,
+)
+
+
+@dataclass(frozen=True)
+class Collision:
+    partner: str
+    kind: str  # SUMO's collision type: "collision" (rear-end), "side", ...
+    ego_is_collider: bool
+    time: float
+
+
+@dataclass
+class AdvanceResult:
+    steps: int = 0
+    collision: Collision | None = None
+    arrived: bool = False
+    lane_changes: list[tuple[int, int]] = field(default_factory=list)  # (from, to) lanes
+    accelerations: list[float] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class VehicleTable:
+    """Every vehicle's kinematics at one instant; row 0 is the ego."""
+
+    ids: list[str]
+    x: np.ndarray  # along the road, front bumper
+    lateral: np.ndarray  # from the centre of lane 0, positive to the left
+    vx: np.ndarray
+    vy: np.ndarray
+    lane: np.ndarray
+
+
+class HighwaySimulation:
+    def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None):
+        self.config = config
+        self.fcd_output = fcd_output
+        self.files = scenario_files(config)
+        self.session = SumoSession()
+        self.traci = self.session.traci
+        self.idm = Idm(config)
+        self.mobil = Mobil(config, self.idm)
+        self.low = EgoLowLevel(config)
+        self.dt = config.simulation.step_s
+        self.episode = 0
+        self._reset_state()
+
+    def _reset_state(self) -> None:
+        self.step_index = 0
+        self.desired_speed: dict[str, float] = {}
+        self.maneuvers: dict[str, LaneChange] = {}
+        self.schedule: DecisionSchedule | None = None
+        self.target_lane = 0
+        self.target_speed = 0.0
+        self.ego_start = 0.0
+        self.ego_lane_changes = 0
+
+    # ----------------------------------------------------------------------------- reset
+    def fcd_path(self, seed: int) -> Path | None:
+        """``fcd_output`` may hold ``{episode}`` and ``{seed}``; without them each episode overwrites it."""
+        if self.fcd_output is None:
+            return None
+        return Path(str(self.fcd_output).format(episode=self.episode, seed=seed))
+
+    def reset(self, rng: np.random.Generator) -> None:
+        cfg = self.config
+        sumo_seed = int(rng.integers(2**31 - 1))
+        self.episode += 1
+        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, self.fcd_path(sumo_seed)))
+        self._reset_state()
+        v = self.traci.vehicle
+        ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
+        ego_lane = cfg.ego_start_lane
+        self.ego_start = cfg.ego.start_position_m + cfg.vehicle.length_m
+        traffic = plan_traffic(cfg, rng, self.ego_start)
+        lc_mode = LANE_CHANGE_MODE_MOBIL if cfg.mobil.model == "mobil" else LANE_CHANGE_MODE_LC2013
+        for car in traffic:
+            v.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
+                  departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
+            v.setMaxSpeed(car.id, car.desired_speed)
+            v.setLaneChangeMode(car.id, lc_mode)
+            self.desired_speed[car.id] = car.desired_speed
+        v.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(ego_lane),
+              departPos=f"{self.ego_start:.6f}", departSpeed=f"{ego_speed:.6f}")
+        v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
+        v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
+        self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
+        self.traci.simulationStep()  # inserts everyone at t = 0
+        self._check_all_inserted(traffic)
+        self.schedule = DecisionSchedule(cfg, traffic) if cfg.mobil.model == "mobil" else None
+        self.target_lane, self.target_speed = ego_lane, ego_speed
+
+    def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
+        present = set(self.traci.vehicle.getIDList())
+        missing = [c.id for c in traffic if c.id not in present] + ([EGO_ID] if EGO_ID not in present else [])
+        if missing:
+            raise SumoError(
+                f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles at t = 0 "
+                f"({', '.join(missing[:5])}{'...' if len(missing) > 5 else ''}); the scenario would be thinner "
+                "than configured: check road.length_m against traffic.vehicles_per_lane and the gaps"
+            )
+
+    # ----------------------------------------------------------------------------- state
+    @property
+    def time(self) -> float:
+        return self.traci.simulation.getTime()
+
+    def ego_lane(self) -> int:
+        return self.traci.vehicle.getLaneIndex(EGO_ID)
+
+    def ego_speed(self) -> float:
+        return self.traci.vehicle.getSpeed(EGO_ID)
+
+    def ego_position(self) -> float:
+        return self.traci.vehicle.getLanePosition(EGO_ID)
+
+    def ego_distance(self) -> float:
+        return self.ego_position() - self.ego_start
+
+    def ego_changing_lane(self) -> bool:
+        return EGO_ID in self.maneuvers
+
+    def snapshot(self) -> TrafficSnapshot:
+        v = self.traci.vehicle
+        states = [
+            VehicleState(vid, v.getLaneIndex(vid), v.getLanePosition(vid), v.getSpeed(vid), self.desired_speed[vid])
+            for vid in v.getIDList()
+        ]
+        lanes = {vid: (m.from_lane, m.to_lane) for vid, m in self.maneuvers.items()}
+        return TrafficSnapshot(states, self.config.road.lanes, self.config.vehicle.length_m, lanes)
+
+    def vehicle_table(self) -> VehicleTable:
+        v = self.traci.vehicle
+        ids = [EGO_ID] + [vid for vid in v.getIDList() if vid != EGO_ID]
+        lane0_y = -(self.config.road.lanes - 0.5) * self.config.road.lane_width_m  # netconvert's lane-0 centre
+        pos = np.array([v.getPosition(vid) for vid in ids], dtype=np.float64).reshape(-1, 2)
+        return VehicleTable(
+            ids=ids,
+            x=np.array([v.getLanePosition(vid) for vid in ids]),
+            lateral=pos[:, 1] - lane0_y,
+            vx=np.array([v.getSpeed(vid) for vid in ids]),
+            vy=np.array([v.getLateralSpeed(vid) for vid in ids]),
+            lane=np.array([v.getLaneIndex(vid) for vid in ids]),
+        )
+
+    # ----------------------------------------------------------------------------- control
+    def set_ego_targets(self, target_lane: int, target_speed: float) -> None:
+        self.target_lane, self.target_speed = target_lane, target_speed
+
+    def _start_lane_change(self, vid: str, from_lane: int, to_lane: int) -> None:
+        self.traci.vehicle.changeLane(vid, to_lane, self.config.simulation.lane_change_duration_s)
+        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.lane_change_steps)
+
+    def _traffic_decisions(self, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+        deciders = self.schedule.deciders(self.step_index) if self.schedule else []
+        deciders = [d for d in deciders if d not in self.maneuvers]
+        if not deciders:
+            return snap
+        snap = snap or self.snapshot()
+        for vid in deciders:
+            if vid not in snap.by_id:
+                continue  # left the road
+            target = self.mobil.decide(snap, vid)
+            if target is not None:
+                self._start_lane_change(vid, snap.by_id[vid].lane, target)
+                snap.move(vid, target)  # later deciders of this step see it in its new lane
+        return snap
+
+    def _reference_ego(self, snap: TrafficSnapshot) -> tuple[int, float]:
+        """The reference model's upper level for the ego: IDM for speed, MOBIL for lanes."""
+        ego = snap.by_id[EGO_ID]
+        lanes = {ego.lane} | ({self.maneuvers[EGO_ID].to_lane} if EGO_ID in self.maneuvers else set())
+        accels = []
+        for lane in lanes:
+            leader = snap.leader(lane, ego.position, exclude=EGO_ID)
+            accels.append(self.mobil.follow_accel(snap, ego, leader))
+        target_lane = ego.lane
+        decision_step = self.step_index % self.schedule.period == 0 if self.schedule else False
+        if decision_step and EGO_ID not in self.maneuvers:
+            target_lane = self.mobil.decide(snap, EGO_ID)
+            target_lane = ego.lane if target_lane is None else target_lane
+        return target_lane, min(accels)
+
+    def advance(self, steps: int) -> AdvanceResult:
+        """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
+        v, out = self.traci.vehicle, AdvanceResult()
+        reference = self.config.ego.driver == "reference"
+        destination = self.config.road.destination
+        for _ in range(steps):
+            for vid in [vid for vid, m in self.maneuvers.items() if m.end_step <= self.step_index]:
+                del self.maneuvers[vid]
+            snap = self.snapshot() if reference else None
+            snap = self._traffic_decisions(snap)
+            speed = v.getSpeed(EGO_ID)
+            if reference:
+                self.target_lane, accel = self._reference_ego(snap)
+                accel = self.low.clip_accel(accel)
+            else:
+                accel = self.low.speed_accel(speed, self.target_speed)
+            lane = v.getLaneIndex(EGO_ID)
+            if self.target_lane != lane and EGO_ID not in self.maneuvers:
+                self._start_lane_change(EGO_ID, lane, self.target_lane)
+                self.ego_lane_changes += 1
+                out.lane_changes.append((lane, self.target_lane))
+            v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
+            self.traci.simulationStep()
+            self.step_index += 1
+            out.steps += 1
+            out.accelerations.append(accel)
+            out.collision = self._ego_collision()
+            if out.collision is not None:
+                break
+            if v.getLanePosition(EGO_ID) >= destination:
+                out.arrived = True
+                break
+        return out
+
+    def _ego_collision(self) -> Collision | None:
+        sim = self.traci.simulation
+        if sim.getCollidingVehiclesNumber() == 0:
+            return None
+        for c in sim.getCollisions():
+            if EGO_ID in (c.collider, c.victim):
+                collider = c.collider == EGO_ID
+                return Collision(c.victim if collider else c.collider, c.type, collider, sim.getTime())
+        return None
+
+    def close(self) -> None:
+        self.session.close()
