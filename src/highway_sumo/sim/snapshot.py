@@ -8,17 +8,19 @@ is listed in both its lanes, so nobody plans to move into the space it is sweepi
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass
-from typing import Iterable, Mapping
+from operator import attrgetter
+from typing import Iterable, Mapping, NamedTuple
 
 
-@dataclass(frozen=True)
-class VehicleState:
+class VehicleState(NamedTuple):  # a NamedTuple: built 30 times a snapshot, it must be cheap
     id: str
     lane: int
     position: float
     speed: float
     desired_speed: float
+
+
+_POSITION_THEN_ID = attrgetter("position", "id")
 
 
 class TrafficSnapshot:
@@ -35,7 +37,7 @@ class TrafficSnapshot:
                 if vid in self.by_id and 0 <= lane < lanes and lane != self.by_id[vid].lane:
                     members[lane].append(self.by_id[vid])
         for m in members:
-            m.sort(key=lambda s: (s.position, s.id))
+            m.sort(key=_POSITION_THEN_ID)
         self._members = members
         self._positions = [[s.position for s in m] for m in members]
 

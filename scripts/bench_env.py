@@ -1,0 +1,127 @@
+"""Environment throughput on the paper scenario, side by side in one run.
+
+Prints random-policy policy steps per second for
+  1. HighwaySumo-v0 (this project),
+  2. bare libsumo stepping the same scenario (the same net, vehicle types and spawned traffic,
+     no control, no MOBIL, no observation), with the very episode lengths of run 1, so both pay
+     for the same number of resets: the floor;
+  3. highway-env's highway-v0 configured like the paper, when highway-env is installed
+     (pip install -e '.[bench]');
+and the ratios. Targets: >= 100x highway-env and >= 0.5x the floor.
+
+    python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from highway_sumo.config import load_config
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.session import import_libsumo, sumo_arguments
+from highway_sumo.sim.traffic import plan_traffic
+
+
+def bench_ours(config, seconds: float, seed: int) -> tuple[float, list[int]]:
+    env = HighwaySumoEnv(config)
+    rng = np.random.default_rng(seed)
+    lengths, steps, episode = [], 0, 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        env.reset(seed=seed + episode)
+        episode += 1
+        n, done = 0, False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(int(rng.integers(5)))
+            n += 1
+            done = terminated or truncated
+        lengths.append(n)
+        steps += n
+    elapsed = time.perf_counter() - start
+    env.close()
+    return steps / elapsed, lengths
+
+
+def bench_bare_libsumo(config, lengths: list[int], seed: int) -> float:
+    """The same scenario in SUMO alone: load, add the same vehicles, step; nothing else."""
+    traci = import_libsumo()
+    files = scenario_files(config)
+    per_action = config.simulation.steps_per_action
+    ego_start = config.ego.start_position_m + config.vehicle.length_m
+    traci.start(["sumo", *sumo_arguments(config, files, seed, None)])
+    rng = np.random.default_rng(seed)
+    start = time.perf_counter()
+    for n in lengths:
+        traci.load(sumo_arguments(config, files, seed, None))
+        for car in plan_traffic(config, rng, ego_start):
+            traci.vehicle.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
+                              departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
+            traci.vehicle.setMaxSpeed(car.id, car.desired_speed)
+        traci.vehicle.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(config.ego_start_lane),
+                          departPos=f"{ego_start:.6f}", departSpeed="24")
+        for _ in range(1 + n * per_action):
+            traci.simulationStep()
+    elapsed = time.perf_counter() - start
+    traci.close()
+    return sum(lengths) / elapsed
+
+
+def bench_highway_env(config, seconds: float, seed: int) -> float | None:
+    try:
+        import gymnasium as gym
+        import highway_env  # noqa: F401  (registers highway-v0)
+    except ImportError:
+        return None
+    env = gym.make("highway-v0", config={
+        "lanes_count": config.road.lanes,
+        "vehicles_count": config.traffic.vehicles_per_lane * config.road.lanes,
+        "duration": config.simulation.max_policy_steps,
+        "simulation_frequency": round(1 / config.simulation.step_s),
+        "policy_frequency": round(1 / config.simulation.policy_period_s),
+        "action": {"type": "DiscreteMetaAction"},
+        "observation": {"type": "Kinematics", "vehicles_count": config.observation.vehicles + 1},
+    })
+    rng = np.random.default_rng(seed)
+    steps, episode = 0, 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        env.reset(seed=seed + episode)
+        episode += 1
+        done = False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(int(rng.integers(5)))
+            steps += 1
+            done = terminated or truncated
+    elapsed = time.perf_counter() - start
+    env.close()
+    return steps / elapsed
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
+    parser.add_argument("--seconds", type=float, default=10.0)
+    parser.add_argument("--highway-env-seconds", type=float, default=20.0)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    config = load_config(args.config)
+
+    ours, lengths = bench_ours(config, args.seconds, args.seed)
+    floor = bench_bare_libsumo(config, lengths, args.seed)
+    henv = bench_highway_env(config, args.highway_env_seconds, args.seed)
+
+    print(f"episodes: {len(lengths)}, mean length {np.mean(lengths):.1f} policy steps (random policy)")
+    print(f"HighwaySumo-v0        {ours:10.1f} policy steps/s")
+    print(f"bare libsumo (floor)  {floor:10.1f} policy steps/s   ours/floor = {ours / floor:.2f}  (target >= 0.5)")
+    if henv is None:
+        print("highway-env           not installed (pip install -e '.[bench]')")
+    else:
+        print(f"highway-env highway-v0{henv:10.1f} policy steps/s   ours/highway-env = {ours / henv:.0f}x  (target >= 100x)")
+
+
+if __name__ == "__main__":
+    main()
