@@ -73,6 +73,7 @@ class HighwaySimulation:
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
         self.schedule: DecisionSchedule | None = None
+        self.traffic_plan: list[SpawnedVehicle] = []
         self.target_lane = 0
         self.target_speed = 0.0
         self.ego_start = 0.0
@@ -96,6 +97,13 @@ class HighwaySimulation:
         ego_lane = cfg.ego_start_lane
         self.ego_start = cfg.ego.start_position_m + cfg.vehicle.length_m
         traffic = plan_traffic(cfg, rng, self.ego_start)
+        beyond = [c for c in traffic if c.position > cfg.road.length_m]
+        if beyond:
+            raise SumoError(
+                f"{len(beyond)} of {len(traffic)} cars do not fit on the road: the last would start at "
+                f"{max(c.position for c in beyond):.0f} m but road.length_m is {cfg.road.length_m:g}; "
+                "lower traffic.vehicles_per_lane or traffic.gap_m, or lengthen the road"
+            )
         lc_mode = LANE_CHANGE_MODE_MOBIL if cfg.mobil.model == "mobil" else LANE_CHANGE_MODE_LC2013
         for car in traffic:
             v.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
@@ -109,16 +117,19 @@ class HighwaySimulation:
         v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
         self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
         self.traci.simulationStep()  # inserts everyone at t = 0
+        self.traffic_plan = traffic
         self._check_all_inserted(traffic)
         self.schedule = DecisionSchedule(cfg, traffic) if cfg.mobil.model == "mobil" else None
         self.target_lane, self.target_speed = ego_lane, ego_speed
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
-        present = set(self.traci.vehicle.getIDList())
+        v = self.traci.vehicle
+        present = set(v.getIDList())
         missing = [c.id for c in traffic if c.id not in present] + ([EGO_ID] if EGO_ID not in present else [])
+        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - c.position) > 1e-3]
         if missing:
             raise SumoError(
-                f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles at t = 0 "
+                f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles where planned at t = 0 "
                 f"({', '.join(missing[:5])}{'...' if len(missing) > 5 else ''}); the scenario would be thinner "
                 "than configured: check road.length_m against traffic.vehicles_per_lane and the gaps"
             )
@@ -126,7 +137,8 @@ class HighwaySimulation:
     # ----------------------------------------------------------------------------- state
     @property
     def time(self) -> float:
-        return self.traci.simulation.getTime()
+        """Seconds since the episode began (SUMO's clock is one step ahead: reset inserts at t = 0)."""
+        return self.step_index * self.dt
 
     def ego_lane(self) -> int:
         return self.traci.vehicle.getLaneIndex(EGO_ID)
@@ -245,7 +257,7 @@ class HighwaySimulation:
         for c in sim.getCollisions():
             if EGO_ID in (c.collider, c.victim):
                 collider = c.collider == EGO_ID
-                return Collision(c.victim if collider else c.collider, c.type, collider, sim.getTime())
+                return Collision(c.victim if collider else c.collider, c.type, collider, self.time)
         return None
 
     def close(self) -> None:

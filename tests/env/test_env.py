@@ -1,0 +1,168 @@
+"""The Gymnasium environment: API, determinism, reward, seeding, FCD, reference model."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import sumolib
+from gymnasium.utils.env_checker import check_env
+
+import highway_sumo
+from highway_sumo.env.actions import MetaAction
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.errors import ConfigError, SumoError
+
+
+def test_gym_make_with_overrides():
+    env = gym.make(highway_sumo.ENV_ID, traffic={"vehicles_per_lane": 2})
+    try:
+        obs, info = env.reset(seed=0)
+        assert env.unwrapped.config.traffic.vehicles_per_lane == 2
+        assert obs.shape == (6, 5) and obs.dtype == np.float32
+    finally:
+        env.close()
+
+
+def test_gymnasium_check_env(make_env):
+    check_env(make_env(), skip_render_check=True)
+
+
+def test_all_vehicles_present_after_reset(make_env):
+    env = make_env()
+    env.reset(seed=11)
+    ids = env.sim.traci.vehicle.getIDList()
+    assert len(ids) == 3 * 10 + 1 and "ego" in ids
+    v = env.sim.traci.vehicle
+    ego_x = v.getLanePosition("ego")
+    assert all(v.getLanePosition(i) > ego_x for i in ids if i != "ego"), "all ahead of the ego"
+    assert v.getLaneIndex("ego") == 1 and 23.0 <= v.getSpeed("ego") <= 25.0
+    speeds = [v.getSpeed(i) for i in ids if i != "ego"]
+    assert min(speeds) >= 20.0 and max(speeds) <= 23.0
+
+
+def test_traffic_that_does_not_fit_fails_loudly(make_env):
+    env = make_env(road={"length_m": 300.0})  # 10 cars per lane cannot fit on 300 m
+    with pytest.raises(SumoError, match="do not fit on the road.*road.length_m"):
+        env.reset(seed=0)
+
+
+def test_vehicle_missing_after_reset_fails_loudly(make_env):
+    env = make_env(traffic={"vehicles_per_lane": 2})
+    env.reset(seed=0)
+    env.sim.traci.vehicle.remove("car1_1")  # as if SUMO had refused to insert it
+    env.sim.traci.simulationStep()
+    with pytest.raises(SumoError, match=r"did not insert 1 of 7 vehicles.*car1_1"):
+        env.sim._check_all_inserted(env.sim.traffic_plan)
+
+
+def _rollout(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    trace = [obs]
+    for a in actions:
+        obs, reward, terminated, truncated, info = env.step(a)
+        trace.append(np.append(obs.ravel(), [reward, info["speed"], info["distance"]]))
+        if terminated or truncated:
+            break
+    return trace
+
+
+def test_same_seed_same_actions_same_trajectory_bit_for_bit(make_env):
+    env = make_env()
+    actions = [int(a) for a in np.random.default_rng(5).integers(5, size=40)]
+    a, b = _rollout(env, 7, actions), _rollout(env, 7, actions)
+    assert len(a) == len(b)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def test_different_seeds_different_traffic(make_env):
+    env = make_env()
+    o1, _ = env.reset(seed=1)
+    o2, _ = env.reset(seed=2)
+    assert not np.array_equal(o1, o2)
+
+
+def test_observation_rows_are_nearest_first(make_env):
+    env = make_env()
+    obs, _ = env.reset(seed=0)
+    assert obs[0, 0] == 1.0 and obs[0, 2] == pytest.approx(0.5)  # the ego, in the middle lane
+    dx = obs[1:, 1]
+    assert np.all(obs[1:, 0] == 1.0) and np.all(np.diff(np.abs(dx)) >= 0)
+    assert np.all(np.abs(obs) <= 1.0)
+
+
+def test_absolute_differences_option(make_env):
+    env = make_env(observation={"absolute_differences": True})
+    obs, _ = env.reset(seed=0)
+    assert np.all(obs[1:, 1] >= 0) and np.all(obs[1:, 3] >= 0)
+
+
+def test_truncates_after_100_seconds(make_env):
+    env = make_env(traffic={"vehicles_per_lane": 0})
+    env.reset(seed=0)
+    for k in range(100):
+        _, _, terminated, truncated, info = env.step(MetaAction.IDLE)
+        assert not terminated
+        assert truncated == (k == 99)
+    assert info["time"] == pytest.approx(100.0)
+
+
+def test_arrival_terminates_and_credits_the_remaining_steps(make_env):
+    env = make_env(traffic={"vehicles_per_lane": 0}, road={"length_m": 400.0}, ego={"initial_speed_mps": [25, 25]})
+    env.reset(seed=0)
+    for k in range(100):
+        _, reward, terminated, truncated, info = env.step(MetaAction.IDLE)
+        if terminated:
+            break
+    assert info["arrived"] and not info["collision"] and not truncated
+    remaining = 100 - (k + 1)
+    assert info["arrival_bonus"] == pytest.approx(info["normalised_reward"] * remaining)
+    assert reward == pytest.approx(info["normalised_reward"] * (remaining + 1))
+
+
+def test_fcd_output_is_written(make_env, tmp_path):
+    path = tmp_path / "fcd_{episode}.xml"
+    env = make_env(fcd_output=path, traffic={"vehicles_per_lane": 2})
+    env.reset(seed=0)
+    for _ in range(3):
+        env.step(MetaAction.IDLE)
+    env.close()
+    rows = list(sumolib.xml.parse_fast(str(tmp_path / "fcd_1.xml"), "vehicle", ["id", "x", "speed"]))
+    assert {r.id for r in rows} == {"ego", "car0_0", "car0_1", "car1_0", "car1_1", "car2_0", "car2_1"}
+    assert len([r for r in rows if r.id == "ego"]) == 3 * 20 + 1
+
+
+def test_second_environment_in_one_process_is_refused(make_env):
+    make_env()
+    with pytest.raises(SumoError, match="one simulation per process"):
+        HighwaySumoEnv()
+
+
+def test_closed_env_frees_libsumo(make_env):
+    env = make_env()
+    env.close()
+    make_env().reset(seed=0)
+
+
+def test_bad_override_raises_one_named_error():
+    with pytest.raises(ConfigError, match="ego.max_speed_mps"):
+        HighwaySumoEnv(ego={"max_speed_mps": -1})
+
+
+def test_reference_model_drives_through_the_same_env(make_env):
+    env = make_env(ego={"driver": "reference"})
+    env.reset(seed=4)
+    infos = []
+    done = False
+    while not done:
+        _, _, terminated, truncated, info = env.step(MetaAction.SLOWER)  # ignored by the reference
+        infos.append(info)
+        done = terminated or truncated
+    assert len(infos) == 100 and not infos[-1]["collision"]
+    assert {i["action"] for i in infos} <= set(range(5))
+    assert np.mean([i["speed"] for i in infos]) > 15.0  # it drives; SLOWER would have crawled at 10 m/s
+
+
+def test_lc2013_traffic_option_runs(make_env):
+    env = make_env(mobil={"model": "lc2013"})
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(MetaAction.IDLE)

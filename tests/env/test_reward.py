@@ -1,0 +1,68 @@
+"""Eq. (27), its normalisation, and the two traps of design.md."""
+
+import pytest
+
+from highway_sumo.config import EnvConfig, make_config
+from highway_sumo.env.actions import MetaAction
+from highway_sumo.env.reward import Reward
+
+R = Reward(EnvConfig())
+
+
+def test_raw_terms_are_eq_27():
+    t = R.terms(collided=True, speed=30.0, lane=2)
+    assert t.collision == -1.0
+    assert t.speed == pytest.approx(-0.1 * (30 - 40) ** 2)
+    assert t.lane == pytest.approx(-0.4 * (3 - 1) ** 2)  # lane 2 is L = 3 when the rightmost is preferred
+
+
+def test_normalised_step_is_in_unit_interval():
+    assert R.step_reward(R.terms(False, 40.0, 0)) == pytest.approx(1.0)
+    assert R.step_reward(R.terms(True, 0.0, 2)) == pytest.approx(0.0)
+    mid = R.step_reward(R.terms(False, 30.0, 1))
+    assert 0 < mid < 1
+
+
+def test_preferred_lane_is_configurable():
+    r = Reward(make_config(ego={"preferred_lane": 1}))
+    assert r.terms(False, 40.0, 1).lane == 0.0 and r.terms(False, 40.0, 0).lane == pytest.approx(-0.4)
+
+
+def test_raw_form_is_available_and_negative():
+    r = Reward(make_config(reward={"normalise": False}))
+    assert r.step_reward(r.terms(False, 25.0, 0)) == pytest.approx(-0.1 * 15**2)
+
+
+def test_a_crash_scores_below_a_safe_run(make_env):
+    # Same traffic, same start: IDLE at 25 m/s rear-ends the car ahead; a lane change to the empty
+    # lane and driving on is safe.
+    # Politeness 0: with MOBIL's z = 0.001 the car ahead may make way for an ego about to hit it.
+    overrides = dict(mobil={"politeness": 0.0}, traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20.0, 20.0]},
+                     ego={"initial_speed_mps": [25.0, 25.0]})
+    env = make_env(**overrides)
+
+    def episode(first_actions):
+        env.reset(seed=0)
+        env.sim.traci.vehicle.moveTo("car0_0", "highway_0", 4000.0)  # the right lane is free
+        total, k, info = 0.0, 0, {}
+        while True:
+            action = first_actions[k] if k < len(first_actions) else MetaAction.SLOWER
+            _, r, terminated, truncated, info = env.step(action)
+            total += r
+            k += 1
+            if terminated or truncated:
+                return total, info
+
+    crash, crash_info = episode([MetaAction.IDLE] * 100)
+    safe, safe_info = episode([MetaAction.LANE_RIGHT])
+    assert crash_info["collision"] and not safe_info["collision"]
+    assert crash < safe
+
+
+def test_raw_eq_27_pays_for_crashing(make_env):
+    """The documented trap: with the raw reward, the crash above scores *higher* than the safe run."""
+    env = make_env(reward={"normalise": False}, traffic={"vehicles_per_lane": 0}, ego={"initial_speed_mps": [25, 25]})
+    env.reset(seed=0)
+    per_step = env.reward_model.step_reward(env.reward_model.terms(False, 25.0, 1))
+    assert per_step < 0
+    assert 5 * per_step + env.reward_model.step_reward(env.reward_model.terms(True, 25.0, 1)) > 100 * per_step

@@ -1,0 +1,55 @@
+from pathlib import Path
+
+import pytest
+
+from highway_sumo.config import EnvConfig, load_config, load_yaml, make_config
+from highway_sumo.errors import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_paper_yaml_is_the_default():
+    assert load_config(REPO / "configs/env/paper.yaml") == EnvConfig()
+
+
+def test_paper_numbers():
+    c = EnvConfig()
+    assert (c.road.lanes, c.traffic.vehicles_per_lane) == (3, 10)
+    assert c.traffic.initial_speed_mps == (20.0, 23.0) and c.ego.initial_speed_mps == (23.0, 25.0)
+    assert c.ego.max_speed_mps == 40.0 and c.simulation.episode_s == 100.0
+    assert c.simulation.steps_per_action == 20 and c.simulation.max_policy_steps == 100
+    assert (c.idm.a_max, c.idm.delta, c.idm.time_headway_s, c.idm.b, c.idm.d0_m) == (6, 4, 1.5, 5, 10)
+    assert (c.mobil.politeness, c.mobil.b_safe, c.mobil.a_threshold) == (0.001, 2.0, 0.2)
+    assert c.min_gap_m == 5.0  # 10 m centre to centre of 5 m cars
+
+
+def test_unknown_key_is_named():
+    with pytest.raises(ConfigError, match=r"traffic\.vehicles_per_lan: unknown key"):
+        make_config({"traffic": {"vehicles_per_lan": 3}})
+
+
+def test_out_of_range_value_is_named():
+    with pytest.raises(ConfigError, match=r"road\.lanes"):
+        make_config(**{"road.lanes": 0})
+
+
+def test_cross_field_error_is_named():
+    with pytest.raises(ConfigError, match="preferred_lane"):
+        make_config(ego={"preferred_lane": 5})
+    with pytest.raises(ConfigError, match="policy_period_s"):
+        make_config(simulation={"policy_period_s": 0.33})
+
+
+def test_overrides_nested_and_dotted():
+    c = make_config({"traffic": {"vehicles_per_lane": 4}}, **{"ego.max_speed_mps": 35.0,
+                                                              "ego": {"target_speeds_mps": [20, 30]}})
+    assert c.traffic.vehicles_per_lane == 4 and c.ego.max_speed_mps == 35 and c.ego.target_speeds_mps == (20, 30)
+
+
+def test_bad_yaml_names_file_and_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("road:\n  lanes: 3\n traffic: [\n")
+    with pytest.raises(ConfigError, match=r"bad\.yaml: line \d+"):
+        load_yaml(bad)
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_yaml(tmp_path / "missing.yaml")
