@@ -49,7 +49,6 @@ def test_vehicle_missing_after_reset_fails_loudly(make_env):
     env = make_env(traffic={"vehicles_per_lane": 2})
     env.reset(seed=0)
     env.sim.traci.vehicle.remove("car1_1")  # as if SUMO had refused to insert it
-    env.sim.traci.simulationStep()
     with pytest.raises(SumoError, match=r"did not insert 1 of 7 vehicles.*car1_1"):
         env.sim._check_all_inserted(env.sim.traffic_plan)
 

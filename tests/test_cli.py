@@ -1,0 +1,50 @@
+"""The command line as a user runs it: real processes, one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from highway_sumo.errors import SumoError
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "highway_sumo.cli", *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=120)
+
+
+def test_episode_of_the_reference_model_prints_a_summary(tmp_path):
+    out = tmp_path / "summary.json"
+    proc = run_cli("episode", "--policy", "reference", "--episodes", "1", "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "mean_speed" in proc.stdout
+    row = json.loads(out.read_text())[0]
+    assert row["policy"] == "reference" and row["steps"] == 100
+
+
+def test_bad_config_key_is_one_line_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("traffic:\n  vehicles_per_lan: 3\n")
+    proc = run_cli("episode", "--config", str(bad))
+    assert proc.returncode == 2
+    assert "traffic.vehicles_per_lan: unknown key" in proc.stderr
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_missing_libsumo_is_a_clear_error(monkeypatch):
+    from highway_sumo.sim import session
+
+    monkeypatch.setitem(sys.modules, "libsumo", None)  # import libsumo now raises ImportError
+    with pytest.raises(SumoError, match="libsumo cannot be imported.*pip install"):
+        session.SumoSession()
+
+
+def test_missing_sumo_binary_is_a_clear_error(monkeypatch, tmp_path):
+    import sumo
+
+    from highway_sumo.sim import network
+
+    monkeypatch.setattr(sumo, "SUMO_HOME", str(tmp_path))
+    with pytest.raises(SumoError, match="netconvert.*missing"):
+        network.sumo_binary("netconvert")
