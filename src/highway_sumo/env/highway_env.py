@@ -49,7 +49,7 @@ class HighwaySumoEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         sim = self._simulation()
-        sim.reset(self.np_random)
+        sim.reset(self.np_random, seed)
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
@@ -79,8 +79,7 @@ class HighwaySumoEnv(gym.Env):
         terminated = result.collision is not None or result.arrived
         truncated = not terminated and remaining <= 0
         obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
-        info = self._info(executed, result, terms)
-        info["arrival_bonus"] = arrival_bonus
+        info = self._info(executed, result, terms, arrival_bonus)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 
     def close(self):
@@ -111,7 +110,8 @@ class HighwaySumoEnv(gym.Env):
             return MetaAction.SLOWER
         return MetaAction.IDLE
 
-    def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None) -> dict:
+    def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None,
+              arrival_bonus: float = 0.0) -> dict:
         sim = self._simulation()
         c = result.collision
         return {
@@ -121,14 +121,15 @@ class HighwaySumoEnv(gym.Env):
             "distance": sim.ego_distance(),
             "target_lane": self.upper.lane if self.config.ego.driver == "agent" else sim.target_lane,
             "target_speed": self.upper.target_speed,
-            "action": None if executed is None else int(executed),
+            "action": -1 if executed is None else int(executed),  # -1: no action yet (reset)
             "action_mask": self.action_mask(),
             "collision": c is not None,
             "collision_partner": c.partner if c else None,
             "collision_type": c.kind if c else None,
             "arrived": result.arrived,
             "lane_changes": len(result.lane_changes),
-            "normalised_reward": None if terms is None else self.reward_model.normalised(terms),
+            "normalised_reward": 0.0 if terms is None else self.reward_model.normalised(terms),
+            "arrival_bonus": arrival_bonus,
             "reward_terms": None if terms is None else {
                 "collision": terms.collision, "speed": terms.speed, "lane": terms.lane,
             },

@@ -80,17 +80,19 @@ class HighwaySimulation:
         self.ego_lane_changes = 0
 
     # ----------------------------------------------------------------------------- reset
-    def fcd_path(self, seed: int) -> Path | None:
-        """``fcd_output`` may hold ``{episode}`` and ``{seed}``; without them each episode overwrites it."""
+    def fcd_path(self, seed: int | None) -> Path | None:
+        """``fcd_output`` may hold ``{episode}`` (1, 2, ...) and ``{seed}`` (the reset seed, or "none");
+        without them each episode overwrites the file."""
         if self.fcd_output is None:
             return None
-        return Path(str(self.fcd_output).format(episode=self.episode, seed=seed))
+        return Path(str(self.fcd_output).format(episode=self.episode, seed="none" if seed is None else seed))
 
-    def reset(self, rng: np.random.Generator) -> None:
+    def reset(self, rng: np.random.Generator, seed: int | None = None) -> None:
+        """A new episode drawn from ``rng``; ``seed`` (the env's reset seed) only names the FCD file."""
         cfg = self.config
         sumo_seed = int(rng.integers(2**31 - 1))
         self.episode += 1
-        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, self.fcd_path(sumo_seed)))
+        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, self.fcd_path(seed)))
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
