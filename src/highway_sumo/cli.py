@@ -33,9 +33,52 @@ def _cmd_episode(args: argparse.Namespace) -> None:
         Path(args.json).write_text(json.dumps(summary.to_dict(orient="records"), indent=2))
 
 
+def _cmd_train(args: argparse.Namespace) -> None:
+    from highway_sumo.config import load_agent_config
+    from highway_sumo.experiments.train import train
+
+    overrides = {}
+    if args.episodes is not None:
+        overrides["training.episodes"] = args.episodes
+    if args.seed is not None:
+        overrides["training.seed"] = args.seed
+    agent, env = load_agent_config(args.config, **overrides)
+    out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
+    run = train(agent, env, out, resume=args.resume, progress=not args.no_progress)
+    print(f"run folder: {run.root}")
+    print(Path(run.summary).read_text())
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> None:
+    from highway_sumo.experiments.evaluate import evaluate
+
+    summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
+                            out_dir=args.out, env_config_path=args.config)
+    print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    print(f"tables in {out}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="highway-sumo", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("train", help="train DQN or dueling DQN headless")
+    p.add_argument("--config", default="configs/agent/ddqn.yaml", help="agent YAML (default: %(default)s)")
+    p.add_argument("--episodes", type=int, default=None, help="override training.episodes")
+    p.add_argument("--seed", type=int, default=None, help="override training.seed")
+    p.add_argument("--out", default=None, help="run folder (default: runs/NAME_seedS)")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out from its last checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_train)
+
+    p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
+    p.add_argument("--policy", required=True, help="a run folder, or 'reference'")
+    p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
+    p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
+    p.add_argument("--fcd", default=None, help="write FCD per episode into this folder")
+    p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation)")
+    p.add_argument("--config", default=None, help="env YAML for the reference model (default: paper)")
+    p.set_defaults(func=_cmd_evaluate)
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")

@@ -306,3 +306,83 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
 
 def config_to_dict(config: EnvConfig) -> dict[str, Any]:
     return config.model_dump(mode="json")
+
+
+# ============================================================================ agents and training
+TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here; training seeds stay below (see training.seed)
+TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k
+
+
+class NetworkConfig(_Section):
+    """Q-network: a shared trunk, then one head (mlp) or value + advantage streams (dueling)."""
+
+    kind: Literal["mlp", "dueling"] = "dueling"
+    trunk: tuple[int, ...] = Field((256, 128), description="hidden units of the shared layers")
+    stream_units: int = Field(128, ge=1, description="units of the value and advantage streams (and the mlp head)")
+    aggregation: Literal["max", "mean"] = Field(
+        "max", description="dueling: Q = V + A - max A (paper eq. 19) or - mean A (Wang et al.)"
+    )
+
+
+class DqnConfig(_Section):
+    gamma: float = Field(0.8, gt=0, le=1)
+    learning_rate: float = Field(
+        5e-4, gt=0, description="Adam step size; the paper's 0.2 is a tabular Q-learning rate, not an optimiser's"
+    )
+    batch_size: int = Field(64, ge=1)
+    buffer_size: int = Field(15000, ge=1)
+    warmup_frames: int = Field(256, ge=0, description="frames collected before the first update")
+    updates_per_frame: float = Field(1.0, gt=0)
+    loss: Literal["l2", "smooth_l1"] = "l2"
+    double_dqn: bool = False
+    target_update: Literal["hard", "soft"] = "hard"
+    hard_update_period: int = Field(50, ge=1, description="updates between target-network copies")
+    soft_update_tau: float = Field(0.005, gt=0, le=1)
+    grad_clip_norm: float | None = Field(10.0, gt=0)
+    epsilon_start: float = Field(1.0, ge=0, le=1)
+    epsilon_end: float = Field(0.05, ge=0, le=1)
+    epsilon_anneal_frames: int = Field(6000, ge=1)
+    prioritized_replay: bool = False
+    priority_alpha: float = Field(0.6, ge=0)
+    priority_beta: float = Field(0.4, ge=0)
+    n_step: int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
+
+
+class TrainingConfig(_Section):
+    episodes: int = Field(2000, ge=1)
+    seed: int = Field(0, ge=0, lt=TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN)
+    workers: int = Field(1, ge=1, description="environment worker processes, one SUMO each")
+    frames_per_batch: int = Field(10, ge=1, description="frames collected between bursts of updates")
+    checkpoint_every_episodes: int = Field(100, ge=1)
+    torch_threads: int = Field(1, ge=1)
+
+
+class EvaluationConfig(_Section):
+    episodes: int = Field(50, ge=1)
+
+
+class EnvSource(_Section):
+    config: str | None = Field(None, description="env YAML, relative to this file; null = the paper scenario")
+    overrides: dict[str, Any] = Field(default_factory=dict)
+
+
+class AgentConfig(_Section):
+    name: str = "ddqn"
+    env: EnvSource = EnvSource()
+    network: NetworkConfig = NetworkConfig()
+    dqn: DqnConfig = DqnConfig()
+    training: TrainingConfig = TrainingConfig()
+    evaluation: EvaluationConfig = EvaluationConfig()
+
+
+def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, EnvConfig]:
+    """An agent YAML and the env config it names (resolved relative to the YAML's folder)."""
+    path = Path(path)
+    data = _merge(load_yaml(path), overrides)
+    try:
+        agent = AgentConfig.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(_format_error(err, str(path))) from None
+    env_path = None if agent.env.config is None else (path.parent / agent.env.config)
+    env = load_config(env_path, **agent.env.overrides)
+    return agent, env

@@ -1,29 +1,14 @@
-"""Run whole episodes of a fixed policy and summarise each (the default main job until agents exist)."""
+"""Run whole episodes of a policy and summarise each."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pandas as pd
 
-from highway_sumo.env.actions import MetaAction
+from highway_sumo.agents.reference import Policy, fixed_policy
 from highway_sumo.env.highway_env import HighwaySumoEnv
-
-Policy = Callable[[np.ndarray, dict], int]
-
-
-def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
-    """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
-    if name == "reference":
-        return (lambda obs, info: int(MetaAction.IDLE)), {"ego.driver": "reference"}
-    if name == "idle":
-        return (lambda obs, info: int(MetaAction.IDLE)), {}
-    if name == "random":
-        rng = np.random.default_rng(seed)
-        return (lambda obs, info: int(rng.integers(len(MetaAction)))), {}
-    raise ValueError(f"unknown policy {name!r}")
 
 
 def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:

@@ -1,0 +1,98 @@
+"""DQN and dueling DQN from torchrl parts: QValueActor, EGreedyModule, DQNLoss with a target
+network, Hard/SoftUpdate, a TensorDict replay buffer (uniform or prioritized) and n-step returns."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictSequential
+from torchrl.data import LazyTensorStorage, TensorDictPrioritizedReplayBuffer, TensorDictReplayBuffer
+from torchrl.data.postprocs import MultiStep
+from torchrl.data.replay_buffers.samplers import RandomSampler
+from torchrl.modules import EGreedyModule, QValueActor
+from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
+
+from highway_sumo.agents.qnets import build_qnet
+from highway_sumo.config import AgentConfig
+
+
+@dataclass
+class DqnAgent:
+    config: AgentConfig
+    actor: QValueActor  # greedy
+    greedy: EGreedyModule
+    explore: TensorDictSequential  # actor then epsilon-greedy
+    loss: DQNLoss
+    target_updater: HardUpdate | SoftUpdate
+    optimizer: torch.optim.Optimizer
+    replay: TensorDictReplayBuffer
+    multistep: MultiStep | None
+
+    def update(self) -> tuple[float, float]:
+        """One gradient step on a sampled batch; returns (loss, mean |TD error|)."""
+        sample = self.replay.sample()
+        out = self.loss(sample)
+        self.optimizer.zero_grad()
+        out["loss"].backward()
+        clip = self.config.dqn.grad_clip_norm
+        if clip is not None:
+            torch.nn.utils.clip_grad_norm_(self.loss.parameters(), clip)
+        self.optimizer.step()
+        self.target_updater.step()
+        if self.config.dqn.prioritized_replay:
+            self.replay.update_tensordict_priority(sample)
+        # torchrl's DQNLoss writes the squared TD error (its replay priority) under "td_error".
+        return float(out["loss"].detach()), float(sample["td_error"].sqrt().mean())
+
+    def store(self, batch: TensorDictBase) -> None:
+        """Add a collected batch ([workers, time]) to the replay buffer, as n-step transitions if configured."""
+        if self.multistep is not None:
+            batch = self.multistep(batch.clone())
+        self.replay.extend(batch.reshape(-1))
+
+    def state_dict(self) -> dict:
+        return {
+            "loss": self.loss.state_dict(),  # online and target networks
+            "optimizer": self.optimizer.state_dict(),
+            "greedy": self.greedy.state_dict(),  # epsilon
+            "replay": self.replay.state_dict(),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.loss.load_state_dict(state["loss"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.greedy.load_state_dict(state["greedy"])
+        self.replay.load_state_dict(state["replay"])
+
+
+def build_actor(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> QValueActor:
+    """The greedy Q-value actor: argmax over the Q-network's outputs."""
+    qnet = build_qnet(config.network, observation_shape, int(action_spec.n))
+    return QValueActor(qnet, in_keys=["observation"], spec=action_spec, action_space="categorical")
+
+
+def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> DqnAgent:
+    """``action_spec``: the per-env (unbatched) categorical action spec."""
+    dqn = config.dqn
+    actor = build_actor(config, observation_shape, action_spec)
+    greedy = EGreedyModule(action_spec, eps_init=dqn.epsilon_start, eps_end=dqn.epsilon_end,
+                           annealing_num_steps=dqn.epsilon_anneal_frames)
+    loss = DQNLoss(actor, loss_function=dqn.loss, delay_value=True, double_dqn=dqn.double_dqn,
+                   action_space=action_spec)
+    loss.make_value_estimator(gamma=dqn.gamma)
+    if dqn.target_update == "hard":
+        updater = HardUpdate(loss, value_network_update_interval=dqn.hard_update_period)
+    else:
+        updater = SoftUpdate(loss, tau=dqn.soft_update_tau)
+    storage = LazyTensorStorage(dqn.buffer_size)
+    if dqn.prioritized_replay:
+        replay = TensorDictPrioritizedReplayBuffer(alpha=dqn.priority_alpha, beta=dqn.priority_beta, storage=storage,
+                                                   batch_size=dqn.batch_size, priority_key="td_error")
+    else:
+        replay = TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=dqn.batch_size)
+    multistep = MultiStep(gamma=dqn.gamma, n_steps=dqn.n_step) if dqn.n_step > 1 else None
+    optimizer = torch.optim.Adam(loss.parameters(), lr=dqn.learning_rate)
+    return DqnAgent(config, actor, greedy, TensorDictSequential(actor, greedy), loss, updater, optimizer,
+                    replay, multistep)

@@ -1,0 +1,70 @@
+"""HighwaySumo-v0 as a torchrl environment, for collectors that run it in worker processes.
+
+Each worker process holds one SUMO (libsumo allows no more). Its episodes are seeded explicitly,
+worker w of training run s playing seeds s * 1e6 + w, + workers, + 2 workers, ... so that the
+training seeds of a run are known, reproducible, and disjoint from the evaluation seeds
+(>= TEST_SEED_BASE) by construction.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import torch
+from torchrl.data import Unbounded
+from torchrl.envs import GymWrapper
+from torchrl.envs.gym_like import default_info_dict_reader
+
+from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
+
+# info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
+INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
+    "speed": ("speed", torch.float32),
+    "distance": ("distance", torch.float32),
+    "lane": ("lane", torch.int64),
+    "collision": ("collision", torch.bool),
+    "arrived": ("arrived", torch.bool),
+    "lane_changes": ("lane_changes", torch.int64),
+    "normalised_reward": ("normalised_reward", torch.float32),
+    "executed_action": ("action", torch.int64),
+}
+
+
+class InfoReader(default_info_dict_reader):
+    """Copies the metrics of ``info`` into the tensordict with fixed dtypes."""
+
+    def __init__(self) -> None:
+        super().__init__(list(INFO_KEYS), spec={k: Unbounded((), dtype=d) for k, (_, d) in INFO_KEYS.items()})
+
+    def __call__(self, info: dict[str, Any], tensordict):
+        for key, (source, dtype) in INFO_KEYS.items():
+            tensordict.set(key, torch.as_tensor(info[source], dtype=dtype))
+        return tensordict
+
+
+class SeededEpisodes(gym.Wrapper):
+    """Resets with ``first_seed``, ``first_seed + stride``, ...; a seed passed to reset is ignored."""
+
+    def __init__(self, env: gym.Env, first_seed: int, stride: int):
+        super().__init__(env)
+        self.next_seed, self.stride = first_seed, stride
+
+    def reset(self, *, seed=None, options=None):
+        seed, self.next_seed = self.next_seed, self.next_seed + self.stride
+        return self.env.reset(seed=seed, options=options)
+
+
+def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
+    return run_seed * TRAIN_SEEDS_PER_RUN + worker + episode_index * workers
+
+
+def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0):
+    """One worker's env (module-level, so that spawned worker processes can pickle it)."""
+    from highway_sumo.env.highway_env import HighwaySumoEnv
+
+    config = EnvConfig.model_validate(env_config)
+    env = SeededEpisodes(HighwaySumoEnv(config), training_seed(run_seed, worker, workers, start_episode), workers)
+    wrapped = GymWrapper(env, categorical_action_encoding=True)
+    wrapped.set_info_dict_reader(InfoReader())
+    return wrapped

@@ -1,0 +1,117 @@
+"""Greedy evaluation of a trained run, or of the reference model, on held-out test seeds.
+
+Test seeds start at TEST_SEED_BASE (1e9); training episodes use seeds below it (see
+agents/torchrl_env.py), so the two sets are disjoint by construction. The reference model and
+every trained policy see the same seeds, hence the very same initial traffic.
+
+Writes into the output folder: ``episodes.csv`` (one row per episode), ``actions.csv`` (every
+step: the paper's Fig. 8), ``summary.csv`` (mean and 95% t-interval per metric) and
+``evaluation.json`` (the test time of Table I), plus FCD per episode on request.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+import pandas as pd
+import torch
+from scipy import stats
+from tensordict import TensorDict
+
+from highway_sumo.agents.dqn import build_actor
+from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config
+from highway_sumo.env.actions import N_ACTIONS
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.errors import ConfigError
+from highway_sumo.experiments.episode import fixed_policy, run_episode
+from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, write_json
+from highway_sumo.experiments.train import machine_description
+
+SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
+REFERENCE = "reference"
+
+
+def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[int]:
+    if seeds is None:
+        return [TEST_SEED_BASE + k for k in range(episodes)]
+    bad = [s for s in seeds if s < TEST_SEED_BASE]
+    if bad:
+        raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
+    return list(seeds)
+
+
+def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], EnvConfig, str]:
+    agent_config, env_config = run.read_config()
+    state = run.load(run.model)
+    from torchrl.data import Categorical
+
+    actor = build_actor(agent_config, tuple(state["observation_shape"]), Categorical(N_ACTIONS, dtype=torch.int64))
+    actor.load_state_dict(state["actor"])
+    actor.eval()
+
+    def act(obs: np.ndarray, info: dict) -> int:
+        with torch.no_grad():
+            td = actor(TensorDict({"observation": torch.as_tensor(obs)}, batch_size=[]))
+        return int(td["action"])
+
+    return act, env_config, agent_config.name
+
+
+def confidence_table(episodes: pd.DataFrame, metrics: Sequence[str] = SUMMARY_METRICS) -> pd.DataFrame:
+    """Mean and 95% Student-t interval of each metric over episodes."""
+    rows = []
+    n = len(episodes)
+    for m in metrics:
+        x = episodes[m].astype(float).to_numpy()
+        mean = float(np.mean(x))
+        half = float(stats.t.ppf(0.975, n - 1) * np.std(x, ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
+        rows.append({"metric": m, "mean": mean, "ci95_low": mean - half, "ci95_high": mean + half, "n": n})
+    return pd.DataFrame(rows)
+
+
+def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
+             fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
+             env_config_path: str | Path | None = None) -> tuple[pd.DataFrame, Path]:
+    """``policy``: a run folder, or ``reference``. Returns the summary table and the output folder."""
+    if policy == REFERENCE:
+        env_config = load_config(env_config_path)
+        act, overrides = fixed_policy(REFERENCE, 0)
+        name, default_out, n_default = REFERENCE, Path("runs/reference/evaluation"), 50
+    else:
+        run = RunFolder(policy)
+        act, env_config, name = greedy_policy(run)
+        overrides, default_out = {}, run.root / "evaluation"
+        n_default = run.read_config()[0].evaluation.episodes
+    seed_list = held_out_seeds(episodes or n_default, seeds)
+    out = Path(out_dir) if out_dir else default_out
+    fcd = None if fcd_dir is None else Path(fcd_dir) / "fcd_{seed}.xml"
+
+    env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
+    rows, steps = [], []
+    t0 = time.perf_counter()
+    try:
+        for k, seed in enumerate(seed_list):
+            summary, infos = run_episode(env, act, seed)
+            rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
+            steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
+                       "lane": info["lane"], "distance": info["distance"], "collision": info["collision"]}
+                      for i, info in enumerate(infos[1:], start=1)]
+    finally:
+        env.close()
+    test_time = time.perf_counter() - t0
+
+    table = pd.DataFrame(rows)
+    summary = confidence_table(table)
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "episodes.csv", table.to_csv(index=False))
+    atomic_write_text(out / "actions.csv", pd.DataFrame(steps).to_csv(index=False))
+    atomic_write_text(out / "summary.csv", summary.to_csv(index=False))
+    write_json(out / "evaluation.json", {
+        "policy": name, "episodes": len(seed_list), "seeds": [seed_list[0], seed_list[-1]],
+        "test_time_s": test_time, "test_time_per_episode_s": test_time / len(seed_list),
+        "machine": machine_description(),
+    })
+    return summary, out

@@ -1,0 +1,122 @@
+"""The files of a run folder, written so that a kill at any moment leaves them readable.
+
+- ``config.yaml``: the resolved agent and env configuration;
+- ``metrics.csv``: one row per episode, each appended by a single ``write`` of a whole line;
+- ``checkpoint.pt`` and ``model.pt``: written to a temporary file, then renamed over the old one;
+- ``train_summary.json``, ``evaluation/...``: likewise written whole, then renamed.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Iterable
+
+import pandas as pd
+import torch
+import yaml
+
+from highway_sumo.config import AgentConfig, EnvConfig
+from highway_sumo.errors import HighwaySumoError
+
+
+class RunFolderError(HighwaySumoError):
+    pass
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode())
+
+
+def atomic_torch_save(obj: Any, path: Path) -> None:
+    buffer = io.BytesIO()
+    torch.save(obj, buffer)
+    atomic_write_bytes(path, buffer.getvalue())
+
+
+def write_json(path: Path, data: Any) -> None:
+    atomic_write_text(path, json.dumps(data, indent=2, default=str) + "\n")
+
+
+class MetricsFile:
+    """An append-only CSV: the header once, then whole rows, each in one ``os.write``."""
+
+    def __init__(self, path: Path, columns: list[str]):
+        self.path, self.columns = path, columns
+        if not path.exists() or path.stat().st_size == 0:
+            atomic_write_text(path, self._line(columns))
+
+    def _line(self, values: Iterable[Any]) -> str:
+        out = io.StringIO()
+        csv.writer(out, lineterminator="\n").writerow(values)
+        return out.getvalue()
+
+    def append(self, row: dict[str, Any]) -> None:
+        line = self._line(row.get(c, "") for c in self.columns).encode()
+        fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
+        try:
+            os.write(fd, line)
+        finally:
+            os.close(fd)
+
+    def truncate_after(self, episodes: int) -> None:
+        """Keep the rows of episodes 1..episodes (a resume replays the rest)."""
+        table = read_metrics(self.path)
+        atomic_write_text(self.path, table[table["episode"] <= episodes].to_csv(index=False))
+
+
+def read_metrics(path: Path) -> pd.DataFrame:
+    try:
+        return pd.read_csv(path)
+    except FileNotFoundError:
+        raise RunFolderError(f"no metrics file at {path}") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError) as err:
+        raise RunFolderError(f"{path} is not a readable metrics table: {err}") from None
+
+
+class RunFolder:
+    def __init__(self, root: str | Path):
+        self.root = Path(root)
+
+    config = property(lambda self: self.root / "config.yaml")
+    metrics = property(lambda self: self.root / "metrics.csv")
+    checkpoint = property(lambda self: self.root / "checkpoint.pt")
+    model = property(lambda self: self.root / "model.pt")
+    summary = property(lambda self: self.root / "train_summary.json")
+
+    def write_config(self, agent: AgentConfig, env: EnvConfig) -> None:
+        data = {"agent": agent.model_dump(mode="json"), "env": env.model_dump(mode="json")}
+        atomic_write_text(self.config, yaml.safe_dump(data, sort_keys=False))
+
+    def read_config(self) -> tuple[AgentConfig, EnvConfig]:
+        if not self.config.exists():
+            raise RunFolderError(f"{self.root} is not a run folder: {self.config.name} is missing")
+        data = yaml.safe_load(self.config.read_text())
+        return AgentConfig.model_validate(data["agent"]), EnvConfig.model_validate(data["env"])
+
+    def load(self, path: Path) -> dict:
+        try:
+            return torch.load(path, weights_only=False)
+        except FileNotFoundError:
+            raise RunFolderError(f"{path} does not exist") from None
+        except Exception as err:  # a foreign or damaged file
+            raise RunFolderError(f"{path} is not a readable checkpoint: {err}") from None

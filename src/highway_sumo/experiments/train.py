@@ -1,0 +1,238 @@
+"""Headless DQN / dueling DQN training with torchrl.
+
+The environments run in worker processes (torchrl ParallelEnv, one SUMO each); the collector
+gathers ``frames_per_batch`` frames with the epsilon-greedy policy, they go to the replay buffer,
+and ``updates_per_frame`` gradient steps follow per frame collected. Each finished episode
+appends one row to ``metrics.csv``; a checkpoint (networks, optimiser, epsilon, replay buffer,
+seed positions) is written every ``checkpoint_every_episodes`` and at the end, and ``--resume``
+continues from it.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from highway_sumo.agents.dqn import DqnAgent, build_dqn
+from highway_sumo.agents.torchrl_env import make_training_env
+from highway_sumo.config import AgentConfig, EnvConfig
+from highway_sumo.env.actions import N_ACTIONS, MetaAction
+from highway_sumo.experiments.run_files import (
+    MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
+)
+
+ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
+METRIC_COLUMNS = [
+    "episode", "worker", "seed_index", "frames", "steps", "return", "normalised_return", "mean_speed", "distance",
+    "collision", "arrived", "lane_changes", *ACTION_COLUMNS, "mean_abs_td_error", "mean_loss", "epsilon",
+    "wall_time_s",
+]
+
+
+class EpisodeTracker:
+    """Accumulates each worker's running episode from collected batches and emits finished ones."""
+
+    def __init__(self, workers: int, start_index: list[int]):
+        self.next_index = list(start_index)
+        self._fresh = [self._empty() for _ in range(workers)]
+
+    @staticmethod
+    def _empty() -> dict:
+        return {"steps": 0, "return": 0.0, "normalised_return": 0.0, "speed_sum": 0.0, "lane_changes": 0,
+                "actions": np.zeros(N_ACTIONS, dtype=np.int64), "td": [], "loss": []}
+
+    def consume(self, batch, mean_abs_td: float | None, mean_loss: float | None) -> list[dict]:
+        nxt = batch["next"]
+        arrays = {
+            "action": batch["action"].numpy(),
+            "reward": nxt["reward"].squeeze(-1).numpy(),
+            "normalised_reward": nxt["normalised_reward"].numpy(),
+            "speed": nxt["speed"].numpy(),
+            "distance": nxt["distance"].numpy(),
+            "collision": nxt["collision"].numpy(),
+            "arrived": nxt["arrived"].numpy(),
+            "lane_changes": nxt["lane_changes"].numpy(),
+            "done": nxt["done"].squeeze(-1).numpy(),
+        }
+        finished = []
+        workers, steps = arrays["done"].shape
+        for w in range(workers):
+            ep = self._fresh[w]
+            if mean_abs_td is not None:
+                ep["td"].append(mean_abs_td)
+                ep["loss"].append(mean_loss)
+            for t in range(steps):
+                ep["steps"] += 1
+                ep["return"] += float(arrays["reward"][w, t])
+                ep["normalised_return"] += float(arrays["normalised_reward"][w, t])
+                ep["speed_sum"] += float(arrays["speed"][w, t])
+                ep["lane_changes"] += int(arrays["lane_changes"][w, t])
+                ep["actions"][int(arrays["action"][w, t])] += 1
+                if arrays["done"][w, t]:
+                    finished.append({
+                        "worker": w, "seed_index": self.next_index[w], "steps": ep["steps"],
+                        "return": ep["return"], "normalised_return": ep["normalised_return"],
+                        "mean_speed": ep["speed_sum"] / ep["steps"], "distance": float(arrays["distance"][w, t]),
+                        "collision": bool(arrays["collision"][w, t]), "arrived": bool(arrays["arrived"][w, t]),
+                        "lane_changes": ep["lane_changes"],
+                        **{c: int(n) for c, n in zip(ACTION_COLUMNS, ep["actions"])},
+                        "mean_abs_td_error": float(np.mean(ep["td"])) if ep["td"] else float("nan"),
+                        "mean_loss": float(np.mean(ep["loss"])) if ep["loss"] else float("nan"),
+                    })
+                    self.next_index[w] += 1
+                    ep = self._fresh[w] = self._empty()
+        return finished
+
+
+def _make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentConfig, start_index: list[int]):
+    from torchrl.collectors import Collector
+    from torchrl.envs import ParallelEnv
+
+    tr = agent_config.training
+    factories = [
+        functools.partial(make_training_env, env_config.model_dump(mode="json"), tr.seed, w, tr.workers, start_index[w])
+        for w in range(tr.workers)
+    ]
+    env = ParallelEnv(tr.workers, factories)
+    frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
+    collector = Collector(env, agent.explore, frames_per_batch=frames, total_frames=-1,
+                          auto_register_policy_transforms=False)
+    return collector, env
+
+
+def _spaces(env_config: EnvConfig):
+    from torchrl.data import Categorical
+
+    from highway_sumo.env.observation import Observer
+
+    return Observer(env_config).shape, Categorical(N_ACTIONS, dtype=torch.int64)
+
+
+def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
+    atomic_torch_save({"actor": agent.actor.state_dict(), "episodes": episodes,
+                       "observation_shape": list(_spaces(env_config)[0])}, run.model)
+
+
+def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path, resume: bool = False,
+          progress: bool = True) -> RunFolder:
+    """Train until ``agent_config.training.episodes`` episodes have finished; returns the run folder."""
+    run = RunFolder(out_dir)
+    tr = agent_config.training
+    torch.set_num_threads(tr.torch_threads)
+    observation_shape, action_spec = _spaces(env_config)
+
+    if resume:
+        saved_agent, saved_env = run.read_config()
+        same_seeds = (saved_agent.training.seed, saved_agent.training.workers) == (tr.seed, tr.workers)
+        if saved_env != env_config or saved_agent.model_copy(update={"training": tr}) != agent_config or not same_seeds:
+            raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
+                                 "(only training.episodes and the checkpoint period may change)")
+        state = run.load(run.checkpoint)
+    else:
+        if run.metrics.exists() or run.checkpoint.exists():
+            raise RunFolderError(f"{run.root} already holds a run: pass --resume, or choose another --out")
+        state = None
+    run.root.mkdir(parents=True, exist_ok=True)
+    run.write_config(agent_config, env_config)
+
+    torch.manual_seed(tr.seed)
+    agent = build_dqn(agent_config, observation_shape, action_spec)
+    episodes_done, frames, updates, wall_before = 0, 0, 0, 0.0
+    start_index = [0] * tr.workers
+    metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
+    if state is not None:
+        agent.load_state_dict(state["agent"])
+        torch.set_rng_state(state["torch_rng"])
+        episodes_done, frames, updates = state["episodes"], state["frames"], state["updates"]
+        wall_before, start_index = state["wall_time_s"], state["next_seed_index"]
+        metrics.truncate_after(episodes_done)
+    tracker = EpisodeTracker(tr.workers, start_index)
+
+    def checkpoint() -> None:
+        atomic_torch_save({
+            "agent": agent.state_dict(), "torch_rng": torch.get_rng_state(), "episodes": episodes_done,
+            "frames": frames, "updates": updates, "wall_time_s": wall_before + time.perf_counter() - t0,
+            "next_seed_index": tracker.next_index,
+        }, run.checkpoint)
+        save_model(run, agent, env_config, episodes_done)
+
+    t0 = time.perf_counter()
+    recent = deque(maxlen=50)
+    bar = tqdm(total=tr.episodes, initial=episodes_done, disable=not progress, unit="ep", dynamic_ncols=True, mininterval=2.0,
+               desc=agent_config.name)
+    collector, env = (None, None)
+    update_debt = 0.0
+    try:
+        if episodes_done < tr.episodes:
+            collector, env = _make_collector(agent, env_config, agent_config, start_index)
+        for batch in (collector if collector is not None else ()):
+            agent.store(batch)
+            n = batch.numel()
+            frames += n
+            agent.greedy.step(n)
+            td_values, loss_values = [], []
+            if frames >= agent_config.dqn.warmup_frames:
+                update_debt += n * agent_config.dqn.updates_per_frame
+                while update_debt >= 1.0:
+                    loss_value, td = agent.update()
+                    loss_values.append(loss_value)
+                    td_values.append(td)
+                    updates += 1
+                    update_debt -= 1.0
+            mean_td = float(np.mean(td_values)) if td_values else None
+            mean_loss = float(np.mean(loss_values)) if loss_values else None
+            for row in tracker.consume(batch, mean_td, mean_loss):
+                episodes_done += 1
+                elapsed = time.perf_counter() - t0
+                row.update(episode=episodes_done, frames=frames, epsilon=float(agent.greedy.eps),
+                           wall_time_s=wall_before + elapsed)
+                metrics.append(row)
+                recent.append(row)
+                bar.update(1)
+                bar.set_postfix(ret=f"{np.mean([r['return'] for r in recent]):.1f}",
+                                coll=f"{np.mean([r['collision'] for r in recent]):.2f}",
+                                eps=f"{row['epsilon']:.2f}", fps=f"{frames / max(wall_before + elapsed, 1e-9):.0f}")
+                if episodes_done % tr.checkpoint_every_episodes == 0:
+                    checkpoint()
+                if episodes_done >= tr.episodes:
+                    break
+            if episodes_done >= tr.episodes:
+                break
+    finally:
+        bar.close()
+        if collector is not None:
+            collector.shutdown()
+        if env is not None and not env.is_closed:
+            env.close()
+
+    wall = wall_before + time.perf_counter() - t0
+    checkpoint()
+    table = read_metrics(run.metrics)
+    write_json(run.summary, {
+        "name": agent_config.name, "episodes": episodes_done, "frames": frames, "updates": updates,
+        "training_wall_time_s": wall, "frames_per_s": frames / wall if wall else None,
+        "final_epsilon": float(agent.greedy.eps),
+        "last_100_collision_rate": float(table["collision"].tail(100).mean()),
+        "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
+        "machine": machine_description(),
+    })
+    return run
+
+
+def machine_description() -> str:
+    import os
+    import platform
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, torch {torch.__version__}"
