@@ -20,6 +20,7 @@ from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
 
 # info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
+    "seed": ("seed", torch.int64),
     "speed": ("speed", torch.float32),
     "distance": ("distance", torch.float32),
     "lane": ("lane", torch.int64),
@@ -57,6 +58,11 @@ class SeededEpisodes(gym.Wrapper):
 
 def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
     return run_seed * TRAIN_SEEDS_PER_RUN + worker + episode_index * workers
+
+
+def training_episode_index(run_seed: int, workers: int, seed: int) -> int:
+    """The inverse of training_seed: which episode of its worker a training seed is."""
+    return (seed - run_seed * TRAIN_SEEDS_PER_RUN) // workers
 
 
 def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0):

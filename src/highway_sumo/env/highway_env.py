@@ -44,10 +44,12 @@ class HighwaySumoEnv(gym.Env):
         self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
         self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output)
         self._policy_steps = 0
+        self._episode_seed = -1
 
     # --------------------------------------------------------------------------------- api
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        self._episode_seed = -1 if seed is None else int(seed)
         sim = self._simulation()
         sim.reset(self.np_random, seed)
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
@@ -115,6 +117,7 @@ class HighwaySumoEnv(gym.Env):
         sim = self._simulation()
         c = result.collision
         return {
+            "seed": self._episode_seed,  # the reset seed of this episode (-1: reset without one)
             "time": sim.time,
             "speed": sim.ego_speed(),
             "lane": sim.ego_lane(),

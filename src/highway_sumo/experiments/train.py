@@ -20,7 +20,7 @@ import torch
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import DqnAgent, build_dqn
-from highway_sumo.agents.torchrl_env import make_training_env
+from highway_sumo.agents.torchrl_env import make_training_env, training_episode_index
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.experiments.run_files import (
@@ -29,7 +29,7 @@ from highway_sumo.experiments.run_files import (
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 METRIC_COLUMNS = [
-    "episode", "worker", "seed_index", "frames", "steps", "return", "normalised_return", "mean_speed", "distance",
+    "episode", "worker", "seed", "frames", "steps", "return", "normalised_return", "mean_speed", "distance",
     "collision", "arrived", "lane_changes", *ACTION_COLUMNS, "mean_abs_td_error", "mean_loss", "epsilon",
     "wall_time_s",
 ]
@@ -38,8 +38,7 @@ METRIC_COLUMNS = [
 class EpisodeTracker:
     """Accumulates each worker's running episode from collected batches and emits finished ones."""
 
-    def __init__(self, workers: int, start_index: list[int]):
-        self.next_index = list(start_index)
+    def __init__(self, workers: int):
         self._fresh = [self._empty() for _ in range(workers)]
 
     @staticmethod
@@ -59,15 +58,17 @@ class EpisodeTracker:
             "arrived": nxt["arrived"].numpy(),
             "lane_changes": nxt["lane_changes"].numpy(),
             "done": nxt["done"].squeeze(-1).numpy(),
+            "seed": nxt["seed"].numpy(),
         }
         finished = []
         workers, steps = arrays["done"].shape
         for w in range(workers):
             ep = self._fresh[w]
-            if mean_abs_td is not None:
-                ep["td"].append(mean_abs_td)
-                ep["loss"].append(mean_loss)
             for t in range(steps):
+                if mean_abs_td is not None and (t == 0 or ep["steps"] == 0):
+                    # every episode with frames in this batch shares the batch's updates
+                    ep["td"].append(mean_abs_td)
+                    ep["loss"].append(mean_loss)
                 ep["steps"] += 1
                 ep["return"] += float(arrays["reward"][w, t])
                 ep["normalised_return"] += float(arrays["normalised_reward"][w, t])
@@ -75,8 +76,9 @@ class EpisodeTracker:
                 ep["lane_changes"] += int(arrays["lane_changes"][w, t])
                 ep["actions"][int(arrays["action"][w, t])] += 1
                 if arrays["done"][w, t]:
+                    seed = int(arrays["seed"][w, t])
                     finished.append({
-                        "worker": w, "seed_index": self.next_index[w], "steps": ep["steps"],
+                        "worker": w, "seed": seed, "steps": ep["steps"],
                         "return": ep["return"], "normalised_return": ep["normalised_return"],
                         "mean_speed": ep["speed_sum"] / ep["steps"], "distance": float(arrays["distance"][w, t]),
                         "collision": bool(arrays["collision"][w, t]), "arrived": bool(arrays["arrived"][w, t]),
@@ -85,7 +87,6 @@ class EpisodeTracker:
                         "mean_abs_td_error": float(np.mean(ep["td"])) if ep["td"] else float("nan"),
                         "mean_loss": float(np.mean(ep["loss"])) if ep["loss"] else float("nan"),
                     })
-                    self.next_index[w] += 1
                     ep = self._fresh[w] = self._empty()
         return finished
 
@@ -152,13 +153,16 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
         episodes_done, frames, updates = state["episodes"], state["frames"], state["updates"]
         wall_before, start_index = state["wall_time_s"], state["next_seed_index"]
         metrics.truncate_after(episodes_done)
-    tracker = EpisodeTracker(tr.workers, start_index)
+    tracker = EpisodeTracker(tr.workers)
+    # Per worker, the seed-stream index after its last *recorded* episode: a resume starts there, so
+    # episodes that finished but were not recorded (past the target, or after a kill) are replayed.
+    next_seed_index = list(start_index)
 
     def checkpoint() -> None:
         atomic_torch_save({
             "agent": agent.state_dict(), "torch_rng": torch.get_rng_state(), "episodes": episodes_done,
             "frames": frames, "updates": updates, "wall_time_s": wall_before + time.perf_counter() - t0,
-            "next_seed_index": tracker.next_index,
+            "next_seed_index": next_seed_index,
         }, run.checkpoint)
         save_model(run, agent, env_config, episodes_done)
 
@@ -193,6 +197,7 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                 row.update(episode=episodes_done, frames=frames, epsilon=float(agent.greedy.eps),
                            wall_time_s=wall_before + elapsed)
                 metrics.append(row)
+                next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
                 recent.append(row)
                 bar.update(1)
                 bar.set_postfix(ret=f"{np.mean([r['return'] for r in recent]):.1f}",

@@ -1,0 +1,117 @@
+"""Training: a smoke run writes metrics, checkpoint and model; resume; determinism; kills."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pandas as pd
+import pytest
+import torch
+
+from highway_sumo.config import TEST_SEED_BASE, load_agent_config
+from highway_sumo.errors import ConfigError
+from highway_sumo.experiments.evaluate import evaluate
+from highway_sumo.experiments.run_files import RunFolder, RunFolderError
+from highway_sumo.experiments.train import METRIC_COLUMNS, train
+
+
+def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    metrics = pd.read_csv(run.metrics)
+    assert list(metrics.columns) == METRIC_COLUMNS
+    assert list(metrics["episode"]) == [1, 2, 3, 4, 5, 6]
+    assert list(metrics["seed"]) == [3_000_000 + k for k in range(6)]  # run seed 3: seeds 3e6, 3e6 + 1, ...
+    assert (metrics["steps"] >= 1).all() and (metrics["steps"] <= 15).all()
+    assert metrics["epsilon"].is_monotonic_decreasing
+    action_counts = metrics[[c for c in METRIC_COLUMNS if c.startswith("n_")]].sum(axis=1)
+    assert (action_counts == metrics["steps"]).all()
+    state = torch.load(run.checkpoint, weights_only=False)
+    assert state["episodes"] == 6 and state["updates"] > 0
+    assert "actor" in torch.load(run.model, weights_only=False)
+    saved_agent, saved_env = run.read_config()
+    assert saved_agent == agent and saved_env == env
+
+
+def test_resume_continues_from_the_last_checkpoint(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    train(agent, env, tmp_path / "run", progress=False)
+    with pytest.raises(RunFolderError, match="already holds a run"):
+        train(agent, env, tmp_path / "run", progress=False)
+    longer, _ = load_agent_config(agent_yaml(), **{"training.episodes": 9})
+    run = train(longer, env, tmp_path / "run", resume=True, progress=False)
+    metrics = pd.read_csv(run.metrics)
+    assert list(metrics["episode"]) == list(range(1, 10))
+    assert list(metrics["seed"]) == [3_000_000 + k for k in range(9)]  # the seed stream goes on where it stopped
+    assert (metrics["frames"].diff().dropna() >= 0).all()
+    assert torch.load(run.checkpoint, weights_only=False)["episodes"] == 9
+
+
+def test_resume_refuses_another_configuration(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    train(agent, env, tmp_path / "run", progress=False)
+    other, env2 = load_agent_config(agent_yaml(dqn={"gamma": 0.9}))
+    with pytest.raises(RunFolderError, match="another configuration"):
+        train(other, env2, tmp_path / "run", resume=True, progress=False)
+
+
+def test_same_seed_gives_the_same_losses(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml(training={"episodes": 40, "checkpoint_every_episodes": 100}))
+    a = pd.read_csv(train(agent, env, tmp_path / "a", progress=False).metrics)
+    b = pd.read_csv(train(agent, env, tmp_path / "b", progress=False).metrics)
+    updates = torch.load(RunFolder(tmp_path / "a").checkpoint, weights_only=False)["updates"]
+    assert updates >= 200
+    columns = ["steps", "return", "mean_abs_td_error", "mean_loss", "epsilon"]
+    pd.testing.assert_frame_equal(a[columns], b[columns], check_exact=True)
+    assert a["mean_loss"].notna().sum() > 20
+
+
+def test_a_killed_run_leaves_readable_files_and_resumes(agent_yaml, tmp_path):
+    path = agent_yaml(training={"episodes": 400, "checkpoint_every_episodes": 5})
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
+                             "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            if (out / "checkpoint.pt").exists() and len(pd.read_csv(out / "metrics.csv")) >= 12:
+                break
+            time.sleep(0.2)
+        else:
+            pytest.fail("training made no progress")
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    metrics = pd.read_csv(out / "metrics.csv")  # readable after a SIGKILL
+    assert len(metrics) >= 12 and list(metrics["episode"]) == list(range(1, len(metrics) + 1))
+    done = torch.load(out / "checkpoint.pt", weights_only=False)["episodes"]
+    agent, env = load_agent_config(path, **{"training.episodes": done + 3})
+    resumed = pd.read_csv(train(agent, env, out, resume=True, progress=False).metrics)
+    assert list(resumed["episode"]) == list(range(1, done + 4))
+
+
+def test_evaluation_of_a_checkpoint_and_of_the_reference(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    summary, out = evaluate(str(run.root), episodes=2, fcd_dir=tmp_path / "fcd")
+    assert set(summary["metric"]) >= {"return", "normalised_return", "mean_speed", "distance", "collision",
+                                      "lane_changes"}
+    assert {"mean", "ci95_low", "ci95_high"} <= set(summary.columns)
+    episodes = pd.read_csv(out / "episodes.csv")
+    assert list(episodes["seed"]) == [TEST_SEED_BASE, TEST_SEED_BASE + 1]
+    actions = pd.read_csv(out / "actions.csv")
+    assert len(actions) == episodes["steps"].sum() and actions["action"].between(0, 4).all()
+    assert (tmp_path / "fcd" / f"fcd_{TEST_SEED_BASE}.xml").exists()
+
+    ref_summary, ref_out = evaluate("reference", episodes=2, out_dir=tmp_path / "ref")
+    ref = pd.read_csv(ref_out / "episodes.csv")
+    assert list(ref["seed"]) == list(episodes["seed"])  # the very same test seeds
+    assert set(ref_summary["metric"]) == set(summary["metric"])
+
+
+def test_training_seeds_are_refused_for_evaluation(tmp_path):
+    with pytest.raises(ConfigError, match="training range"):
+        evaluate("reference", seeds=[5], out_dir=tmp_path)
