@@ -22,6 +22,7 @@ def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
         "distance": last["distance"],
         "collision": bool(last["collision"]),
         "collision_partner": last["collision_partner"],
+        "collision_type": last["collision_type"],
         "arrived": bool(last["arrived"]),
         "lane_changes": int(np.sum([i["lane_changes"] for i in infos[1:]])),
     }

@@ -1,0 +1,88 @@
+"""Training throughput: frames per second with one gradient step per frame, side by side.
+
+Runs, in one process and one after the other on the same machine:
+  1. environment only: the collector with a random policy (no updates);
+  2. updates only: DQNLoss + Adam steps on a filled replay buffer (no environment);
+  3. training: collector + one gradient step per frame (what `highway-sumo train` does);
+and prints frames (or updates) per second and the ratios, plus an estimate of the paper
+protocol's wall time from the measured rate.
+
+    python scripts/bench_train.py [--config configs/agent/ddqn.yaml] [--frames 3000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+
+import torch
+
+from highway_sumo.agents.dqn import build_dqn
+from highway_sumo.config import load_agent_config
+from highway_sumo.experiments.train import _make_collector, _spaces, train
+
+
+def bench_collector(agent, env_config, agent_config, frames: int) -> float:
+    collector, env = _make_collector(agent, env_config, agent_config, [0] * agent_config.training.workers)
+    n, start = 0, None
+    try:
+        for batch in collector:
+            if start is None:  # skip the first batch: worker start-up
+                start = time.perf_counter()
+                agent.store(batch)
+                continue
+            agent.store(batch)
+            n += batch.numel()
+            if n >= frames:
+                break
+    finally:
+        collector.shutdown()
+        if not env.is_closed:
+            env.close()
+    return n / (time.perf_counter() - start)
+
+
+def bench_updates(agent, updates: int) -> float:
+    agent.update()
+    start = time.perf_counter()
+    for _ in range(updates):
+        agent.update()
+    return updates / (time.perf_counter() - start)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default="configs/agent/ddqn.yaml")
+    parser.add_argument("--frames", type=int, default=3000)
+    parser.add_argument("--episodes", type=int, default=150, help="episodes of the training measurement")
+    args = parser.parse_args()
+    agent_config, env_config = load_agent_config(args.config)
+    torch.set_num_threads(agent_config.training.torch_threads)
+    torch.manual_seed(0)
+    observation_shape, action_spec = _spaces(env_config)
+
+    agent = build_dqn(agent_config, observation_shape, action_spec)
+    env_fps = bench_collector(agent, env_config, agent_config, args.frames)
+    update_rate = bench_updates(agent, args.frames)
+
+    short = load_agent_config(args.config, **{"training.episodes": args.episodes})[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        run = train(short, env_config, tmp, progress=False)
+        import json
+
+        summary = json.loads(run.summary.read_text())
+    train_fps = summary["frames_per_s"]
+
+    print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
+          f"batch {agent_config.dqn.batch_size}")
+    print(f"environment only (collector, random policy) {env_fps:8.0f} frames/s")
+    print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
+    print(f"training, 1 update per frame                {train_fps:8.0f} frames/s  "
+          f"(= {train_fps / env_fps:.2f} x env only, {train_fps / update_rate:.2f} x updates only)")
+    print("paper protocol (2000 episodes) takes about frames / this rate; the full run's train_summary.json "
+          "has the measured wall time")
+
+
+if __name__ == "__main__":
+    main()
