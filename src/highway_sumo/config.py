@@ -177,9 +177,13 @@ ObservationFeature = Literal["presence", "x", "y", "vx", "vy"]
 
 
 class ObservationConfig(_Section):
-    """Rows: the ego, then its ``vehicles`` nearest neighbours by longitudinal distance (see env/observation.py)."""
+    """Rows: the ego, then its neighbours (see env/observation.py)."""
 
-    vehicles: int = Field(5, ge=0, le=60, description="N nearest surrounding vehicles observed")
+    layout: Literal["nearest", "lanes"] = Field(
+        "nearest", description="nearest: the N nearest by |dx|; lanes: leader and follower in each of the "
+        "left, own and right lanes (N = 6 rows)"
+    )
+    vehicles: int = Field(5, ge=0, le=60, description="N nearest surrounding vehicles observed (layout nearest)")
     features: tuple[ObservationFeature, ...] = ("presence", "x", "y", "vx", "vy")
     perception_m: float = Field(200.0, gt=0, description="vehicles farther than this are not seen")
     x_scale_m: float = Field(100.0, gt=0, description="relative x is divided by this, then clipped to [-1, 1]")

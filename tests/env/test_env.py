@@ -165,3 +165,14 @@ def test_lc2013_traffic_option_runs(make_env):
     env.reset(seed=0)
     for _ in range(5):
         env.step(MetaAction.IDLE)
+
+
+def test_lanes_layout_puts_each_neighbour_in_its_slot(make_env):
+    env = make_env(observation={"layout": "lanes"}, traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
+                   ego={"start_lane": 1})
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (7, 5)
+    # leaders in the left, own and right lanes exist; nobody behind the ego
+    assert list(obs[1:, 0]) == [1.0, 0.0, 1.0, 0.0, 1.0, 0.0]
+    assert obs[1, 2] > 0 and obs[3, 2] == pytest.approx(0.0) and obs[5, 2] < 0  # left / own / right lateral
+    assert np.all(obs[[1, 3, 5], 1] > 0)  # all ahead

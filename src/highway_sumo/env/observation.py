@@ -6,6 +6,9 @@ y = lateral position / road width between lane centres (0 = centre of the rightm
 Rows 1..N are the N surrounding vehicles nearest to the ego by longitudinal distance (nearest
 first; ties by id), within ``perception_m``, relative to the ego: x = dx / x_scale, y = dy / road
 width, vx = dvx / v_scale, vy = dvy / v_scale, each clipped to [-1, 1]. Absent rows are all zero.
+With ``layout: lanes`` rows 1..6 are instead fixed slots: the leader then the follower in the
+left lane, the ego's lane and the right lane (nearest ahead / behind within ``perception_m``;
+a lane off the road or an empty slot is a row of zeros).
 With ``absolute_differences`` the relative x and vx are the paper's |dx| and |dv| (eq. 25-26).
 """
 
@@ -18,12 +21,16 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.sim.simulation import VehicleTable
 
 
+LANE_SLOTS = 6  # leader and follower in the left, own and right lanes
+
+
 class Observer:
     def __init__(self, config: EnvConfig):
         self.config = config
         obs = config.observation
         self.features = obs.features
-        self.shape = (obs.vehicles + 1, len(obs.features))
+        rows = LANE_SLOTS if obs.layout == "lanes" else obs.vehicles
+        self.shape = (rows + 1, len(obs.features))
         road = config.road
         self.width = max(road.lane_width_m * (road.lanes - 1), road.lane_width_m)
         self.space = spaces.Box(low=-1.0, high=1.0, shape=self.shape, dtype=np.float32)
@@ -40,13 +47,11 @@ class Observer:
             "vy": table.vy[0] / v_max,
         }
         out[0] = [ego[f] for f in self.features]
-        dx = table.x[1:] - table.x[0]
-        seen = np.flatnonzero(np.abs(dx) <= obs.perception_m)
-        ids = table.ids[1:]
-        order = sorted(seen, key=lambda i: (abs(dx[i]), ids[i]))[: obs.vehicles]
-        if not order:
+        slots = self._lane_slots(table) if obs.layout == "lanes" else self._nearest(table)
+        filled = [k for k, i in enumerate(slots) if i is not None]
+        if not filled:
             return out
-        idx = np.asarray(order) + 1
+        idx = np.asarray([slots[k] for k in filled])
         rel = {
             "presence": np.ones(len(idx)),
             "x": (table.x[idx] - table.x[0]) / obs.x_scale_m,
@@ -57,5 +62,25 @@ class Observer:
         if obs.absolute_differences:
             rel["x"], rel["vx"] = np.abs(rel["x"]), np.abs(rel["vx"])
         rows = np.stack([rel[f] for f in self.features], axis=1)
-        out[1 : 1 + len(idx)] = np.clip(rows, -1.0, 1.0)
+        out[1 + np.asarray(filled)] = np.clip(rows, -1.0, 1.0)
         return out
+
+    def _nearest(self, table: VehicleTable) -> list[int | None]:
+        """Row indices of the N nearest vehicles by |dx| (ties by id), nearest first."""
+        dx = table.x[1:] - table.x[0]
+        seen = np.flatnonzero(np.abs(dx) <= self.config.observation.perception_m)
+        ids = table.ids[1:]
+        return [int(i) + 1 for i in sorted(seen, key=lambda i: (abs(dx[i]), ids[i]))[: self.config.observation.vehicles]]
+
+    def _lane_slots(self, table: VehicleTable) -> list[int | None]:
+        """Row indices of leader and follower in the left, own and right lanes (None where empty)."""
+        dx = table.x[1:] - table.x[0]
+        near = np.abs(dx) <= self.config.observation.perception_m
+        slots: list[int | None] = []
+        for offset in (1, 0, -1):
+            in_lane = near & (table.lane[1:] == table.lane[0] + offset)
+            for ahead in (True, False):
+                mask = in_lane & ((dx >= 0) if ahead else (dx < 0))
+                cand = np.flatnonzero(mask)
+                slots.append(int(cand[np.argmin(np.abs(dx[cand]))]) + 1 if len(cand) else None)
+        return slots
