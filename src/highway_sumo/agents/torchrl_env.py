@@ -22,6 +22,7 @@ from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
     "seed": ("seed", torch.int64),
     "speed": ("speed", torch.float32),
+    "mean_speed": ("mean_speed", torch.float32),
     "distance": ("distance", torch.float32),
     "lane": ("lane", torch.int64),
     "collision": ("collision", torch.bool),

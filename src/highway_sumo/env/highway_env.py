@@ -120,6 +120,7 @@ class HighwaySumoEnv(gym.Env):
             "seed": self._episode_seed,  # the reset seed of this episode (-1: reset without one)
             "time": sim.time,
             "speed": sim.ego_speed(),
+            "mean_speed": sim.ego_mean_speed(),  # time average since reset
             "lane": sim.ego_lane(),
             "distance": sim.ego_distance(),
             "target_lane": self.upper.lane if self.config.ego.driver == "agent" else sim.target_lane,

@@ -18,7 +18,7 @@ def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
         "return": float(np.sum(rewards)),
         "normalised_return": float(np.sum([i["normalised_reward"] for i in infos[1:]])),
         "steps": steps,
-        "mean_speed": float(np.mean([i["speed"] for i in infos[1:]])) if steps else float("nan"),
+        "mean_speed": last["mean_speed"],  # time average over every simulation step
         "distance": last["distance"],
         "collision": bool(last["collision"]),
         "collision_partner": last["collision_partner"],

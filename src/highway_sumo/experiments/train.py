@@ -43,7 +43,7 @@ class EpisodeTracker:
 
     @staticmethod
     def _empty() -> dict:
-        return {"steps": 0, "return": 0.0, "normalised_return": 0.0, "speed_sum": 0.0, "lane_changes": 0,
+        return {"steps": 0, "return": 0.0, "normalised_return": 0.0, "lane_changes": 0,
                 "actions": np.zeros(N_ACTIONS, dtype=np.int64), "td": [], "loss": []}
 
     def consume(self, batch, mean_abs_td: float | None, mean_loss: float | None) -> list[dict]:
@@ -52,7 +52,7 @@ class EpisodeTracker:
             "action": batch["action"].numpy(),
             "reward": nxt["reward"].squeeze(-1).numpy(),
             "normalised_reward": nxt["normalised_reward"].numpy(),
-            "speed": nxt["speed"].numpy(),
+            "mean_speed": nxt["mean_speed"].numpy(),
             "distance": nxt["distance"].numpy(),
             "collision": nxt["collision"].numpy(),
             "arrived": nxt["arrived"].numpy(),
@@ -72,7 +72,6 @@ class EpisodeTracker:
                 ep["steps"] += 1
                 ep["return"] += float(arrays["reward"][w, t])
                 ep["normalised_return"] += float(arrays["normalised_reward"][w, t])
-                ep["speed_sum"] += float(arrays["speed"][w, t])
                 ep["lane_changes"] += int(arrays["lane_changes"][w, t])
                 ep["actions"][int(arrays["action"][w, t])] += 1
                 if arrays["done"][w, t]:
@@ -80,7 +79,7 @@ class EpisodeTracker:
                     finished.append({
                         "worker": w, "seed": seed, "steps": ep["steps"],
                         "return": ep["return"], "normalised_return": ep["normalised_return"],
-                        "mean_speed": ep["speed_sum"] / ep["steps"], "distance": float(arrays["distance"][w, t]),
+                        "mean_speed": float(arrays["mean_speed"][w, t]), "distance": float(arrays["distance"][w, t]),
                         "collision": bool(arrays["collision"][w, t]), "arrived": bool(arrays["arrived"][w, t]),
                         "lane_changes": ep["lane_changes"],
                         **{c: int(n) for c, n in zip(ACTION_COLUMNS, ep["actions"])},

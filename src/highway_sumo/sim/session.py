@@ -51,7 +51,7 @@ def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_outpu
     ]
     if fcd_output is not None:
         fcd_output.parent.mkdir(parents=True, exist_ok=True)
-        args += ["--fcd-output", str(fcd_output), "--fcd-output.acceleration", "true"]
+        args += ["--fcd-output", str(fcd_output), "--fcd-output.acceleration", "true", "--precision", "6"]
     return args
 
 

@@ -78,6 +78,7 @@ class HighwaySimulation:
         self.target_speed = 0.0
         self.ego_start = 0.0
         self.ego_lane_changes = 0
+        self.ego_speed_sum = 0.0  # over simulation steps since reset, for the time-averaged speed
 
     # ----------------------------------------------------------------------------- reset
     def fcd_path(self, seed: int | None) -> Path | None:
@@ -153,6 +154,10 @@ class HighwaySimulation:
 
     def ego_distance(self) -> float:
         return self.ego_position() - self.ego_start
+
+    def ego_mean_speed(self) -> float:
+        """Time-averaged ego speed since reset (the speeds after each simulation step)."""
+        return self.ego_speed_sum / self.step_index if self.step_index else self.ego_speed()
 
     def ego_changing_lane(self) -> bool:
         return EGO_ID in self.maneuvers
@@ -242,6 +247,7 @@ class HighwaySimulation:
             v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
             self.traci.simulationStep()
             self.step_index += 1
+            self.ego_speed_sum += v.getSpeed(EGO_ID)
             out.steps += 1
             out.accelerations.append(accel)
             out.collision = self._ego_collision()

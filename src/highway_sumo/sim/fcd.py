@@ -1,0 +1,115 @@
+"""Reading SUMO FCD (floating car data) output into a pandas DataFrame.
+
+SUMO writes FCD as XML, or as CSV / Parquet when the output file name ends in .csv / .parquet.
+XML is parsed with sumolib (``parse_fast_nested``), CSV and Parquet with pandas; all three give
+the same columns:
+
+    time, id, x, y, angle, speed, pos, lane (SUMO lane id), lane_index, acceleration (if recorded)
+
+A file that is cut short or malformed raises one :class:`FcdError` naming the file and where it
+broke; a frame is never returned half-read as if whole.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import sumolib
+
+from highway_sumo.errors import HighwaySumoError
+
+XML_ATTRIBUTES = ["id", "x", "y", "angle", "type", "speed", "pos", "lane", "slope", "acceleration"]
+COLUMNS = ["time", "id", "x", "y", "angle", "speed", "pos", "lane", "lane_index", "acceleration"]
+_TABLE_NAMES = {  # SUMO's CSV / Parquet column names
+    "timestep_time": "time", "vehicle_id": "id", "vehicle_x": "x", "vehicle_y": "y", "vehicle_angle": "angle",
+    "vehicle_speed": "speed", "vehicle_pos": "pos", "vehicle_lane": "lane", "vehicle_acceleration": "acceleration",
+}
+
+
+class FcdError(HighwaySumoError):
+    """An FCD file is missing, cut short, malformed, or lacks a vehicle it must hold."""
+
+
+def _lane_index(lanes: pd.Series) -> pd.Series:
+    index = lanes.str.rsplit("_", n=1).str[-1]
+    return pd.to_numeric(index, errors="coerce").astype("Int64")
+
+
+def _check_xml_whole(path: Path, rows: int) -> None:
+    """The XML must end with its closing tag and hold as many vehicle elements as were parsed."""
+    with open(path, "rb") as f:
+        f.seek(0, 2)
+        size = f.tell()
+        f.seek(max(0, size - 256))
+        tail = f.read().decode("utf8", errors="replace").rstrip()
+    if not tail.endswith("</fcd-export>"):
+        raise FcdError(f"{path}: truncated: the file does not end with </fcd-export> "
+                       f"(it ends with {tail[-60:]!r})")
+    with open(path, "rb") as f:
+        count = sum(chunk.count(b"<vehicle ") for chunk in iter(lambda: f.read(1 << 22), b""))
+    if count != rows:
+        bad = _first_unparsed_vehicle_line(path)
+        raise FcdError(f"{path}: malformed vehicle element at line {bad}: parsed {rows} of {count} vehicle elements")
+
+
+def _first_unparsed_vehicle_line(path: Path) -> int | None:
+    pattern = re.compile(r'<vehicle id="[^"]*" x="[-0-9.e]+" y="[-0-9.e]+"')
+    with open(path, encoding="utf8", errors="replace") as f:
+        for number, line in enumerate(f, start=1):
+            if "<vehicle " in line and not pattern.search(line):
+                return number
+    return None
+
+
+def _read_xml(path: Path) -> pd.DataFrame:
+    records = sumolib.xml.parse_fast_nested(str(path), "timestep", ["time"], "vehicle", XML_ATTRIBUTES,
+                                            optional=True)
+    times, cols = [], {a: [] for a in XML_ATTRIBUTES}
+    for step, vehicle in records:
+        times.append(step.time)
+        for a in XML_ATTRIBUTES:
+            cols[a].append(getattr(vehicle, a))
+    _check_xml_whole(path, len(times))
+    frame = pd.DataFrame({"time": times, **cols})
+    numeric = ["time", "x", "y", "angle", "speed", "pos", "acceleration"]
+    try:
+        frame[numeric] = frame[numeric].apply(pd.to_numeric)
+    except (ValueError, TypeError) as err:
+        raise FcdError(f"{path}: a numeric attribute does not parse: {err}") from None
+    return frame
+
+
+def _read_table(path: Path) -> pd.DataFrame:
+    try:
+        if path.suffix == ".parquet":
+            frame = pd.read_parquet(path)
+        else:
+            frame = pd.read_csv(path, sep=";")
+    except Exception as err:  # pyarrow and the CSV parser raise many types for a damaged file
+        raise FcdError(f"{path}: not a readable FCD table: {err}") from None
+    missing = [c for c in ("timestep_time", "vehicle_id", "vehicle_x", "vehicle_pos") if c not in frame.columns]
+    if missing:
+        raise FcdError(f"{path}: not an FCD table: columns {missing} are missing")
+    frame = frame.rename(columns=_TABLE_NAMES)
+    frame = frame.dropna(subset=["id"])  # SUMO writes a row without vehicle for empty time steps
+    return frame
+
+
+def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
+    """The FCD file at ``path`` as a DataFrame (see the module doc); ``require``: a vehicle id it must hold."""
+    path = Path(path)
+    if not path.exists():
+        raise FcdError(f"{path}: no such FCD file")
+    frame = _read_table(path) if path.suffix in (".csv", ".parquet") else _read_xml(path)
+    if frame.empty:
+        raise FcdError(f"{path}: holds no vehicle")
+    frame["lane_index"] = _lane_index(frame["lane"].astype(str))
+    if "acceleration" not in frame.columns:
+        frame["acceleration"] = np.nan
+    frame = frame[COLUMNS].astype({"time": float, "x": float, "y": float, "speed": float, "pos": float})
+    if require is not None and not (frame["id"] == require).any():
+        raise FcdError(f"{path}: no vehicle '{require}' in it")
+    return frame.sort_values(["time", "id"], kind="stable").reset_index(drop=True)
