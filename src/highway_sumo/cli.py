@@ -58,6 +58,15 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     print(f"tables in {out}")
 
 
+def _cmd_replay(args: argparse.Namespace) -> None:
+    from highway_sumo.experiments.replay import replay
+
+    metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation)
+    for key, value in metrics.items():
+        print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
+    print(f"metrics, pictures and animation in {out}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="highway-sumo", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -79,6 +88,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation)")
     p.add_argument("--config", default=None, help="env YAML for the reference model (default: paper)")
     p.set_defaults(func=_cmd_evaluate)
+
+    p = sub.add_parser("replay", help="metrics, a space-time picture and an animation from an FCD file")
+    p.add_argument("fcd", help="SUMO FCD output (.xml, .csv or .parquet)")
+    p.add_argument("--out", default=None, help="output folder (default: beside the FCD file)")
+    p.add_argument("--actions", default=None, help="actions.csv of 'evaluate', to show the meta-actions")
+    p.add_argument("--seed", type=int, default=None, help="with --actions: the episode's seed")
+    p.add_argument("--no-animation", action="store_true")
+    p.set_defaults(func=_cmd_replay)
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")

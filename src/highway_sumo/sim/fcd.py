@@ -56,7 +56,8 @@ def _check_xml_whole(path: Path, rows: int) -> None:
 
 
 def _first_unparsed_vehicle_line(path: Path) -> int | None:
-    pattern = re.compile(r'<vehicle id="[^"]*" x="[-0-9.e]+" y="[-0-9.e]+"')
+    num = r'"-?[0-9.]+(e[-+]?[0-9]+)?"'
+    pattern = re.compile(rf'<vehicle id="[^"]*" x={num} y={num} angle={num} type="[^"]*" speed={num}')
     with open(path, encoding="utf8", errors="replace") as f:
         for number, line in enumerate(f, start=1):
             if "<vehicle " in line and not pattern.search(line):
@@ -78,7 +79,8 @@ def _read_xml(path: Path) -> pd.DataFrame:
     try:
         frame[numeric] = frame[numeric].apply(pd.to_numeric)
     except (ValueError, TypeError) as err:
-        raise FcdError(f"{path}: a numeric attribute does not parse: {err}") from None
+        raise FcdError(f"{path}: malformed vehicle element at line {_first_unparsed_vehicle_line(path)}: "
+                       f"a numeric attribute does not parse ({err})") from None
     return frame
 
 

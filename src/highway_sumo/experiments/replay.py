@@ -1,0 +1,105 @@
+"""Replaying an episode from its FCD alone: metrics, a space-time picture and an animation.
+
+Metrics (ego = the vehicle ``ego``): mean speed (time average over the samples after t = 0),
+distance, lane changes, time in each lane, minimum gap and time headway to the leader, minimum
+time-to-collision, harsh-braking time, and the time and partner of a collision, found as the first
+instant the ego's footprint overlaps another vehicle's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.network import EGO_ID
+
+HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
+
+
+@dataclass(frozen=True)
+class Footprint:
+    length_m: float = 5.0
+    width_m: float = 2.0
+
+
+def _sample_period(fcd: pd.DataFrame) -> float:
+    times = np.unique(fcd["time"].to_numpy())
+    return float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+
+
+def _leaders(fcd: pd.DataFrame, ego: pd.DataFrame, length: float) -> pd.DataFrame:
+    """Per ego sample, the nearest vehicle ahead in the ego's lane: gap, leader speed."""
+    others = fcd[fcd["id"] != EGO_ID]
+    merged = ego[["time", "pos", "speed", "lane_index"]].merge(
+        others[["time", "id", "pos", "speed", "lane_index"]], on=["time", "lane_index"], suffixes=("", "_other"))
+    merged = merged[merged["pos_other"] > merged["pos"]]
+    merged["gap"] = merged["pos_other"] - length - merged["pos"]
+    nearest = merged.loc[merged.groupby("time")["gap"].idxmin()]
+    return nearest.rename(columns={"id": "leader", "speed_other": "leader_speed"})[
+        ["time", "leader", "gap", "speed", "leader_speed"]]
+
+
+def first_overlap(fcd: pd.DataFrame, footprint: Footprint) -> tuple[float, str] | None:
+    """The first (time, vehicle) whose footprint overlaps the ego's (boxes along x and y)."""
+    ego = fcd[fcd["id"] == EGO_ID][["time", "x", "y"]]
+    pairs = ego.merge(fcd[fcd["id"] != EGO_ID][["time", "id", "x", "y"]], on="time", suffixes=("", "_other"))
+    # x is the front bumper, the car extends `length` behind it
+    overlap = (np.abs(pairs["x"] - pairs["x_other"]) < footprint.length_m) & (
+        np.abs(pairs["y"] - pairs["y_other"]) < footprint.width_m)
+    hits = pairs[overlap]
+    if hits.empty:
+        return None
+    first = hits.sort_values(["time", "id"]).iloc[0]
+    return float(first["time"]), str(first["id"])
+
+
+def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
+    ego = fcd[fcd["id"] == EGO_ID].sort_values("time")
+    dt = _sample_period(fcd)
+    after_start = ego[ego["time"] > ego["time"].iloc[0]]
+    lanes = ego["lane_index"].to_numpy()
+    leaders = _leaders(fcd, ego, footprint.length_m)
+    closing = leaders[leaders["speed"] > leaders["leader_speed"]]
+    ttc = (closing["gap"] / (closing["speed"] - closing["leader_speed"])).clip(lower=0)
+    headway = (leaders["gap"] / leaders["speed"]).where(leaders["speed"] > 0.1)
+    collision = first_overlap(fcd, footprint)
+    return {
+        "duration_s": float(ego["time"].iloc[-1] - ego["time"].iloc[0]),
+        "mean_speed": float(after_start["speed"].mean()) if len(after_start) else float(ego["speed"].iloc[0]),
+        "distance": float(ego["pos"].iloc[-1] - ego["pos"].iloc[0]),
+        "lane_changes": int(np.count_nonzero(np.diff(lanes))),
+        **{f"time_in_lane_{int(k)}_s": float(n * dt) for k, n in
+           zip(*np.unique(after_start["lane_index"].to_numpy(), return_counts=True))},
+        "min_gap_m": float(leaders["gap"].min()) if len(leaders) else float("nan"),
+        "min_time_headway_s": float(headway.min()) if headway.notna().any() else float("nan"),
+        "min_ttc_s": float(ttc.min()) if len(ttc) else float("inf"),
+        "harsh_braking_s": float((ego["acceleration"] < HARSH_BRAKING_MPS2).sum() * dt),
+        "collision": collision is not None,
+        "collision_time_s": collision[0] if collision else None,
+        "collision_partner": collision[1] if collision else None,
+    }
+
+
+def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
+           seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint()) -> tuple[dict, Path]:
+    """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``."""
+    from highway_sumo.experiments.figures import animate_episode, space_time_diagram
+    from highway_sumo.experiments.run_files import write_json
+
+    fcd_path = Path(fcd_path)
+    fcd = read_fcd(fcd_path, require=EGO_ID)
+    metrics = fcd_metrics(fcd, footprint)
+    out = Path(out_dir) if out_dir else fcd_path.with_suffix("").with_name(fcd_path.stem + "_replay")
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
+    action_table = pd.read_csv(actions) if actions else None
+    if action_table is not None and seed is not None:
+        action_table = action_table[action_table["seed"] == seed]
+    space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"])
+    if animate:
+        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table)
+    return metrics, out

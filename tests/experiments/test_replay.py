@@ -1,0 +1,58 @@
+"""Replay: metrics from FCD alone agree with the environment's; pictures are written."""
+
+import json
+
+import pytest
+
+from highway_sumo.env.actions import MetaAction
+from highway_sumo.experiments.replay import fcd_metrics, replay
+from highway_sumo.sim.fcd import read_fcd
+
+
+def _episode(make_env, tmp_path, actions, **overrides):
+    env = make_env(fcd_output=tmp_path / "fcd.xml", **overrides)
+    env.reset(seed=2)
+    info, lane_changes = {}, 0
+    for a in actions:
+        _, _, terminated, truncated, info = env.step(a)
+        lane_changes += info["lane_changes"]
+        if terminated or truncated:
+            break
+    env.close()
+    return info, lane_changes
+
+
+def test_metrics_from_fcd_agree_with_the_environment(make_env, tmp_path):
+    actions = [MetaAction.SLOWER, MetaAction.LANE_RIGHT, MetaAction.IDLE, MetaAction.FASTER, MetaAction.IDLE,
+               MetaAction.LANE_LEFT] + [MetaAction.IDLE] * 6
+    info, lane_changes = _episode(make_env, tmp_path, actions, traffic={"vehicles_per_lane": 3})
+    m = fcd_metrics(read_fcd(tmp_path / "fcd.xml"))
+    assert m["distance"] == pytest.approx(info["distance"], abs=1e-3)
+    assert m["mean_speed"] == pytest.approx(info["mean_speed"], abs=1e-3)
+    assert m["lane_changes"] == lane_changes == 2
+    assert m["duration_s"] == pytest.approx(info["time"])
+    assert m["collision"] == info["collision"]
+    assert sum(v for k, v in m.items() if k.startswith("time_in_lane_")) == pytest.approx(info["time"])
+
+
+def test_collision_time_and_partner_from_fcd(make_env, tmp_path):
+    info, _ = _episode(make_env, tmp_path, [MetaAction.FASTER] * 30,
+                       traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20, 20]},
+                       mobil={"politeness": 0.0})
+    assert info["collision"]
+    m = fcd_metrics(read_fcd(tmp_path / "fcd.xml"))
+    assert m["collision"] and m["collision_partner"] == info["collision_partner"]
+    assert m["collision_time_s"] == pytest.approx(info["time"])
+    assert m["min_gap_m"] < 0.5 and m["min_ttc_s"] < 1.0
+
+
+def test_replay_writes_metrics_picture_and_animation(make_env, tmp_path):
+    _episode(make_env, tmp_path, [MetaAction.IDLE] * 4, traffic={"vehicles_per_lane": 2})
+    metrics, out = replay(tmp_path / "fcd.xml", tmp_path / "replay")
+    assert json.loads((out / "metrics.json").read_text())["distance"] == pytest.approx(metrics["distance"])
+    for name in ("space_time.png", "episode.gif"):
+        assert (out / name).stat().st_size > 1000
+    from PIL import Image
+
+    with Image.open(out / "episode.gif") as gif:
+        assert gif.n_frames >= 20  # 4 s at 5 frames a second, plus the last instant

@@ -1,0 +1,68 @@
+"""Reading FCD: the three formats agree, and damaged files give one clear error."""
+
+import pandas as pd
+import pytest
+
+from highway_sumo.env.actions import MetaAction
+from highway_sumo.sim.fcd import COLUMNS, FcdError, read_fcd
+
+
+@pytest.fixture
+def recorded(make_env, tmp_path):
+    """One short episode recorded as XML, CSV and Parquet (the same seed and actions)."""
+    paths = {}
+    for fmt in ("xml", "csv", "parquet"):
+        env = make_env(fcd_output=tmp_path / f"fcd.{fmt}", traffic={"vehicles_per_lane": 2})
+        env.reset(seed=1)
+        for a in (MetaAction.SLOWER, MetaAction.SLOWER, MetaAction.IDLE):
+            env.step(a)
+        env.close()
+        paths[fmt] = tmp_path / f"fcd.{fmt}"
+    return paths
+
+
+def test_the_three_formats_read_alike(recorded):
+    frames = {fmt: read_fcd(p, require="ego") for fmt, p in recorded.items()}
+    xml = frames["xml"]
+    assert list(xml.columns) == COLUMNS
+    assert len(xml) == 7 * (3 * 20 + 1)  # 7 vehicles, 61 time steps
+    assert set(xml["lane_index"]) <= {0, 1, 2}
+    for other in ("csv", "parquet"):
+        f = frames[other]
+        assert list(f["id"]) == list(xml["id"]) and list(f["time"]) == pytest.approx(list(xml["time"]))
+        for col in ("x", "y", "speed", "pos"):
+            assert f[col].to_numpy() == pytest.approx(xml[col].to_numpy(), abs=1e-3)
+        assert (f["lane_index"] == xml["lane_index"]).all()
+
+
+def test_truncated_xml_names_the_file(recorded, tmp_path):
+    text = recorded["xml"].read_text()
+    cut = tmp_path / "cut.xml"
+    cut.write_text(text[: len(text) // 2])
+    with pytest.raises(FcdError, match=r"cut\.xml: truncated"):
+        read_fcd(cut)
+
+
+def test_malformed_vehicle_line_names_the_line(recorded, tmp_path):
+    lines = recorded["xml"].read_text().splitlines(keepends=True)
+    k = next(i for i, line in enumerate(lines) if "<vehicle " in line and i > 40)
+    lines[k] = lines[k].replace(' x="', ' x="oops')
+    bad = tmp_path / "bad.xml"
+    bad.write_text("".join(lines))
+    with pytest.raises(FcdError, match=rf"bad\.xml: malformed vehicle element at line {k + 1}"):
+        read_fcd(bad)
+
+
+def test_damaged_parquet_and_missing_ego_and_missing_file(recorded, tmp_path):
+    broken = tmp_path / "broken.parquet"
+    broken.write_bytes(recorded["parquet"].read_bytes()[:500])
+    with pytest.raises(FcdError, match=r"broken\.parquet: not a readable FCD table"):
+        read_fcd(broken)
+    with pytest.raises(FcdError, match="no vehicle 'nobody'"):
+        read_fcd(recorded["csv"], require="nobody")
+    with pytest.raises(FcdError, match="no such FCD file"):
+        read_fcd(tmp_path / "absent.xml")
+    not_fcd = tmp_path / "table.csv"
+    pd.DataFrame({"a": [1]}).to_csv(not_fcd, sep=";", index=False)
+    with pytest.raises(FcdError, match="not an FCD table"):
+        read_fcd(not_fcd)
