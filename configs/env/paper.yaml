@@ -30,6 +30,8 @@ mobil:                      # eq. (3)-(4)
   decision_period_s: 1.0    # LANE_CHANGE_DELAY
   decision_slots: 4
 traffic:
+  source: idm_mobil         # or fcd: replay the cars of replay_fcd exactly (log replay)
+  replay_fcd: null
   vehicles_per_lane: 10     # M
   initial_speed_mps: [20.0, 23.0]
   desired_speed_mps: null   # null = each car keeps its initial speed as IDM v0

@@ -120,6 +120,11 @@ class MobilConfig(_Section):
 
 
 class TrafficConfig(_Section):
+    source: Literal["idm_mobil", "fcd"] = Field(
+        "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
+        "exactly (non-reactive log replay)"
+    )
+    replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     vehicles_per_lane: int = Field(10, ge=0, le=200, description="M; 3M surrounding vehicles in all")
     initial_speed_mps: tuple[float, float] = (20.0, 23.0)
     desired_speed_mps: tuple[float, float] | None = Field(
@@ -132,6 +137,8 @@ class TrafficConfig(_Section):
 
     @model_validator(mode="after")
     def _ranges(self) -> "TrafficConfig":
+        if self.source == "fcd" and not self.replay_fcd:
+            raise ValueError("replay_fcd must name an FCD file when source is fcd")
         for name in ("initial_speed_mps", "desired_speed_mps", "first_gap_m", "gap_m"):
             value = getattr(self, name)
             if value is not None:

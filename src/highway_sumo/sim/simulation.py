@@ -18,6 +18,7 @@ from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECK
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import (
@@ -65,6 +66,10 @@ class HighwaySimulation:
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
+        self.ego_decision_period = max(1, round(config.mobil.decision_period_s / self.dt))  # reference ego
+        self.recorded = None
+        if config.traffic.source == "fcd":
+            self.recorded = RecordedTraffic(config.traffic.replay_fcd, self.dt, config.simulation.lane_change_duration_s)
         self.episode = 0
         self._reset_state()
 
@@ -99,7 +104,13 @@ class HighwaySimulation:
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
         ego_lane = cfg.ego_start_lane
         self.ego_start = cfg.ego.start_position_m + cfg.vehicle.length_m
-        traffic = plan_traffic(cfg, rng, self.ego_start)
+        if self.recorded is not None:
+            traffic = self.recorded.recording.vehicles
+            recorded_ego = self.recorded.recording.ego
+            if recorded_ego is not None:  # the ego starts as it did in the recording
+                ego_lane, self.ego_start, ego_speed = recorded_ego.lane, recorded_ego.position, recorded_ego.speed
+        else:
+            traffic = plan_traffic(cfg, rng, self.ego_start)
         beyond = [c for c in traffic if c.position > cfg.road.length_m]
         if beyond:
             raise SumoError(
@@ -111,8 +122,11 @@ class HighwaySimulation:
         for car in traffic:
             v.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
                   departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
-            v.setMaxSpeed(car.id, car.desired_speed)
-            v.setLaneChangeMode(car.id, lc_mode)
+            if self.recorded is not None:  # replayed: told every speed and lane change, never safe by itself
+                v.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
+                v.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
+            else:
+                v.setLaneChangeMode(car.id, lc_mode)
             self.desired_speed[car.id] = car.desired_speed
         v.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(ego_lane),
               departPos=f"{self.ego_start:.6f}", departSpeed=f"{ego_speed:.6f}")
@@ -122,7 +136,12 @@ class HighwaySimulation:
         self.traci.simulationStep()  # inserts everyone at t = 0
         self.traffic_plan = traffic
         self._check_all_inserted(traffic)
-        self.schedule = DecisionSchedule(cfg, traffic) if cfg.mobil.model == "mobil" else None
+        if self.recorded is None:
+            # IDM's v0. Set after insertion: SUMO refuses to insert a car faster than its maximum speed.
+            for car in traffic:
+                v.setMaxSpeed(car.id, car.desired_speed)
+        reactive_mobil = cfg.mobil.model == "mobil" and self.recorded is None
+        self.schedule = DecisionSchedule(cfg, traffic) if reactive_mobil else None
         self.target_lane, self.target_speed = ego_lane, ego_speed
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
@@ -217,7 +236,7 @@ class HighwaySimulation:
             leader = snap.leader(lane, ego.position, exclude=EGO_ID)
             accels.append(self.mobil.follow_accel(snap, ego, leader))
         target_lane = ego.lane
-        decision_step = self.step_index % self.schedule.period == 0 if self.schedule else False
+        decision_step = self.step_index % self.ego_decision_period == 0
         if decision_step and EGO_ID not in self.maneuvers:
             target_lane = self.mobil.decide(snap, EGO_ID)
             target_lane = ego.lane if target_lane is None else target_lane
@@ -245,6 +264,8 @@ class HighwaySimulation:
                 self.ego_lane_changes += 1
                 out.lane_changes.append((lane, self.target_lane))
             v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
+            if self.recorded is not None:
+                self.recorded.apply(self.traci, self.step_index, set(v.getIDList()))
             self.traci.simulationStep()
             self.step_index += 1
             self.ego_speed_sum += v.getSpeed(EGO_ID)

@@ -1,0 +1,95 @@
+"""Log-replay traffic: surrounding vehicles that follow a recorded FCD exactly (non-reactive).
+
+Each replayed car is inserted where the recording has it at t = 0 and is then told, before every
+simulation step, the speed it had after that step in the recording (SUMO's Euler update then
+puts it where the recording has it) and, at the step its sideways motion began, the lane change
+it made (the same ``lanechange.duration`` reproduces the lateral motion). SUMO's safety is off for
+these cars, so they neither brake for nor make way for an ego that drives differently; collisions
+with them are detected as usual. A car leaves when its recording ends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from highway_sumo.errors import ConfigError
+from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.traffic import SpawnedVehicle
+
+
+@dataclass(frozen=True)
+class RecordedVehicle:
+    id: str
+    speeds: np.ndarray  # speeds[k]: the speed after step k - 1 (k = 0: at insertion)
+    first_step: int
+    lane_change_starts: dict[int, int]  # step index -> lane offset (+1 left, -1 right)
+
+
+@dataclass(frozen=True)
+class Recording:
+    dt: float
+    ego: SpawnedVehicle | None
+    vehicles: list[SpawnedVehicle]
+    tracks: dict[str, RecordedVehicle]
+
+
+@lru_cache(maxsize=4)
+def load_recording(path: str, dt: float) -> Recording:
+    fcd = read_fcd(path)
+    steps = np.rint(fcd["time"].to_numpy() / dt).astype(int)
+    if not np.allclose(steps * dt, fcd["time"].to_numpy(), atol=1e-6):
+        raise ConfigError(f"traffic.replay_fcd {path}: its time steps are not multiples of simulation.step_s {dt}")
+    fcd = fcd.assign(step=steps)
+    start = fcd[fcd["step"] == 0]
+    spawned, ego, tracks = [], None, {}
+    for vid, track in fcd.groupby("id", sort=False):
+        track = track.sort_values("step")
+        first = track.iloc[0]
+        if int(first["step"]) != 0:
+            continue  # only what was on the road at t = 0 is replayed (the scenario inserts nothing later)
+        vehicle = SpawnedVehicle(vid, int(first["lane_index"]), float(first["pos"]), float(first["speed"]),
+                                 float(first["speed"]), 0)
+        if vid == EGO_ID:
+            ego = vehicle
+            continue
+        y = track["y"].to_numpy()
+        moving = np.abs(np.diff(y)) > 1e-9
+        began = np.flatnonzero(moving & ~np.concatenate([[False], moving[:-1]]))  # sideways motion starts
+        starts = {int(track["step"].iloc[i]): int(np.sign(y[i + 1] - y[i])) for i in began}
+        tracks[vid] = RecordedVehicle(vid, track["speed"].to_numpy(dtype=float), 0, starts)
+        spawned.append(vehicle)
+    if start.empty or not spawned:
+        raise ConfigError(f"traffic.replay_fcd {path}: no surrounding vehicle at t = 0 to replay")
+    spawned.sort(key=lambda v: v.id)
+    return Recording(dt, ego, spawned, tracks)
+
+
+class RecordedTraffic:
+    """Drives the replayed cars of one episode from its :class:`Recording`."""
+
+    def __init__(self, path: str | Path, dt: float, lane_change_duration: float):
+        self.recording = load_recording(str(Path(path).resolve()), dt)
+        self.lane_change_duration = lane_change_duration
+
+    def apply(self, traci, step: int, present: set[str]) -> list[str]:
+        """Commands for the step ``step`` -> ``step + 1``; returns the cars whose recording ended."""
+        ended = []
+        for vid, track in self.recording.tracks.items():
+            if vid not in present:
+                continue
+            k = step + 1 - track.first_step
+            if k >= len(track.speeds):
+                ended.append(vid)
+                continue
+            traci.vehicle.setSpeed(vid, float(track.speeds[k]))
+            offset = track.lane_change_starts.get(step)
+            if offset:
+                traci.vehicle.changeLane(vid, traci.vehicle.getLaneIndex(vid) + offset, self.lane_change_duration)
+        for vid in ended:
+            traci.vehicle.remove(vid)
+        return ended
