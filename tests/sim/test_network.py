@@ -4,7 +4,7 @@ import sumolib
 
 from highway_sumo.config import EnvConfig, make_config
 from highway_sumo.sim.network import (
-    REPO_NET_DIR, build_network, network_sources, routes_xml, scenario_files, strip_generated_header,
+    REPO_NET_DIR, build_network, gui_config, network_sources, routes_xml, scenario_files, strip_generated_header,
 )
 
 
@@ -13,6 +13,7 @@ def test_committed_sources_match_the_config():
     for name, text in network_sources(config.road).items():
         assert (REPO_NET_DIR / name).read_text() == text, f"sumo_net/{name} is stale: run highway-sumo build-net"
     assert (REPO_NET_DIR / "highway.rou.xml").read_text() == routes_xml(config)
+    assert (REPO_NET_DIR / "highway.sumocfg").read_text() == gui_config(config.simulation.step_s)
 
 
 def test_committed_net_matches_a_fresh_netconvert_build(tmp_path):

@@ -181,9 +181,26 @@ def scenario_files(config: EnvConfig) -> ScenarioFiles:
     return ScenarioFiles(net=net, routes=routes)
 
 
+def gui_config(step_s: float) -> str:
+    """A SUMO configuration of the committed files, for sumo-gui and SUMO's tools/fcdReplay.py."""
+    return (
+        "<configuration>\n"
+        "    <input>\n"
+        f'        <net-file value="{NET_BASENAME}.net.xml"/>\n'
+        f'        <route-files value="{NET_BASENAME}.rou.xml"/>\n'
+        "    </input>\n"
+        "    <time>\n"
+        f'        <step-length value="{step_s:g}"/>\n'
+        "    </time>\n"
+        "</configuration>\n"
+    )
+
+
 def write_committed_files(config: EnvConfig, out_dir: Path = REPO_NET_DIR) -> list[Path]:
-    """Regenerate ``sumo_net/``: sources, net and vehicle types (the ``build-net`` command)."""
+    """Regenerate ``sumo_net/``: sources, net, vehicle types and a sumo-gui configuration (``build-net``)."""
     net = build_network(config.road, out_dir)
     routes = out_dir / f"{NET_BASENAME}.rou.xml"
     _atomic_write(routes, routes_xml(config))
-    return [out_dir / n for n in network_sources(config.road)] + [net, routes]
+    sumocfg = out_dir / f"{NET_BASENAME}.sumocfg"
+    _atomic_write(sumocfg, gui_config(config.simulation.step_s))
+    return [out_dir / n for n in network_sources(config.road)] + [net, routes, sumocfg]
