@@ -1,6 +1,6 @@
 """FCD reading speed on a file of at least a million rows, for the three formats side by side.
 
-Records one long episode (the reference model, 71 vehicles for 700 s at 20 Hz: about 1.0 million
+Records one long episode (the reference model, 73 vehicles for 700 s at 20 Hz: about 1.02 million
 rows) as XML, CSV and Parquet with SUMO's own writers, then times ``read_fcd`` on each and prints
 rows per second and the ratios.
 
@@ -37,7 +37,7 @@ def record(path: Path, seconds: float, per_lane: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=700.0)
-    parser.add_argument("--vehicles-per-lane", type=int, default=10)
+    parser.add_argument("--vehicles-per-lane", type=int, default=24)
     parser.add_argument("--keep", default=None, help="write the files here instead of a temporary folder")
     args = parser.parse_args()
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="fcd_bench_"))

@@ -48,3 +48,10 @@ def test_missing_sumo_binary_is_a_clear_error(monkeypatch, tmp_path):
     monkeypatch.setattr(sumo, "SUMO_HOME", str(tmp_path))
     with pytest.raises(SumoError, match="netconvert.*missing"):
         network.sumo_binary("netconvert")
+
+
+def test_replay_of_a_truncated_fcd_is_one_line_error(tmp_path):
+    cut = tmp_path / "cut.xml"
+    cut.write_text('<fcd-export>\n    <timestep time="0.00">\n        <vehicle id="ego" x="1.0" y="2.0"')
+    proc = run_cli("replay", str(cut), "--no-animation")
+    assert proc.returncode == 2 and "cut.xml: truncated" in proc.stderr and "Traceback" not in proc.stderr
