@@ -53,7 +53,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.evaluate import evaluate
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
-                            out_dir=args.out, env_config_path=args.config)
+                            out_dir=args.out, env_config=args.config)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"tables in {out}")
 
@@ -65,6 +65,16 @@ def _cmd_replay(args: argparse.Namespace) -> None:
     for key, value in metrics.items():
         print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
     print(f"metrics, pictures and animation in {out}")
+
+
+def _cmd_experiment(args: argparse.Namespace) -> None:
+    from highway_sumo.config import load_experiment_config
+    from highway_sumo.experiments.study import run_experiment
+
+    experiment, methods = load_experiment_config(args.config)
+    out = args.out or f"runs/experiment_{experiment.name}{'_quick' if args.quick else ''}"
+    report = run_experiment(experiment, methods, out, quick=args.quick, ray_address=args.ray)
+    print(f"report: {report}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -96,6 +106,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="with --actions: the episode's seed")
     p.add_argument("--no-animation", action="store_true")
     p.set_defaults(func=_cmd_replay)
+
+    p = sub.add_parser("experiment", help="the study end to end: train, evaluate, figures, Table I, report")
+    p.add_argument("config", help="experiment YAML, e.g. configs/experiments/paper.yaml")
+    p.add_argument("--quick", action="store_true", help="the same pipeline in a few minutes")
+    p.add_argument("--out", default=None, help="output folder (default: runs/experiment_NAME)")
+    p.add_argument("--ray", default=None, metavar="ADDRESS",
+                   help="run the jobs on a Ray cluster: an address, 'auto', or 'local' to start one here")
+    p.set_defaults(func=_cmd_experiment)
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")

@@ -397,3 +397,48 @@ def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, 
     env_path = None if agent.env.config is None else (path.parent / agent.env.config)
     env = load_config(env_path, **agent.env.overrides)
     return agent, env
+
+
+# ============================================================================ the study (issue: experiment)
+class QuickConfig(_Section):
+    """``--quick``: the same pipeline, scaled down to minutes."""
+
+    episodes: int = Field(20, ge=1)
+    seeds: tuple[int, ...] = (0,)
+    test_episodes: int = Field(3, ge=2)
+    episode_s: float = Field(15.0, gt=0)
+
+
+class ExperimentConfig(_Section):
+    name: str = "paper"
+    methods: dict[str, str] = Field(
+        default_factory=lambda: {"dqn": "../agent/dqn.yaml", "ddqn": "../agent/ddqn.yaml"},
+        description="method name -> agent YAML (relative to this file)",
+    )
+    seeds: tuple[int, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
+    test_episodes: int = Field(50, ge=2, description="held-out test seeds, the same for every method")
+    adaptability: dict[str, Any] = Field(
+        default_factory=lambda: {"traffic": {"vehicles_per_lane": 14, "initial_speed_mps": [17.0, 21.0]}},
+        description="env overrides of the similar but unseen scenario (section IV.C)",
+    )
+    parallel_jobs: int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
+    quick: QuickConfig = QuickConfig()
+
+    @model_validator(mode="after")
+    def _methods(self) -> "ExperimentConfig":
+        if not self.methods:
+            raise ValueError("methods must name at least one agent config")
+        if "reference" in self.methods:
+            raise ValueError("'reference' is built in; do not list it under methods")
+        return self
+
+
+def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str, tuple[AgentConfig, EnvConfig]]]:
+    """The experiment YAML and, per method, its agent and env configs."""
+    path = Path(path)
+    try:
+        experiment = ExperimentConfig.model_validate(load_yaml(path))
+    except ValidationError as err:
+        raise ConfigError(_format_error(err, str(path))) from None
+    methods = {name: load_agent_config(path.parent / agent) for name, agent in experiment.methods.items()}
+    return experiment, methods

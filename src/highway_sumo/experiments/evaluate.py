@@ -22,7 +22,7 @@ from scipy import stats
 from tensordict import TensorDict
 
 from highway_sumo.agents.dqn import build_actor
-from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config
+from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, make_config
 from highway_sumo.env.actions import N_ACTIONS
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
@@ -74,10 +74,13 @@ def confidence_table(episodes: pd.DataFrame, metrics: Sequence[str] = SUMMARY_ME
 
 def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
-             env_config_path: str | Path | None = None) -> tuple[pd.DataFrame, Path]:
-    """``policy``: a run folder, or ``reference``. Returns the summary table and the output folder."""
+             env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
+             fcd_format: str = "xml") -> tuple[pd.DataFrame, Path]:
+    """``policy``: a run folder, or ``reference`` (driving in ``env_config``, default the paper scenario).
+    ``env_overrides`` change the scenario (e.g. the adaptability test). Returns the summary and the folder."""
     if policy == REFERENCE:
-        env_config = load_config(env_config_path)
+        if not isinstance(env_config, EnvConfig):
+            env_config = load_config(env_config)
         act, overrides = fixed_policy(REFERENCE, 0)
         name, default_out, n_default = REFERENCE, Path("runs/reference/evaluation"), 50
     else:
@@ -85,9 +88,11 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
         act, env_config, name = greedy_policy(run)
         overrides, default_out = {}, run.root / "evaluation"
         n_default = run.read_config()[0].evaluation.episodes
+    if env_overrides:
+        env_config = make_config(env_config.model_dump(mode="json"), **env_overrides)
     seed_list = held_out_seeds(episodes or n_default, seeds)
     out = Path(out_dir) if out_dir else default_out
-    fcd = None if fcd_dir is None else Path(fcd_dir) / "fcd_{seed}.xml"
+    fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
 
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
     rows, steps = [], []

@@ -1,0 +1,299 @@
+"""Figures (the paper's Fig. 5-13), Table I and ``report.md`` of a finished study.
+
+Reads only the files the study wrote; bands are the min-max range over seeds of a per-episode
+rolling mean (``ROLLING`` episodes), lines their mean.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from highway_sumo.env.actions import MetaAction  # noqa: E402
+from highway_sumo.experiments.evaluate import confidence_table  # noqa: E402
+from highway_sumo.experiments.replay import replay  # noqa: E402
+from highway_sumo.experiments.run_files import atomic_write_text  # noqa: E402
+from highway_sumo.experiments.train import machine_description  # noqa: E402
+
+ROLLING = 50
+PAPER_TABLE_I = {"dqn": (8.0, 27.89), "ddqn": (6.0, 26.56)}  # training h, testing s
+PAPER_STOPS_COLLIDING = {"reference": 1950, "dqn": 1700, "ddqn": 1300}
+COLOURS = {"reference": "tab:gray", "dqn": "tab:blue", "ddqn": "tab:red"}
+
+
+def _colour(method: str) -> str:
+    return COLOURS.get(method, "tab:green")
+
+
+def _curves(plan) -> dict[str, list[pd.DataFrame]]:
+    """Per method, one per-episode table per seed (the reference on the same training seeds)."""
+    curves = {"reference": [pd.read_csv(plan.out / "reference" / f"curve_seed{s}.csv") for s in plan.seeds]}
+    for m in plan.methods:
+        curves[m] = [pd.read_csv(plan.run_dir(m, s) / "metrics.csv") for s in plan.seeds]
+    return curves
+
+
+def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str, cumulative: bool = False) -> None:
+    n = min(len(t) for t in tables)
+    window = max(1, min(ROLLING, n // 5 or 1))
+    series = []
+    for t in tables:
+        x = t[column].astype(float).iloc[:n].reset_index(drop=True)
+        series.append(x.cumsum() if cumulative else x.rolling(window, min_periods=1).mean())
+    data = np.vstack([s.to_numpy() for s in series])
+    episodes = np.arange(1, n + 1)
+    ax.plot(episodes, data.mean(axis=0), color=colour, label=label)
+    if len(tables) > 1:
+        ax.fill_between(episodes, data.min(axis=0), data.max(axis=0), color=colour, alpha=0.2)
+
+
+def stops_colliding(table: pd.DataFrame) -> int | None:
+    """The episode after which no training episode collides any more (None: the last one collided)."""
+    hits = np.flatnonzero(table["collision"].astype(bool).to_numpy())
+    if len(hits) == 0:
+        return 0
+    last = int(hits[-1]) + 1
+    return None if last == len(table) else last
+
+
+def _curve_figure(plan, curves, path: Path, panels: list[tuple[str, str]], title: str,
+                  cumulative: bool = False, methods: list[str] | None = None) -> Path:
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 3.4 * len(panels)), sharex=True, squeeze=False)
+    for ax, (column, ylabel) in zip(axes[:, 0], panels):
+        for method in methods or curves:
+            _band(ax, curves[method], column, method, _colour(method), cumulative)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("training episode")
+    axes[0, 0].set_title(title + ("" if cumulative else f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)"),
+                         fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _fig7(plan, curves, path: Path) -> tuple[Path, dict]:
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    stops = {}
+    for method, tables in curves.items():
+        _band(ax, tables, "collision", method, _colour(method))
+        stops[method] = [stops_colliding(t) for t in tables]
+        known = [s for s in stops[method] if s is not None]
+        if len(known) == len(tables):
+            ax.axvline(np.mean(known), color=_colour(method), ls="--", lw=1)
+    ax.set_ylabel("collision rate")
+    ax.set_xlabel("training episode")
+    ax.set_title("collisions per episode (dashed: the episode after which a method stops colliding)", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path, stops
+
+
+def _test_tables(plan) -> pd.DataFrame:
+    rows = []
+    for scenario in ("paper", "adaptability"):
+        folders = {"reference": [plan.eval_dir("reference", None, scenario)]}
+        folders.update({m: [plan.eval_dir(m, s, scenario) for s in plan.seeds] for m in plan.methods})
+        for method, dirs in folders.items():
+            episodes = pd.concat([pd.read_csv(d / "episodes.csv") for d in dirs], ignore_index=True)
+            for r in confidence_table(episodes).to_dict("records"):
+                rows.append({"scenario": scenario, "method": method, **r})
+    return pd.DataFrame(rows)
+
+
+def _fig8(plan, path: Path) -> Path:
+    methods = ["reference", *plan.methods]
+    fig, axes = plt.subplots(len(methods), 1, figsize=(9, 1.8 * len(methods)), sharex=True, squeeze=False)
+    for ax, method in zip(axes[:, 0], methods):
+        folder = plan.eval_dir(method, plan.seeds[0], "paper")
+        episodes = pd.read_csv(folder / "episodes.csv")
+        safe = episodes[~episodes["collision"]]
+        chosen = (safe if len(safe) else episodes).sort_values("steps", ascending=False).iloc[0]
+        actions = pd.read_csv(folder / "actions.csv")
+        a = actions[actions["seed"] == chosen["seed"]]
+        ax.step(a["step"], a["action"] + 1, where="post", color=_colour(method))
+        ax.set_yticks(range(1, 6), [m.name for m in MetaAction], fontsize=7)
+        status = "successful" if not chosen["collision"] else "longest (no successful one)"
+        ax.set_title(f"{method}: {status} test episode, seed {int(chosen['seed'])}", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("policy step (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _fig11(results: pd.DataFrame, path: Path) -> Path:
+    table = results[results["metric"] == "normalised_return"]
+    methods = list(dict.fromkeys(table["method"]))
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    width = 0.38
+    for k, scenario in enumerate(("paper", "adaptability")):
+        t = table[table["scenario"] == scenario].set_index("method").loc[methods]
+        x = np.arange(len(methods)) + (k - 0.5) * width
+        ax.bar(x, t["mean"], width, yerr=[t["mean"] - t["ci95_low"], t["ci95_high"] - t["mean"]],
+               capsize=4, label=f"{scenario} scenario", color=["0.55", "0.8"][k], edgecolor="black")
+    ax.set_xticks(np.arange(len(methods)), methods)
+    ax.axhline(100, color="black", ls=":", lw=1)
+    ax.set_ylabel("normalised test return (max 100)")
+    ax.set_title("normalised reward on held-out test seeds (95% interval)", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _table_i(plan) -> pd.DataFrame:
+    rows = []
+    for method in plan.methods:
+        train_s = [json.loads((plan.run_dir(method, s) / "train_summary.json").read_text())["training_wall_time_s"]
+                   for s in plan.seeds]
+        test = [json.loads((plan.eval_dir(method, s, "paper") / "evaluation.json").read_text()) for s in plan.seeds]
+        per_episode = float(np.mean([t["test_time_per_episode_s"] for t in test]))
+        paper_h, paper_test = PAPER_TABLE_I.get(method, (float("nan"), float("nan")))
+        rows.append({"method": method, "training_time_s": float(np.mean(train_s)),
+                     "training_time_h": float(np.mean(train_s)) / 3600, "paper_training_time_h": paper_h,
+                     "test_time_10_episodes_s": 10 * per_episode, "paper_testing_time_s": paper_test})
+    return pd.DataFrame(rows)
+
+
+def _replay_figures(plan, figures: Path) -> dict[str, Path]:
+    out = {}
+    for label, name in (("car_following", "fig12_car_following.png"), ("collision", "fig13_collision.png")):
+        fcds = sorted((plan.out / "fcd" / label).glob("fcd_*.xml"))
+        if fcds:
+            _, folder = replay(fcds[0], plan.out / "fcd" / label / "replay", animate=False)
+            target = figures / name
+            target.write_bytes((folder / "space_time.png").read_bytes())
+            out[label] = target
+    return out
+
+
+def _fmt(row) -> str:
+    return f"{row['mean']:.3g} [{row['ci95_low']:.3g}, {row['ci95_high']:.3g}]"
+
+
+def _verdict(a: dict, b: dict) -> str:
+    """'a is higher than b' holds when their 95% intervals do not overlap in a's favour."""
+    if a["ci95_low"] > b["ci95_high"]:
+        return "agrees"
+    if a["ci95_high"] < b["ci95_low"]:
+        return "does not agree (the opposite holds)"
+    return "not shown (the 95% intervals overlap)"
+
+
+def write_figures_and_report(plan) -> Path:
+    figures = plan.out / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    curves = _curves(plan)
+    _curve_figure(plan, curves, figures / "fig5_normalised_reward.png", [("normalised_return", "normalised return")],
+                  "normalised average reward per training episode")
+    _curve_figure(plan, curves, figures / "fig6_speed_distance.png",
+                  [("mean_speed", "mean speed (m/s)"), ("distance", "distance travelled (m)")],
+                  "ego speed and travelled distance per training episode")
+    _, stops = _fig7(plan, curves, figures / "fig7_collisions.png")
+    _fig8(plan, figures / "fig8_actions.png")
+    _curve_figure(plan, curves, figures / "fig9_td_error.png", [("mean_abs_td_error", "mean |TD error|")],
+                  "mean Q discrepancy (|TD error|) during training", methods=list(plan.methods))
+    _curve_figure(plan, curves, figures / "fig10_accumulated_reward.png", [("return", "accumulated return")],
+                  "accumulated reward over training", cumulative=True)
+    results = _test_tables(plan)
+    atomic_write_text(plan.out / "test_results.csv", results.to_csv(index=False))
+    _fig11(results, figures / "fig11_test_reward.png")
+    replays = _replay_figures(plan, figures)
+    table_i = _table_i(plan)
+    atomic_write_text(plan.out / "table1.csv", table_i.to_csv(index=False))
+    report = _report_text(plan, results, table_i, stops, curves, replays)
+    atomic_write_text(plan.out / "report.md", report)
+    return plan.out / "report.md"
+
+
+def _report_text(plan, results, table_i, stops, curves, replays) -> str:
+    get = lambda sc, m, metric: results[(results.scenario == sc) & (results.method == m) &  # noqa: E731
+                                        (results.metric == metric)].iloc[0].to_dict()
+    methods = ["reference", *plan.methods]
+    lines = [
+        f"# {plan.experiment.name}: the study of Liao et al. on SUMO{' (quick run)' if plan.quick else ''}",
+        "",
+        f"Machine: {machine_description()}. Methods: {', '.join(methods)}; training seeds {list(plan.seeds)}, "
+        f"{plan.episodes} training episodes each; {plan.test_episodes} held-out test seeds (>= 1e9), the same for "
+        "every method. Intervals are 95% Student-t intervals over all test episodes of all seeds.",
+        "",
+        "## Test results",
+        "",
+        "| scenario | method | normalised return | collision rate | mean speed (m/s) | distance (m) |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for sc in ("paper", "adaptability"):
+        for m in methods:
+            cells = [_fmt(get(sc, m, k)) for k in ("normalised_return", "collision", "mean_speed", "distance")]
+            lines.append(f"| {sc} | {m} | " + " | ".join(cells) + " |")
+    lines += ["", "## Table I", "", "| method | training (ours) | training (paper) | test, 10 episodes (ours) | "
+              "testing (paper) |", "| --- | --- | --- | --- | --- |"]
+    for r in table_i.to_dict("records"):
+        lines.append(f"| {r['method']} | {r['training_time_s']:.0f} s ({r['training_time_h']:.3f} h) | "
+                     f"{r['paper_training_time_h']:g} h | {r['test_time_10_episodes_s']:.2f} s | "
+                     f"{r['paper_testing_time_s']:g} s |")
+    lines += ["", "## The paper's claims, against these numbers", ""]
+    claims = []
+    if "ddqn" in plan.methods and "dqn" in plan.methods:
+        final = {m: [t["normalised_return"].tail(min(100, len(t))).mean() for t in curves[m]] for m in ("dqn", "ddqn")}
+        claims.append(("DDQN ends training with a higher reward than DQN (Fig. 5)",
+                       f"mean normalised return of the last 100 training episodes, per seed: DQN "
+                       f"{np.round(final['dqn'], 1).tolist()}, DDQN {np.round(final['ddqn'], 1).tolist()}",
+                       "not shown (one seed)" if len(plan.seeds) < 2 else
+                       "agrees" if min(final["ddqn"]) > max(final["dqn"]) else
+                       ("does not agree (the opposite holds)" if max(final["ddqn"]) < min(final["dqn"]) else
+                        "not shown (the seeds overlap)")))
+    for m in plan.methods:
+        a, b = get("paper", m, "normalised_return"), get("paper", "reference", "normalised_return")
+        claims.append((f"{m} earns a higher test reward than the reference model (Fig. 5, 11)",
+                       f"{m} {_fmt(a)} vs reference {_fmt(b)}", _verdict(a, b)))
+        a, b = get("paper", m, "collision"), get("paper", "reference", "collision")
+        no_more = "agrees" if a["mean"] <= b["mean"] else (
+            "does not agree" if a["ci95_low"] > b["ci95_high"] else "not shown (the 95% intervals overlap)")
+        claims.append((f"{m} collides no more than the reference model on test seeds",
+                       f"{m} {_fmt(a)} vs reference {_fmt(b)}", no_more))
+        a, b = get("paper", m, "mean_speed"), get("paper", "reference", "mean_speed")
+        claims.append((f"{m} drives faster than the reference model", f"{m} {_fmt(a)} vs reference {_fmt(b)}",
+                       _verdict(a, b)))
+    for m, paper_episode in PAPER_STOPS_COLLIDING.items():
+        if m in stops:
+            ours = ["never" if s is None else s for s in stops[m]]
+            claims.append((f"{m} stops colliding after about {paper_episode} training episodes (Fig. 7)",
+                           f"episode after which no training episode collides, per seed: {ours}",
+                           "agrees" if all(isinstance(s, int) and s <= paper_episode for s in ours)
+                           else "does not agree"))
+    for r in table_i.to_dict("records"):
+        claims.append((f"{r['method']} trains in {r['paper_training_time_h']:g} h (Table I)",
+                       f"{r['training_time_s']:.0f} s here", "ours is faster" if
+                       r["training_time_h"] < r["paper_training_time_h"] else "ours is slower"))
+    for m in plan.methods:
+        a, b = get("adaptability", m, "normalised_return"), get("adaptability", "reference", "normalised_return")
+        claims.append((f"{m} adapts to a similar unseen scenario (section IV.C)",
+                       f"adaptability scenario: {m} {_fmt(a)} vs reference {_fmt(b)}; collision rate "
+                       f"{_fmt(get('adaptability', m, 'collision'))}", _verdict(a, b)))
+    lines += ["| claim | what we measured | verdict |", "| --- | --- | --- |"]
+    lines += [f"| {c} | {w} | {v} |" for c, w, v in claims]
+    lines += ["", "## Figures", ""]
+    for name in sorted(p.name for p in (plan.out / "figures").glob("*.png")):
+        lines.append(f"- `figures/{name}`")
+    if "car_following" not in replays:
+        lines.append("- Fig. 12: no collision-free test episode to show")
+    if "collision" not in replays:
+        lines.append("- Fig. 13: no test episode ended in a collision")
+    lines += ["", "No claim here goes beyond these tables; `test_results.csv` and `table1.csv` hold every number.", ""]
+    return "\n".join(lines)

@@ -1,0 +1,238 @@
+"""The study end to end: train every method for every seed, evaluate them and the reference
+model on the same held-out seeds (the paper scenario and the adaptability scenario), then draw
+the paper's figures, Table I and a report.
+
+Independent runs go to a process pool on this machine (``concurrent.futures``), or to a Ray
+cluster with ``ray_address``. Every job first looks at its output: a finished run or evaluation
+is reused, a run with a checkpoint resumes, so an interrupted experiment started again picks up
+where it stopped.
+
+Folder layout under ``out``::
+
+    runs/{method}_seed{s}/              training run folders (metrics.csv, checkpoint.pt, ...)
+    runs/{method}_seed{s}/eval_{scenario}/   greedy evaluations
+    reference/eval_{scenario}/          the reference model on the same seeds
+    reference/curve_seed{s}.csv         the reference on the training seeds (for Fig. 5-7)
+    fcd/                                FCD of the episodes shown in Fig. 12 and 13
+    figures/*.png, table1.csv, test_results.csv, report.md
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import multiprocessing
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import pandas as pd
+
+from highway_sumo.config import AgentConfig, EnvConfig, ExperimentConfig, make_config
+from highway_sumo.experiments.run_files import RunFolder, atomic_write_text
+
+SCENARIOS = ("paper", "adaptability")
+
+
+# ------------------------------------------------------------------------------------- jobs
+# Module-level functions with plain arguments: they run in other processes or on Ray workers.
+
+def train_job(agent_data: dict, env_data: dict, out: str) -> str:
+    from highway_sumo.experiments.train import train
+
+    run = RunFolder(out)
+    if run.summary.exists():
+        return f"{out}: reused"
+    resume = run.checkpoint.exists()
+    if not resume and run.root.exists():
+        shutil.rmtree(run.root)  # killed before its first checkpoint: nothing to resume
+    train(AgentConfig.model_validate(agent_data), EnvConfig.model_validate(env_data), out, resume=resume,
+          progress=False)
+    return f"{out}: {'resumed' if resume else 'trained'}"
+
+
+def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, overrides: dict,
+                 seeds: list[int] | None = None, fcd_dir: str | None = None) -> str:
+    from highway_sumo.experiments.evaluate import evaluate
+
+    if (Path(out) / "evaluation.json").exists():
+        return f"{out}: reused"
+    env = EnvConfig.model_validate(env_data) if env_data is not None else None
+    evaluate(policy, episodes=episodes, seeds=seeds, out_dir=out, env_config=env, env_overrides=overrides,
+             fcd_dir=fcd_dir)
+    return f"{out}: evaluated"
+
+
+def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) -> str:
+    """The reference model on the training seed stream of ``run_seed`` (one row per episode)."""
+    from highway_sumo.agents.reference import fixed_policy
+    from highway_sumo.agents.torchrl_env import training_seed
+    from highway_sumo.env.highway_env import HighwaySumoEnv
+    from highway_sumo.experiments.episode import run_episode
+
+    if Path(out).exists():
+        return f"{out}: reused"
+    act, overrides = fixed_policy("reference", 0)
+    env = HighwaySumoEnv(EnvConfig.model_validate(env_data), **overrides)
+    rows = []
+    try:
+        for k in range(episodes):
+            seed = training_seed(run_seed, 0, 1, k)
+            summary, _ = run_episode(env, act, seed)
+            rows.append({"episode": k + 1, "seed": seed, **summary})
+    finally:
+        env.close()
+    atomic_write_text(Path(out), pd.DataFrame(rows).to_csv(index=False))
+    return f"{out}: ran"
+
+
+# ------------------------------------------------------------------------------------- runners
+class LocalRunner:
+    """A pool of spawned processes (each job may start its own environment workers)."""
+
+    def __init__(self, jobs: int):
+        self.pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"))
+
+    def run(self, calls: list[tuple[Callable, tuple]]) -> list[str]:
+        futures = [self.pool.submit(fn, *args) for fn, args in calls]
+        return [f.result() for f in futures]
+
+    def close(self) -> None:
+        self.pool.shutdown()
+
+
+class RayRunner:
+    """The same jobs as Ray tasks, on the cluster at ``address`` (``auto``, or ``local`` to start one)."""
+
+    def __init__(self, address: str, jobs: int):
+        import ray
+
+        self.ray = ray
+        if not ray.is_initialized():
+            if address == "local":
+                ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+            else:
+                ray.init(address=address, log_to_driver=False)
+        self._remote: dict[Callable, Any] = {}
+
+    def run(self, calls: list[tuple[Callable, tuple]]) -> list[str]:
+        refs = []
+        for fn, args in calls:
+            remote = self._remote.setdefault(fn, self.ray.remote(num_cpus=1)(fn))
+            refs.append(remote.remote(*args))
+        return self.ray.get(refs)
+
+    def close(self) -> None:
+        pass  # the cluster belongs to whoever started it; a local one ends with this process
+
+
+# ------------------------------------------------------------------------------------- plan
+@dataclass
+class StudyPlan:
+    experiment: ExperimentConfig
+    methods: dict[str, tuple[AgentConfig, EnvConfig]]
+    out: Path
+    quick: bool
+    seeds: tuple[int, ...] = field(init=False)
+    test_episodes: int = field(init=False)
+    env: EnvConfig = field(init=False)  # the scenario every method and the reference drive in
+
+    def __post_init__(self) -> None:
+        q = self.experiment.quick
+        self.seeds = q.seeds if self.quick else self.experiment.seeds
+        self.test_episodes = q.test_episodes if self.quick else self.experiment.test_episodes
+        envs = {name: env for name, (_, env) in self.methods.items()}
+        first = next(iter(envs.values()))
+        if any(env != first for env in envs.values()):
+            raise ValueError("every method of an experiment must drive in the same env configuration")
+        self.env = make_config(first.model_dump(mode="json"), **{"simulation.episode_s": q.episode_s}) \
+            if self.quick else first
+
+    def agent(self, method: str, seed: int) -> AgentConfig:
+        agent = self.methods[method][0]
+        training = agent.training.model_copy(update={"seed": seed})
+        if self.quick:
+            training = training.model_copy(update={"episodes": self.experiment.quick.episodes,
+                                                   "checkpoint_every_episodes": 5})
+        return agent.model_copy(update={"name": method, "training": training})
+
+    def run_dir(self, method: str, seed: int) -> Path:
+        return self.out / "runs" / f"{method}_seed{seed}"
+
+    def eval_dir(self, method: str, seed: int | None, scenario: str) -> Path:
+        base = self.out / "reference" if method == "reference" else self.run_dir(method, seed)
+        return base / f"eval_{scenario}"
+
+    def overrides(self, scenario: str) -> dict:
+        return self.experiment.adaptability if scenario == "adaptability" else {}
+
+    @property
+    def episodes(self) -> int:
+        return next(iter(self.agent(m, 0).training.episodes for m in self.methods))
+
+
+def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentConfig, EnvConfig]],
+                   out: str | Path, quick: bool = False, ray_address: str | None = None,
+                   log: Callable[[str], None] = print) -> Path:
+    from highway_sumo.experiments.report import write_figures_and_report
+
+    plan = StudyPlan(experiment, methods, Path(out), quick)
+    plan.out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(plan.out / "experiment.yaml", _describe(plan))
+    runner = RayRunner(ray_address, experiment.parallel_jobs) if ray_address else LocalRunner(experiment.parallel_jobs)
+    env_data = plan.env.model_dump(mode="json")
+    try:
+        # 1. training runs, the reference on the training seeds, the reference on the test seeds
+        calls: list[tuple[Callable, tuple]] = [
+            (train_job, (plan.agent(m, s).model_dump(mode="json"), env_data, str(plan.run_dir(m, s))))
+            for m in plan.methods for s in plan.seeds
+        ]
+        calls += [(reference_curve_job, (env_data, s, plan.episodes, str(plan.out / "reference" / f"curve_seed{s}.csv")))
+                  for s in plan.seeds]
+        calls += [(evaluate_job, ("reference", str(plan.eval_dir("reference", None, sc)), plan.test_episodes, env_data,
+                                  plan.overrides(sc))) for sc in SCENARIOS]
+        for line in runner.run(calls):
+            log(line)
+        # 2. greedy evaluations of every run, in both scenarios
+        calls = [(evaluate_job, (str(plan.run_dir(m, s)), str(plan.eval_dir(m, s, sc)), plan.test_episodes, None,
+                                 plan.overrides(sc)))
+                 for m in plan.methods for s in plan.seeds for sc in SCENARIOS]
+        for line in runner.run(calls):
+            log(line)
+        # 3. FCD of the episodes of Fig. 12 (long car following) and Fig. 13 (a collision)
+        calls = [(evaluate_job, (policy, str(plan.out / "fcd" / label), plan.test_episodes, env_data, {}, [seed],
+                                 str(plan.out / "fcd" / label)))
+                 for label, (policy, seed) in _featured_episodes(plan).items()]
+        for line in runner.run(calls):
+            log(line)
+    finally:
+        runner.close()
+    # 4. figures, Table I, report (here: they only read the files above)
+    return write_figures_and_report(plan)
+
+
+def _featured_episodes(plan: StudyPlan) -> dict[str, tuple[str, int]]:
+    """Fig. 12: the slowest collision-free test episode; Fig. 13: a test episode that ends in a collision
+    (the last method listed first, the reference last)."""
+    candidates = [(m, str(plan.run_dir(m, plan.seeds[0])), plan.eval_dir(m, plan.seeds[0], "paper"))
+                  for m in reversed(list(plan.methods))] + [("reference", "reference",
+                                                             plan.eval_dir("reference", None, "paper"))]
+    featured: dict[str, tuple[str, int]] = {}
+    for _, policy, folder in candidates:
+        episodes = pd.read_csv(folder / "episodes.csv")
+        safe, crashed = episodes[~episodes["collision"]], episodes[episodes["collision"]]
+        if "car_following" not in featured and len(safe):
+            featured["car_following"] = (policy, int(safe.sort_values("mean_speed").iloc[0]["seed"]))
+        if "collision" not in featured and len(crashed):
+            featured["collision"] = (policy, int(crashed.iloc[0]["seed"]))
+    return featured
+
+
+def _describe(plan: StudyPlan) -> str:
+    import yaml
+
+    return yaml.safe_dump({
+        "experiment": plan.experiment.model_dump(mode="json"), "quick": plan.quick, "seeds": list(plan.seeds),
+        "test_episodes": plan.test_episodes, "episodes": plan.episodes,
+        "env": plan.env.model_dump(mode="json"),
+    }, sort_keys=False)

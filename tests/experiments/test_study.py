@@ -1,0 +1,104 @@
+"""The study pipeline, --quick: every figure, Table I and the report, locally and on a local Ray
+instance; an interrupted experiment resumes."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from highway_sumo.config import load_experiment_config
+from highway_sumo.experiments.study import run_experiment
+
+REPO = Path(__file__).resolve().parents[2]
+FIGURES = ["fig5_normalised_reward.png", "fig6_speed_distance.png", "fig7_collisions.png", "fig8_actions.png",
+           "fig9_td_error.png", "fig10_accumulated_reward.png", "fig11_test_reward.png",
+           "fig12_car_following.png", "fig13_collision.png"]
+
+
+@pytest.fixture
+def experiment_yaml(tmp_path):
+    def _write(episodes=6):
+        data = {
+            "name": "tiny",
+            "methods": {m: str(REPO / "configs" / "agent" / f"{m}.yaml") for m in ("dqn", "ddqn")},
+            "seeds": [0, 1], "test_episodes": 2, "parallel_jobs": 2,
+            "adaptability": {"traffic": {"vehicles_per_lane": 12}},
+            "quick": {"episodes": episodes, "seeds": [0], "test_episodes": 2, "episode_s": 8.0},
+        }
+        path = tmp_path / "experiment.yaml"
+        path.write_text(yaml.safe_dump(data))
+        return path
+
+    return _write
+
+
+def _check_outputs(out: Path, featured_may_be_missing: bool = False):
+    report = (out / "report.md").read_text()
+    for name in FIGURES:
+        if featured_may_be_missing and name.startswith(("fig12", "fig13")) and not (out / "figures" / name).exists():
+            assert ("Fig. 12: no" if name.startswith("fig12") else "Fig. 13: no") in report
+            continue
+        assert (out / "figures" / name).stat().st_size > 5000, name
+    table = pd.read_csv(out / "table1.csv")
+    assert set(table["method"]) == {"dqn", "ddqn"} and (table["training_time_s"] > 0).all()
+    results = pd.read_csv(out / "test_results.csv")
+    assert set(results["method"]) == {"reference", "dqn", "ddqn"}
+    assert set(results["scenario"]) == {"paper", "adaptability"}
+    for needle in ("## Test results", "## Table I", "8 h", "6 h", "27.89", "26.56", "adapts to a similar unseen"):
+        assert needle in report
+
+
+def test_quick_pipeline_locally(experiment_yaml, tmp_path):
+    experiment, methods = load_experiment_config(experiment_yaml())
+    log = []
+    run_experiment(experiment, methods, tmp_path / "out", quick=True, log=log.append)
+    _check_outputs(tmp_path / "out")
+    # the reference and every method met the very same test seeds
+    seeds = {m: list(pd.read_csv(p / "episodes.csv")["seed"]) for m, p in (
+        ("reference", tmp_path / "out/reference/eval_paper"), ("dqn", tmp_path / "out/runs/dqn_seed0/eval_paper"))}
+    assert seeds["reference"] == seeds["dqn"]
+    # a second start reuses everything
+    again = []
+    run_experiment(experiment, methods, tmp_path / "out", quick=True, log=again.append)
+    assert again and all(line.endswith("reused") for line in again)
+
+
+def test_quick_pipeline_on_a_local_ray_instance(experiment_yaml, tmp_path):
+    ray = pytest.importorskip("ray")
+    experiment, methods = load_experiment_config(experiment_yaml())
+    try:
+        run_experiment(experiment, methods, tmp_path / "out", quick=True, ray_address="local", log=lambda _: None)
+    finally:
+        ray.shutdown()
+    _check_outputs(tmp_path / "out")
+
+
+def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
+    path = experiment_yaml(episodes=60)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "experiment", str(path), "--quick",
+                             "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        deadline = time.time() + 180
+        while not all((out / "runs" / f"{m}_seed0" / "checkpoint.pt").exists() for m in ("dqn", "ddqn")):
+            assert time.time() < deadline and proc.poll() is None, "the experiment made no progress"
+            time.sleep(0.2)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert not (out / "report.md").exists()
+    experiment, methods = load_experiment_config(path)
+    lines = []
+    run_experiment(experiment, methods, out, quick=True, log=lines.append)
+    assert any(line.endswith("resumed") for line in lines)
+    for m in ("dqn", "ddqn"):
+        metrics = pd.read_csv(out / "runs" / f"{m}_seed0" / "metrics.csv")
+        assert list(metrics["episode"]) == list(range(1, 61))
+    _check_outputs(out, featured_may_be_missing=True)  # 60 episodes may teach an agent not to crash twice
