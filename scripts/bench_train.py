@@ -13,6 +13,7 @@ protocol's wall time from the measured rate.
 from __future__ import annotations
 
 import argparse
+import json
 import tempfile
 import time
 
@@ -20,11 +21,11 @@ import torch
 
 from highway_sumo.agents.dqn import build_dqn
 from highway_sumo.config import load_agent_config
-from highway_sumo.experiments.train import _make_collector, _spaces, train
+from highway_sumo.experiments.train import env_spaces, make_collector, train
 
 
 def bench_collector(agent, env_config, agent_config, frames: int) -> float:
-    collector, env = _make_collector(agent, env_config, agent_config, [0] * agent_config.training.workers)
+    collector, env = make_collector(agent, env_config, agent_config, [0] * agent_config.training.workers)
     n, start = 0, None
     try:
         for batch in collector:
@@ -60,7 +61,7 @@ def main() -> None:
     agent_config, env_config = load_agent_config(args.config)
     torch.set_num_threads(agent_config.training.torch_threads)
     torch.manual_seed(0)
-    observation_shape, action_spec = _spaces(env_config)
+    observation_shape, action_spec = env_spaces(env_config)
 
     agent = build_dqn(agent_config, observation_shape, action_spec)
     env_fps = bench_collector(agent, env_config, agent_config, args.frames)
@@ -69,8 +70,6 @@ def main() -> None:
     short = load_agent_config(args.config, **{"training.episodes": args.episodes})[0]
     with tempfile.TemporaryDirectory() as tmp:
         run = train(short, env_config, tmp, progress=False)
-        import json
-
         summary = json.loads(run.summary.read_text())
     train_fps = summary["frames_per_s"]
 

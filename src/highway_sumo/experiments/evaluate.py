@@ -23,12 +23,11 @@ from tensordict import TensorDict
 
 from highway_sumo.agents.dqn import build_actor
 from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, make_config
-from highway_sumo.env.actions import N_ACTIONS
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
 from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, write_json
-from highway_sumo.experiments.train import machine_description
+from highway_sumo.experiments.train import env_spaces, machine_description
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"
@@ -46,9 +45,7 @@ def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[in
 def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], EnvConfig, str]:
     agent_config, env_config = run.read_config()
     state = run.load(run.model)
-    from torchrl.data import Categorical
-
-    actor = build_actor(agent_config, tuple(state["observation_shape"]), Categorical(N_ACTIONS, dtype=torch.int64))
+    actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
     actor.load_state_dict(state["actor"])
     actor.eval()
 

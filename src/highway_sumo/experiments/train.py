@@ -90,7 +90,7 @@ class EpisodeTracker:
         return finished
 
 
-def _make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentConfig, start_index: list[int]):
+def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentConfig, start_index: list[int]):
     from torchrl.collectors import Collector
     from torchrl.envs import ParallelEnv
 
@@ -106,7 +106,7 @@ def _make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentC
     return collector, env
 
 
-def _spaces(env_config: EnvConfig):
+def env_spaces(env_config: EnvConfig):
     from torchrl.data import Categorical
 
     from highway_sumo.env.observation import Observer
@@ -116,7 +116,7 @@ def _spaces(env_config: EnvConfig):
 
 def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
     atomic_torch_save({"actor": agent.actor.state_dict(), "episodes": episodes,
-                       "observation_shape": list(_spaces(env_config)[0])}, run.model)
+                       "observation_shape": list(env_spaces(env_config)[0])}, run.model)
 
 
 def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path, resume: bool = False,
@@ -125,7 +125,7 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
     run = RunFolder(out_dir)
     tr = agent_config.training
     torch.set_num_threads(tr.torch_threads)
-    observation_shape, action_spec = _spaces(env_config)
+    observation_shape, action_spec = env_spaces(env_config)
 
     if resume:
         saved_agent, saved_env = run.read_config()
@@ -173,7 +173,7 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
     update_debt = 0.0
     try:
         if episodes_done < tr.episodes:
-            collector, env = _make_collector(agent, env_config, agent_config, start_index)
+            collector, env = make_collector(agent, env_config, agent_config, start_index)
         for batch in (collector if collector is not None else ()):
             agent.store(batch)
             n = batch.numel()
