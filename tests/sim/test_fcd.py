@@ -66,3 +66,12 @@ def test_damaged_parquet_and_missing_ego_and_missing_file(recorded, tmp_path):
     pd.DataFrame({"a": [1]}).to_csv(not_fcd, sep=";", index=False)
     with pytest.raises(FcdError, match="not an FCD table"):
         read_fcd(not_fcd)
+
+
+def test_vehicle_count_sees_matches_across_read_blocks(tmp_path):
+    from highway_sumo.sim import fcd
+
+    path = tmp_path / "blocks.xml"
+    block = 1 << 22
+    path.write_bytes(b"x" * (block - 4) + b"<vehicle " + b"y" * 10 + b"<vehicle ")
+    assert fcd._count_occurrences(path, b"<vehicle ") == 2

@@ -48,11 +48,21 @@ def _check_xml_whole(path: Path, rows: int) -> None:
     if not tail.endswith("</fcd-export>"):
         raise FcdError(f"{path}: truncated: the file does not end with </fcd-export> "
                        f"(it ends with {tail[-60:]!r})")
-    with open(path, "rb") as f:
-        count = sum(chunk.count(b"<vehicle ") for chunk in iter(lambda: f.read(1 << 22), b""))
+    count = _count_occurrences(path, b"<vehicle ")
     if count != rows:
         bad = _first_unparsed_vehicle_line(path)
         raise FcdError(f"{path}: malformed vehicle element at line {bad}: parsed {rows} of {count} vehicle elements")
+
+
+def _count_occurrences(path: Path, pattern: bytes) -> int:
+    """Occurrences of ``pattern`` in the file, read in blocks (a match may straddle two blocks)."""
+    count, carry = 0, b""
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 22), b""):
+            data = carry + block
+            count += data.count(pattern)
+            carry = data[-(len(pattern) - 1):]  # too short to hold a whole match: none is counted twice
+    return count
 
 
 def _first_unparsed_vehicle_line(path: Path) -> int | None:
