@@ -315,10 +315,6 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
     return make_config(data, source=str(path) if path else "overrides", **overrides)
 
 
-def config_to_dict(config: EnvConfig) -> dict[str, Any]:
-    return config.model_dump(mode="json")
-
-
 # ============================================================================ agents and training
 TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here; training seeds stay below (see training.seed)
 TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k

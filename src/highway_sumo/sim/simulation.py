@@ -82,7 +82,6 @@ class HighwaySimulation:
         self.target_lane = 0
         self.target_speed = 0.0
         self.ego_start = 0.0
-        self.ego_lane_changes = 0
         self.ego_speed_sum = 0.0  # over simulation steps since reset, for the time-averaged speed
 
     # ----------------------------------------------------------------------------- reset
@@ -261,7 +260,6 @@ class HighwaySimulation:
             lane = v.getLaneIndex(EGO_ID)
             if self.target_lane != lane and EGO_ID not in self.maneuvers:
                 self._start_lane_change(EGO_ID, lane, self.target_lane)
-                self.ego_lane_changes += 1
                 out.lane_changes.append((lane, self.target_lane))
             v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
             if self.recorded is not None:
