@@ -102,3 +102,11 @@ def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
         metrics = pd.read_csv(out / "runs" / f"{m}_seed0" / "metrics.csv")
         assert list(metrics["episode"]) == list(range(1, 61))
     _check_outputs(out, featured_may_be_missing=True)  # 60 episodes may teach an agent not to crash twice
+
+
+def test_stops_colliding_is_the_episode_after_the_last_collision():
+    from highway_sumo.experiments.report import stops_colliding
+
+    assert stops_colliding(pd.DataFrame({"collision": [True, False, True, False, False]})) == 3
+    assert stops_colliding(pd.DataFrame({"collision": [False, False]})) == 0
+    assert stops_colliding(pd.DataFrame({"collision": [False, True]})) is None  # still colliding at the end
