@@ -201,7 +201,8 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                 bar.update(1)
                 bar.set_postfix(ret=f"{np.mean([r['return'] for r in recent]):.1f}",
                                 coll=f"{np.mean([r['collision'] for r in recent]):.2f}",
-                                eps=f"{row['epsilon']:.2f}", fps=f"{frames / max(wall_before + elapsed, 1e-9):.0f}")
+                                eps=f"{row['epsilon']:.2f}", fps=f"{frames / max(wall_before + elapsed, 1e-9):.0f}",
+                                refresh=False)
                 if episodes_done % tr.checkpoint_every_episodes == 0:
                     checkpoint()
                 if episodes_done >= tr.episodes:
