@@ -25,14 +25,12 @@ from highway_sumo.sim.traffic import SpawnedVehicle
 @dataclass(frozen=True)
 class RecordedVehicle:
     id: str
-    speeds: np.ndarray  # speeds[k]: the speed after step k - 1 (k = 0: at insertion)
-    first_step: int
+    speeds: np.ndarray  # speeds[k]: the speed at step k (k = 0: at insertion, t = 0)
     lane_change_starts: dict[int, int]  # step index -> lane offset (+1 left, -1 right)
 
 
 @dataclass(frozen=True)
 class Recording:
-    dt: float
     ego: SpawnedVehicle | None
     vehicles: list[SpawnedVehicle]
     tracks: dict[str, RecordedVehicle]
@@ -45,7 +43,6 @@ def load_recording(path: str, dt: float) -> Recording:
     if not np.allclose(steps * dt, fcd["time"].to_numpy(), atol=1e-6):
         raise ConfigError(f"traffic.replay_fcd {path}: its time steps are not multiples of simulation.step_s {dt}")
     fcd = fcd.assign(step=steps)
-    start = fcd[fcd["step"] == 0]
     spawned, ego, tracks = [], None, {}
     for vid, track in fcd.groupby("id", sort=False):
         track = track.sort_values("step")
@@ -61,12 +58,12 @@ def load_recording(path: str, dt: float) -> Recording:
         moving = np.abs(np.diff(y)) > 1e-9
         began = np.flatnonzero(moving & ~np.concatenate([[False], moving[:-1]]))  # sideways motion starts
         starts = {int(track["step"].iloc[i]): int(np.sign(y[i + 1] - y[i])) for i in began}
-        tracks[vid] = RecordedVehicle(vid, track["speed"].to_numpy(dtype=float), 0, starts)
+        tracks[vid] = RecordedVehicle(vid, track["speed"].to_numpy(dtype=float), starts)
         spawned.append(vehicle)
-    if start.empty or not spawned:
+    if not spawned:
         raise ConfigError(f"traffic.replay_fcd {path}: no surrounding vehicle at t = 0 to replay")
     spawned.sort(key=lambda v: v.id)
-    return Recording(dt, ego, spawned, tracks)
+    return Recording(ego, spawned, tracks)
 
 
 class RecordedTraffic:
@@ -82,7 +79,7 @@ class RecordedTraffic:
         for vid, track in self.recording.tracks.items():
             if vid not in present:
                 continue
-            k = step + 1 - track.first_step
+            k = step + 1
             if k >= len(track.speeds):
                 ended.append(vid)
                 continue
