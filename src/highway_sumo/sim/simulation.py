@@ -22,7 +22,8 @@ from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import (
-    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, SpawnedVehicle, plan_traffic,
+    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, SpawnedVehicle, decision_period_steps,
+    plan_traffic,
 )
 
 
@@ -66,7 +67,7 @@ class HighwaySimulation:
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
-        self.ego_decision_period = max(1, round(config.mobil.decision_period_s / self.dt))  # reference ego
+        self.ego_decision_period = decision_period_steps(config)  # the reference ego's MOBIL
         self.recorded = None
         if config.traffic.source == "fcd":
             self.recorded = RecordedTraffic(config.traffic.replay_fcd, self.dt, config.simulation.lane_change_duration_s)

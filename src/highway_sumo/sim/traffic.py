@@ -47,11 +47,16 @@ def plan_traffic(config: EnvConfig, rng: np.random.Generator, ego_position: floa
     return vehicles
 
 
+def decision_period_steps(config: EnvConfig) -> int:
+    """MOBIL's decision period (LANE_CHANGE_DELAY) in simulation steps."""
+    return max(1, round(config.mobil.decision_period_s / config.simulation.step_s))
+
+
 class DecisionSchedule:
     """Which cars take a MOBIL decision at a given simulation step."""
 
     def __init__(self, config: EnvConfig, vehicles: list[SpawnedVehicle]):
-        period = max(1, round(config.mobil.decision_period_s / config.simulation.step_s))
+        period = decision_period_steps(config)
         slots = config.mobil.decision_slots
         self.period = period
         offsets = [round(k * period / slots) % period for k in range(slots)]
