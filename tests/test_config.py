@@ -14,7 +14,8 @@ def test_paper_yaml_is_the_default():
 
 def test_paper_numbers():
     c = EnvConfig()
-    assert (c.road.lanes, c.traffic.vehicles_per_lane) == (3, 10)
+    assert (c.road.lanes, c.traffic.vehicles, c.traffic.placement) == (3, 30, "highway_env")
+    assert c.traffic_vehicles == 30 and c.traffic.density == 1.0 and c.traffic.spacing_jitter == (0.9, 1.1)
     assert c.traffic.initial_speed_mps == (20.0, 23.0) and c.ego.initial_speed_mps == (23.0, 25.0)
     assert c.ego.max_speed_mps == 40.0 and c.simulation.episode_s == 100.0
     assert c.simulation.steps_per_action == 20 and c.simulation.max_policy_steps == 100
@@ -26,6 +27,14 @@ def test_paper_numbers():
 def test_unknown_key_is_named():
     with pytest.raises(ConfigError, match=r"traffic\.vehicles_per_lan: unknown key"):
         make_config({"traffic": {"vehicles_per_lan": 3}})
+
+
+def test_placement_keys_must_match_the_placement():
+    with pytest.raises(ConfigError, match="vehicles_per_lane applies to placement per_lane"):
+        make_config(traffic={"vehicles_per_lane": 3})
+    with pytest.raises(ConfigError, match="placement per_lane needs vehicles_per_lane"):
+        make_config(traffic={"placement": "per_lane"})
+    assert make_config(traffic={"placement": "per_lane", "vehicles_per_lane": 3}).traffic_vehicles == 9
 
 
 def test_out_of_range_value_is_named():
@@ -41,9 +50,9 @@ def test_cross_field_error_is_named():
 
 
 def test_overrides_nested_and_dotted():
-    c = make_config({"traffic": {"vehicles_per_lane": 4}}, **{"ego.max_speed_mps": 35.0,
+    c = make_config({"traffic": {"vehicles": 12}}, **{"ego.max_speed_mps": 35.0,
                                                               "ego": {"target_speeds_mps": [20, 30]}})
-    assert c.traffic.vehicles_per_lane == 4 and c.ego.max_speed_mps == 35 and c.ego.target_speeds_mps == (20, 30)
+    assert c.traffic.vehicles == 12 and c.ego.max_speed_mps == 35 and c.ego.target_speeds_mps == (20, 30)
 
 
 def test_bad_yaml_names_file_and_line(tmp_path):

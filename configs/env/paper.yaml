@@ -32,11 +32,17 @@ mobil:                      # eq. (3)-(4)
 traffic:
   source: idm_mobil         # or fcd: replay the cars of replay_fcd exactly (log replay)
   replay_fcd: null
-  vehicles_per_lane: 10     # M
+  placement: highway_env    # highway-env's Vehicle.create_random; or per_lane (vehicles_per_lane, gaps)
+  vehicles: 30              # section III.D: 30 surrounding vehicles
+  density: 1.0              # highway-env vehicles_density
+  spacing_base_m: 12.0      # offset (12 + 1.0 v) exp(-5/40 lanes) / density U(0.9, 1.1)
+  spacing_per_speed_s: 1.0
+  spacing_jitter: [0.9, 1.1]
+  vehicles_per_lane: null   # placement per_lane only
   initial_speed_mps: [20.0, 23.0]
   desired_speed_mps: null   # null = each car keeps its initial speed as IDM v0
-  first_gap_m: [20.0, 50.0]
-  gap_m: [20.0, 50.0]
+  first_gap_m: [20.0, 50.0] # placement per_lane only
+  gap_m: [20.0, 50.0]       # placement per_lane only
 ego:
   driver: agent             # or reference: IDM + MOBIL drive the ego
   initial_speed_mps: [23.0, 25.0]

@@ -120,26 +120,60 @@ class MobilConfig(_Section):
 
 
 class TrafficConfig(_Section):
+    """Where the surrounding cars start (see sim/traffic.py) and how they drive.
+
+    ``placement: highway_env`` (the paper default) places ``vehicles`` cars one after another, each
+    ahead of the last one placed, in a random lane, as highway-env's ``Vehicle.create_random`` does
+    for ``HighwayEnv._create_vehicles``: offset = (spacing_base_m + spacing_per_speed_s * v)
+    * exp(-5/40 * lanes) / density * U(spacing_jitter). ``placement: per_lane`` fills every lane from
+    the ego's front with ``vehicles_per_lane`` cars at random bumper gaps (``first_gap_m``, ``gap_m``).
+    """
+
     source: Literal["idm_mobil", "fcd"] = Field(
         "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
         "exactly (non-reactive log replay)"
     )
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
-    vehicles_per_lane: int = Field(10, ge=0, le=200, description="M; 3M surrounding vehicles in all")
+    placement: Literal["highway_env", "per_lane"] = Field(
+        "highway_env", description="highway_env: one car after another in random lanes (the paper's simulator); "
+        "per_lane: each lane filled from the ego's front at random gaps"
+    )
+    vehicles: int = Field(30, ge=0, le=600, description="surrounding cars in all (placement highway_env)")
+    density: float = Field(1.0, gt=0, description="highway-env vehicles_density: offsets are divided by it")
+    spacing_base_m: float = Field(12.0, ge=0, description="highway-env default_spacing = 12 + 1.0 * v")
+    spacing_per_speed_s: float = Field(1.0, ge=0, description="highway-env default_spacing = 12 + 1.0 * v")
+    spacing_jitter: tuple[float, float] = Field(
+        (0.9, 1.1), description="each offset is multiplied by U(lo, hi) (highway-env: uniform(0.9, 1.1))"
+    )
+    safe_start: bool = Field(
+        True, description="placement highway_env: move a car forward where its follower in that lane (the ego "
+        "included) would brake harder than idm.b at t = 0 (highway-env has no such check: its starts brake at "
+        "ACC_MAX)"
+    )
+    vehicles_per_lane: int | None = Field(
+        None, ge=0, le=200, description="M, placement per_lane only: 3M surrounding cars in all"
+    )
     initial_speed_mps: tuple[float, float] = (20.0, 23.0)
     desired_speed_mps: tuple[float, float] | None = Field(
         None, description="IDM v0 drawn per vehicle; null = each keeps its initial speed (as highway-env)"
     )
     first_gap_m: tuple[float, float] = Field(
-        (20.0, 50.0), description="bumper gap from the ego's front to the first vehicle of each lane"
+        (20.0, 50.0), description="placement per_lane: bumper gap from the ego's front to the first car of each lane"
     )
-    gap_m: tuple[float, float] = Field((20.0, 50.0), description="bumper gap between consecutive vehicles")
+    gap_m: tuple[float, float] = Field(
+        (20.0, 50.0), description="placement per_lane: bumper gap between consecutive cars of a lane"
+    )
 
     @model_validator(mode="after")
     def _ranges(self) -> "TrafficConfig":
         if self.source == "fcd" and not self.replay_fcd:
             raise ValueError("replay_fcd must name an FCD file when source is fcd")
-        for name in ("initial_speed_mps", "desired_speed_mps", "first_gap_m", "gap_m"):
+        if self.placement == "per_lane" and self.vehicles_per_lane is None:
+            raise ValueError("placement per_lane needs vehicles_per_lane")
+        if self.placement == "highway_env" and self.vehicles_per_lane is not None:
+            raise ValueError("vehicles_per_lane applies to placement per_lane; with placement highway_env "
+                             "set vehicles (the number of cars in all)")
+        for name in ("initial_speed_mps", "desired_speed_mps", "first_gap_m", "gap_m", "spacing_jitter"):
             value = getattr(self, name)
             if value is not None:
                 _range_ok(value, name)
@@ -239,6 +273,12 @@ class EnvConfig(_Section):
         if self.ego.max_speed_mps > self.road.speed_limit_mps:
             raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
         return self
+
+    @property
+    def traffic_vehicles(self) -> int:
+        """Surrounding cars of a planned episode, whatever the placement."""
+        t = self.traffic
+        return t.vehicles if t.placement == "highway_env" else int(t.vehicles_per_lane) * self.road.lanes
 
     @property
     def ego_start_lane(self) -> int:

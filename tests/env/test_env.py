@@ -13,10 +13,10 @@ from highway_sumo.errors import ConfigError, SumoError
 
 
 def test_gym_make_with_overrides():
-    env = gym.make(highway_sumo.ENV_ID, traffic={"vehicles_per_lane": 2})
+    env = gym.make(highway_sumo.ENV_ID, traffic={"vehicles": 6})
     try:
         obs, info = env.reset(seed=0)
-        assert env.unwrapped.config.traffic.vehicles_per_lane == 2
+        assert env.unwrapped.config.traffic.vehicles == 6
         assert obs.shape == (6, 5) and obs.dtype == np.float32
     finally:
         env.close()
@@ -46,10 +46,10 @@ def test_traffic_that_does_not_fit_fails_loudly(make_env):
 
 
 def test_vehicle_missing_after_reset_fails_loudly(make_env):
-    env = make_env(traffic={"vehicles_per_lane": 2})
+    env = make_env(traffic={"vehicles": 6})
     env.reset(seed=0)
-    env.sim.traci.vehicle.remove("car1_1")  # as if SUMO had refused to insert it
-    with pytest.raises(SumoError, match=r"did not insert 1 of 7 vehicles.*car1_1"):
+    env.sim.traci.vehicle.remove("car4")  # as if SUMO had refused to insert it
+    with pytest.raises(SumoError, match=r"did not insert 1 of 7 vehicles.*car4"):
         env.sim._check_all_inserted(env.sim.traffic_plan)
 
 
@@ -95,7 +95,7 @@ def test_absolute_differences_option(make_env):
 
 
 def test_truncates_after_100_seconds(make_env):
-    env = make_env(traffic={"vehicles_per_lane": 0})
+    env = make_env(traffic={"vehicles": 0})
     env.reset(seed=0)
     for k in range(100):
         _, _, terminated, truncated, info = env.step(MetaAction.IDLE)
@@ -105,7 +105,7 @@ def test_truncates_after_100_seconds(make_env):
 
 
 def test_arrival_terminates_and_credits_the_remaining_steps(make_env):
-    env = make_env(traffic={"vehicles_per_lane": 0}, road={"length_m": 400.0}, ego={"initial_speed_mps": [25, 25]})
+    env = make_env(traffic={"vehicles": 0}, road={"length_m": 400.0}, ego={"initial_speed_mps": [25, 25]})
     env.reset(seed=0)
     for k in range(100):
         _, reward, terminated, truncated, info = env.step(MetaAction.IDLE)
@@ -119,13 +119,13 @@ def test_arrival_terminates_and_credits_the_remaining_steps(make_env):
 
 def test_fcd_output_is_written(make_env, tmp_path):
     path = tmp_path / "fcd_{episode}.xml"
-    env = make_env(fcd_output=path, traffic={"vehicles_per_lane": 2})
+    env = make_env(fcd_output=path, traffic={"vehicles": 6})
     env.reset(seed=0)
     for _ in range(3):
         env.step(MetaAction.IDLE)
     env.close()
     rows = list(sumolib.xml.parse_fast(str(tmp_path / "fcd_1.xml"), "vehicle", ["id", "x", "speed"]))
-    assert {r.id for r in rows} == {"ego", "car0_0", "car0_1", "car1_0", "car1_1", "car2_0", "car2_1"}
+    assert {r.id for r in rows} == {"ego", *(f"car{k}" for k in range(6))}
     assert len([r for r in rows if r.id == "ego"]) == 3 * 20 + 1
 
 
@@ -168,7 +168,7 @@ def test_lc2013_traffic_option_runs(make_env):
 
 
 def test_lanes_layout_puts_each_neighbour_in_its_slot(make_env):
-    env = make_env(observation={"layout": "lanes"}, traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
+    env = make_env(observation={"layout": "lanes"}, traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
                    ego={"start_lane": 1})
     obs, _ = env.reset(seed=0)
     assert obs.shape == (7, 5)

@@ -37,7 +37,7 @@ def test_a_crash_scores_below_a_safe_run(make_env):
     # Same traffic, same start: IDLE at 25 m/s rear-ends the car ahead; a lane change to the empty
     # lane and driving on is safe.
     # Politeness 0: with MOBIL's z = 0.001 the car ahead may make way for an ego about to hit it.
-    overrides = dict(mobil={"politeness": 0.0}, traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20.0, 20.0]},
+    overrides = dict(mobil={"politeness": 0.0}, traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20.0, 20.0]},
                      ego={"initial_speed_mps": [25.0, 25.0]})
     env = make_env(**overrides)
 
@@ -61,7 +61,7 @@ def test_a_crash_scores_below_a_safe_run(make_env):
 
 def test_raw_eq_27_pays_for_crashing(make_env):
     """The documented trap: with the raw reward, the crash above scores *higher* than the safe run."""
-    env = make_env(reward={"normalise": False}, traffic={"vehicles_per_lane": 0}, ego={"initial_speed_mps": [25, 25]})
+    env = make_env(reward={"normalise": False}, traffic={"vehicles": 0}, ego={"initial_speed_mps": [25, 25]})
     env.reset(seed=0)
     per_step = env.reward_model.step_reward(env.reward_model.terms(False, 25.0, 1))
     assert per_step < 0

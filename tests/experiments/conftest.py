@@ -5,7 +5,7 @@ import yaml
 
 SMALL_AGENT = {
     "name": "smoke",
-    "env": {"config": None, "overrides": {"simulation": {"episode_s": 15.0}, "traffic": {"vehicles_per_lane": 4}}},
+    "env": {"config": None, "overrides": {"simulation": {"episode_s": 15.0}, "traffic": {"vehicles": 12}}},
     "network": {"kind": "dueling", "trunk": [32], "stream_units": 16, "aggregation": "max"},
     "dqn": {"batch_size": 16, "buffer_size": 2000, "warmup_frames": 32, "epsilon_anneal_frames": 300,
             "hard_update_period": 20},

@@ -24,7 +24,7 @@ def recording(make_env, tmp_path):
     """A 30 s reference-model episode, in which some cars change lanes (traffic.source stays reactive)."""
     path = tmp_path / "recorded.xml"
     info = _drive(make_env, path, [MetaAction.IDLE] * 30, seed=7, ego={"driver": "reference"},
-                  traffic={"vehicles_per_lane": 4, "gap_m": [60.0, 120.0],
+                  traffic={"placement": "per_lane", "vehicles_per_lane": 4, "gap_m": [60.0, 120.0],
                            "desired_speed_mps": [15.0, 30.0]})  # sparse, varied desired speeds: overtakes
     assert not info["collision"]
     fcd = read_fcd(path)

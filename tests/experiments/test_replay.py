@@ -25,7 +25,7 @@ def _episode(make_env, tmp_path, actions, **overrides):
 def test_metrics_from_fcd_agree_with_the_environment(make_env, tmp_path):
     actions = [MetaAction.SLOWER, MetaAction.LANE_RIGHT, MetaAction.IDLE, MetaAction.FASTER, MetaAction.IDLE,
                MetaAction.LANE_LEFT] + [MetaAction.IDLE] * 6
-    info, lane_changes = _episode(make_env, tmp_path, actions, traffic={"vehicles_per_lane": 3})
+    info, lane_changes = _episode(make_env, tmp_path, actions, traffic={"vehicles": 9})
     m = fcd_metrics(read_fcd(tmp_path / "fcd.xml"))
     assert m["distance"] == pytest.approx(info["distance"], abs=1e-3)
     assert m["mean_speed"] == pytest.approx(info["mean_speed"], abs=1e-3)
@@ -37,7 +37,7 @@ def test_metrics_from_fcd_agree_with_the_environment(make_env, tmp_path):
 
 def test_collision_time_and_partner_from_fcd(make_env, tmp_path):
     info, _ = _episode(make_env, tmp_path, [MetaAction.FASTER] * 30,
-                       traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20, 20]},
+                       traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20, 20]},
                        mobil={"politeness": 0.0})
     assert info["collision"]
     m = fcd_metrics(read_fcd(tmp_path / "fcd.xml"))
@@ -47,7 +47,7 @@ def test_collision_time_and_partner_from_fcd(make_env, tmp_path):
 
 
 def test_replay_writes_metrics_picture_and_animation(make_env, tmp_path):
-    _episode(make_env, tmp_path, [MetaAction.IDLE] * 4, traffic={"vehicles_per_lane": 2})
+    _episode(make_env, tmp_path, [MetaAction.IDLE] * 4, traffic={"vehicles": 6})
     metrics, out = replay(tmp_path / "fcd.xml", tmp_path / "replay")
     assert json.loads((out / "metrics.json").read_text())["distance"] == pytest.approx(metrics["distance"])
     for name in ("space_time.png", "episode.gif"):

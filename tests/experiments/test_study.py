@@ -28,7 +28,7 @@ def experiment_yaml(tmp_path):
             "name": "tiny",
             "methods": {m: str(REPO / "configs" / "agent" / f"{m}.yaml") for m in ("dqn", "ddqn")},
             "seeds": [0, 1], "test_episodes": 2, "parallel_jobs": 2,
-            "adaptability": {"traffic": {"vehicles_per_lane": 12}},
+            "adaptability": {"traffic": {"vehicles": 36}},
             "quick": {"episodes": episodes, "seeds": [0], "test_episodes": 2, "episode_s": 8.0},
         }
         path = tmp_path / "experiment.yaml"

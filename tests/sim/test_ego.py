@@ -5,7 +5,7 @@ import pytest
 
 from highway_sumo.env.actions import MetaAction
 
-EMPTY_ROAD = {"traffic": {"vehicles_per_lane": 0}}
+EMPTY_ROAD = {"traffic": {"vehicles": 0}}
 
 
 def test_faster_and_slower_reach_their_target_speeds(make_env):
@@ -75,7 +75,7 @@ def test_lane_change_off_the_road_is_idle(make_env):
 
 
 def _one_car_per_lane(make_env):
-    return make_env(traffic={"vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20.0, 20.0]},
+    return make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0], "initial_speed_mps": [20.0, 20.0]},
                     ego={"initial_speed_mps": [25.0, 25.0]})
 
 
@@ -109,3 +109,15 @@ def test_no_teleports(make_env):
     for _ in range(30):
         env.sim.advance(20)
         assert env.sim.traci.simulation.getStartingTeleportNumber() == 0
+
+
+def test_a_finished_lane_change_frees_the_next_lane_action(make_env):
+    # The default 1 s lane change ends with the policy step: the next step may change lane again.
+    env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1})
+    env.reset(seed=1_000_000_003)
+    _, _, _, _, info = env.step(MetaAction.LANE_LEFT)
+    assert info["action"] == MetaAction.LANE_LEFT and info["lane"] == 2
+    assert env.sim.traci.vehicle.getLateralLanePosition("ego") == pytest.approx(0.0)
+    assert info["action_mask"][MetaAction.LANE_RIGHT] and not env.sim.ego_changing_lane()
+    _, _, _, _, info = env.step(MetaAction.LANE_RIGHT)
+    assert info["action"] == MetaAction.LANE_RIGHT and info["lane"] == 1 and info["lane_changes"] == 1

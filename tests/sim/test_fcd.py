@@ -12,7 +12,7 @@ def recorded(make_env, tmp_path):
     """One short episode recorded as XML, CSV and Parquet (the same seed and actions)."""
     paths = {}
     for fmt in ("xml", "csv", "parquet"):
-        env = make_env(fcd_output=tmp_path / f"fcd.{fmt}", traffic={"vehicles_per_lane": 2})
+        env = make_env(fcd_output=tmp_path / f"fcd.{fmt}", traffic={"vehicles": 6})
         env.reset(seed=1)
         for a in (MetaAction.SLOWER, MetaAction.SLOWER, MetaAction.IDLE):
             env.step(a)

@@ -24,7 +24,7 @@ def test_sumo_follower_accelerates_as_eq_1_2(make_env):
     # 20 m/s wanting 25 m/s. The follower's SUMO acceleration each step must be eq. (1)-(2) of the
     # state before that step.
     env = make_env(road={"lanes": 1}, traffic={
-        "vehicles_per_lane": 2, "initial_speed_mps": [20.0, 20.0], "desired_speed_mps": [25.0, 25.0],
+        "placement": "per_lane", "vehicles_per_lane": 2, "initial_speed_mps": [20.0, 20.0], "desired_speed_mps": [25.0, 25.0],
         "first_gap_m": [300.0, 300.0], "gap_m": [40.0, 40.0]})
     env.reset(seed=0)
     v, length = env.sim.traci.vehicle, env.config.vehicle.length_m

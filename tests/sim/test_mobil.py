@@ -59,7 +59,7 @@ def test_gain_below_threshold_is_refused():
 
 def _two_lane_env(make_env):
     env = make_env(road={"lanes": 2}, traffic={
-        "vehicles_per_lane": 2, "initial_speed_mps": [25.0, 25.0], "first_gap_m": [100.0, 100.0],
+        "placement": "per_lane", "vehicles_per_lane": 2, "initial_speed_mps": [25.0, 25.0], "first_gap_m": [100.0, 100.0],
         "gap_m": [20.0, 20.0]})
     env.reset(seed=0)
     v = env.sim.traci.vehicle

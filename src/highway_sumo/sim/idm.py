@@ -37,3 +37,9 @@ class Idm:
             return self.a_max * (1.0 - free)
         gap = max(gap, 1e-6)
         return self.a_max * (1.0 - free - (self.desired_gap(speed, leader_speed) / gap) ** 2)
+
+    def gap_for_acceleration(self, speed: float, desired_speed: float, leader_speed: float, accel: float) -> float:
+        """The bumper gap at which eq. (1) gives ``accel`` (< the free-road acceleration)."""
+        free = (speed / max(desired_speed, 1e-9)) ** self.delta
+        room = 1.0 - free - accel / self.a_max
+        return self.desired_gap(speed, leader_speed) / math.sqrt(max(room, 1e-12))

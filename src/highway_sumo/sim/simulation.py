@@ -22,7 +22,7 @@ from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import (
-    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, SpawnedVehicle, decision_period_steps,
+    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, EgoStart, SpawnedVehicle, decision_period_steps,
     plan_traffic,
 )
 
@@ -110,13 +110,13 @@ class HighwaySimulation:
             if recorded_ego is not None:  # the ego starts as it did in the recording
                 ego_lane, self.ego_start, ego_speed = recorded_ego.lane, recorded_ego.position, recorded_ego.speed
         else:
-            traffic = plan_traffic(cfg, rng, self.ego_start)
+            traffic = plan_traffic(cfg, rng, EgoStart(ego_lane, self.ego_start, ego_speed))
         beyond = [c for c in traffic if c.position > cfg.road.length_m]
         if beyond:
             raise SumoError(
                 f"{len(beyond)} of {len(traffic)} cars do not fit on the road: the last would start at "
                 f"{max(c.position for c in beyond):.0f} m but road.length_m is {cfg.road.length_m:g}; "
-                "lower traffic.vehicles_per_lane or traffic.gap_m, or lengthen the road"
+                "lower traffic.vehicles (or vehicles_per_lane), raise traffic.density, or lengthen the road"
             )
         lc_mode = LANE_CHANGE_MODE_MOBIL if cfg.mobil.model == "mobil" else LANE_CHANGE_MODE_LC2013
         for car in traffic:
@@ -153,7 +153,7 @@ class HighwaySimulation:
             raise SumoError(
                 f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles where planned at t = 0 "
                 f"({', '.join(missing[:5])}{'...' if len(missing) > 5 else ''}); the scenario would be thinner "
-                "than configured: check road.length_m against traffic.vehicles_per_lane and the gaps"
+                "than configured: check road.length_m against the traffic count and spacing"
             )
 
     # ----------------------------------------------------------------------------- state
@@ -248,8 +248,6 @@ class HighwaySimulation:
         reference = self.config.ego.driver == "reference"
         destination = self.config.road.destination
         for _ in range(steps):
-            for vid in [vid for vid, m in self.maneuvers.items() if m.end_step <= self.step_index]:
-                del self.maneuvers[vid]
             snap = self.snapshot() if reference else None
             snap = self._traffic_decisions(snap)
             speed = v.getSpeed(EGO_ID)
@@ -267,6 +265,9 @@ class HighwaySimulation:
                 self.recorded.apply(self.traci, self.step_index, set(v.getIDList()))
             self.traci.simulationStep()
             self.step_index += 1
+            # Forget a finished lane change at once, so that the next meta-action may start another.
+            for vid in [vid for vid, m in self.maneuvers.items() if m.end_step <= self.step_index]:
+                del self.maneuvers[vid]
             self.ego_speed_sum += v.getSpeed(EGO_ID)
             out.steps += 1
             out.accelerations.append(accel)
