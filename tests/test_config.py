@@ -62,3 +62,20 @@ def test_bad_yaml_names_file_and_line(tmp_path):
         load_yaml(bad)
     with pytest.raises(ConfigError, match="cannot read"):
         load_yaml(tmp_path / "missing.yaml")
+
+
+def test_agent_config_inherits_from_its_base(tmp_path):
+    from highway_sumo.config import load_agent_config
+
+    base, _ = load_agent_config(REPO / "configs/agent/ddqn.yaml")
+    child, env = load_agent_config(REPO / "configs/agent/ddqn_gamma95.yaml")
+    assert child.dqn.gamma == 0.95 and child.name == "ddqn_gamma95"
+    assert child.model_copy(update={"name": base.name, "dqn": base.dqn}) == base and env == EnvConfig()
+    sub = tmp_path / "mine.yaml"  # a base in another folder; its env path still resolves
+    sub.write_text(f"base: {REPO / 'configs/agent/ddqn.yaml'}\nname: mine\ntraining:\n  episodes: 7\n")
+    mine, env = load_agent_config(sub)
+    assert mine.training.episodes == 7 and mine.dqn == base.dqn and env == EnvConfig()
+    loop = tmp_path / "loop.yaml"
+    loop.write_text("base: loop.yaml\n")
+    with pytest.raises(ConfigError, match="includes itself"):
+        load_agent_config(loop)

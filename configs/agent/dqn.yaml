@@ -23,11 +23,13 @@ dqn:
   grad_clip_norm: 10.0
   epsilon_start: 1.0
   epsilon_end: 0.05
+  epsilon_schedule: exponential  # rl-agents: 0.05 + 0.95 exp(-t / 6000); linear: torchrl's, 0.05 at frame 6000
   epsilon_anneal_frames: 6000
   prioritized_replay: false
   priority_alpha: 0.6
   priority_beta: 0.4
   n_step: 1
+  mask_actions: false       # true: explore and choose among meaningful actions only
 training:
   episodes: 2000
   seed: 0

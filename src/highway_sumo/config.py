@@ -8,6 +8,7 @@ Unknown keys and out-of-range values raise one :class:`ConfigError` that names t
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any, Literal, Mapping
 
@@ -388,7 +389,16 @@ class DqnConfig(_Section):
     grad_clip_norm: float | None = Field(10.0, gt=0)
     epsilon_start: float = Field(1.0, ge=0, le=1)
     epsilon_end: float = Field(0.05, ge=0, le=1)
-    epsilon_anneal_frames: int = Field(6000, ge=1)
+    epsilon_schedule: Literal["exponential", "linear"] = Field(
+        "exponential", description="exponential: eps_end + (eps_start - eps_end) exp(-t / epsilon_anneal_frames), "
+        "rl-agents' EpsilonGreedy, whose tau = 6000 the paper's values match; linear: eps_end reached at frame "
+        "epsilon_anneal_frames (torchrl's EGreedyModule)"
+    )
+    epsilon_anneal_frames: int = Field(6000, ge=1, description="exponential: time constant tau; linear: length")
+    mask_actions: bool = Field(
+        False, description="exploration and the greedy choice consider only the meaningful actions of "
+        "info['action_mask'] (a meaningless one acts as IDLE anyway)"
+    )
     prioritized_replay: bool = False
     priority_alpha: float = Field(0.6, ge=0)
     priority_beta: float = Field(0.4, ge=0)
@@ -422,10 +432,27 @@ class AgentConfig(_Section):
     evaluation: EvaluationConfig = EvaluationConfig()
 
 
+def _agent_yaml(path: Path, top_dir: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """An agent YAML with its ``base:`` chain merged under it (``base`` relative to the file naming it).
+    An ``env.config`` set in a base file is rewritten relative to ``top_dir``, the folder of the YAML loaded."""
+    data = load_yaml(path)
+    env = data.get("env")
+    if isinstance(env, dict) and isinstance(env.get("config"), str):
+        data["env"] = dict(env, config=os.path.relpath(path.parent / env["config"], top_dir))
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    base_path = (path.parent / str(base)).resolve()
+    if base_path in seen:
+        raise ConfigError(f"{path}: base {base} includes itself")
+    return _merge(_agent_yaml(base_path, top_dir, (*seen, base_path)), data)
+
+
 def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, EnvConfig]:
-    """An agent YAML and the env config it names (resolved relative to the YAML's folder)."""
+    """An agent YAML (which may name a ``base:`` YAML it changes) and the env config it names
+    (resolved relative to the YAML that names it)."""
     path = Path(path)
-    data = _merge(load_yaml(path), overrides)
+    data = _merge(_agent_yaml(path.resolve(), path.resolve().parent), overrides)
     try:
         agent = AgentConfig.model_validate(data)
     except ValidationError as err:

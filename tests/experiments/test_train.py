@@ -115,3 +115,12 @@ def test_evaluation_of_a_checkpoint_and_of_the_reference(agent_yaml, tmp_path):
 def test_training_seeds_are_refused_for_evaluation(tmp_path):
     with pytest.raises(ConfigError, match="training range"):
         evaluate("reference", seeds=[5], out_dir=tmp_path)
+
+
+def test_masked_training_and_evaluation_run_end_to_end(agent_yaml, tmp_path):
+    # The action mask travels from info through the collector, the replay buffer and the loss.
+    agent, env = load_agent_config(agent_yaml(dqn={"mask_actions": True, "double_dqn": True}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    assert torch.load(run.checkpoint, weights_only=False)["updates"] > 0
+    _, out = evaluate(str(run.root), episodes=2, out_dir=tmp_path / "eval")
+    assert len(pd.read_csv(out / "episodes.csv")) == 2

@@ -67,18 +67,47 @@ class DqnAgent:
         self.replay.load_state_dict(state["replay"])
 
 
+class ExponentialEGreedy(EGreedyModule):
+    """Epsilon-greedy with rl-agents' schedule: eps = eps_end + (eps_init - eps_end) exp(-t / tau),
+    t the frames collected so far (torchrl's EGreedyModule anneals linearly)."""
+
+    def __init__(self, spec, eps_init: float, eps_end: float, tau: int, **kwargs):
+        super().__init__(spec, eps_init=eps_init, eps_end=eps_end, annealing_num_steps=tau, **kwargs)
+        self.register_buffer("frames_seen", torch.zeros((), dtype=torch.float64))
+
+    def step(self, frames: int = 1) -> None:
+        self.frames_seen += frames
+        decay = torch.exp(-self.frames_seen / self.annealing_num_steps).to(self.eps.dtype)
+        self.eps.data.copy_(self.eps_end + (self.eps_init - self.eps_end) * decay)
+
+
+ACTION_MASK_KEY = "action_mask"
+
+
 def build_actor(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> QValueActor:
-    """The greedy Q-value actor: argmax over the Q-network's outputs."""
+    """The greedy Q-value actor: argmax over the Q-network's outputs (over the meaningful actions
+    only, read from ``action_mask``, with ``dqn.mask_actions``)."""
     qnet = build_qnet(config.network, observation_shape, int(action_spec.n))
-    return QValueActor(qnet, in_keys=["observation"], spec=action_spec, action_space="categorical")
+    mask_key = ACTION_MASK_KEY if config.dqn.mask_actions else None
+    return QValueActor(qnet, in_keys=["observation"], spec=action_spec, action_space="categorical",
+                       action_mask_key=mask_key)
+
+
+def build_exploration(config: AgentConfig, action_spec) -> EGreedyModule:
+    dqn = config.dqn
+    mask_key = ACTION_MASK_KEY if dqn.mask_actions else None
+    if dqn.epsilon_schedule == "exponential":
+        return ExponentialEGreedy(action_spec, dqn.epsilon_start, dqn.epsilon_end, dqn.epsilon_anneal_frames,
+                                  action_mask_key=mask_key)
+    return EGreedyModule(action_spec, eps_init=dqn.epsilon_start, eps_end=dqn.epsilon_end,
+                         annealing_num_steps=dqn.epsilon_anneal_frames, action_mask_key=mask_key)
 
 
 def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> DqnAgent:
     """``action_spec``: the per-env (unbatched) categorical action spec."""
     dqn = config.dqn
     actor = build_actor(config, observation_shape, action_spec)
-    greedy = EGreedyModule(action_spec, eps_init=dqn.epsilon_start, eps_end=dqn.epsilon_end,
-                           annealing_num_steps=dqn.epsilon_anneal_frames)
+    greedy = build_exploration(config, action_spec)
     loss = DQNLoss(actor, loss_function=dqn.loss, delay_value=True, double_dqn=dqn.double_dqn,
                    action_space=action_spec)
     loss.make_value_estimator(gamma=dqn.gamma)

@@ -16,7 +16,9 @@ from torchrl.data import Unbounded
 from torchrl.envs import GymWrapper
 from torchrl.envs.gym_like import default_info_dict_reader
 
+from highway_sumo.agents.dqn import ACTION_MASK_KEY
 from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
+from highway_sumo.env.actions import N_ACTIONS
 
 # info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
@@ -34,14 +36,17 @@ INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
 
 
 class InfoReader(default_info_dict_reader):
-    """Copies the metrics of ``info`` into the tensordict with fixed dtypes."""
+    """Copies the metrics of ``info`` and its action mask into the tensordict with fixed dtypes."""
 
     def __init__(self) -> None:
-        super().__init__(list(INFO_KEYS), spec={k: Unbounded((), dtype=d) for k, (_, d) in INFO_KEYS.items()})
+        spec = {k: Unbounded((), dtype=d) for k, (_, d) in INFO_KEYS.items()}
+        spec[ACTION_MASK_KEY] = Unbounded((N_ACTIONS,), dtype=torch.bool)
+        super().__init__([*INFO_KEYS, ACTION_MASK_KEY], spec=spec)
 
     def __call__(self, info: dict[str, Any], tensordict):
         for key, (source, dtype) in INFO_KEYS.items():
             tensordict.set(key, torch.as_tensor(info[source], dtype=dtype))
+        tensordict.set(ACTION_MASK_KEY, torch.as_tensor(info["action_mask"], dtype=torch.bool))
         return tensordict
 
 

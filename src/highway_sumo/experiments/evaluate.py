@@ -21,7 +21,7 @@ import torch
 from scipy import stats
 from tensordict import TensorDict
 
-from highway_sumo.agents.dqn import build_actor
+from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, make_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
@@ -51,7 +51,8 @@ def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], En
 
     def act(obs: np.ndarray, info: dict) -> int:
         with torch.no_grad():
-            td = actor(TensorDict({"observation": torch.as_tensor(obs)}, batch_size=[]))
+            td = actor(TensorDict({"observation": torch.as_tensor(obs),
+                                   ACTION_MASK_KEY: torch.as_tensor(info["action_mask"])}, batch_size=[]))
         return int(td["action"])
 
     return act, env_config, agent_config.name
