@@ -1,14 +1,18 @@
-# The study of the paper, done properly: both agents with the paper protocol for several seeds,
-# evaluated with the reference model on the same held-out test seeds (keys in src/highway_sumo/config.py).
+# The study of the paper on the faithful scenario: both agents with the paper protocol and the best
+# configuration found, for several seeds, evaluated with the reference model on the same held-out
+# test seeds (keys in src/highway_sumo/config.py). Methods may differ in what the agent observes,
+# never in the scenario.
 name: paper
 methods:
+  ddqn_best: ../agent/ddqn_best.yaml   # listed first so that its runs start first
   dqn: ../agent/dqn.yaml
   ddqn: ../agent/ddqn.yaml
 seeds: [0, 1, 2]
 test_episodes: 50
-adaptability:               # section IV.C: a similar, unseen scenario
+adaptability:               # beyond the paper: denser, slower traffic than any training episode
   traffic:
-    vehicles_per_lane: 14   # denser traffic
+    vehicles: 40
+    density: 1.5
     initial_speed_mps: [17.0, 21.0]
 parallel_jobs: 2
 quick:                      # --quick: the same pipeline in minutes

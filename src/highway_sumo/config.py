@@ -249,6 +249,12 @@ class RewardConfig(_Section):
     credit_remaining_on_arrival: bool = Field(
         True, description="on arrival, credit the remaining steps at the arrival step's reward"
     )
+    headway_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: each step loses headway_weight * "
+        "max(0, 1 - THW / headway_threshold_s), THW the time gap to the leader in the ego's lane; "
+        "0 = the paper's reward. info['normalised_reward'] stays eq. (27) alone"
+    )
+    headway_threshold_s: float = Field(1.5, gt=0, description="time gap below which the headway term acts")
 
 
 class EnvConfig(_Section):

@@ -66,3 +66,26 @@ def test_raw_eq_27_pays_for_crashing(make_env):
     per_step = env.reward_model.step_reward(env.reward_model.terms(False, 25.0, 1))
     assert per_step < 0
     assert 5 * per_step + env.reward_model.step_reward(env.reward_model.terms(True, 25.0, 1)) > 100 * per_step
+
+
+def test_headway_term_is_off_by_default_and_grows_as_the_gap_shrinks():
+    assert Reward(make_config()).headway_penalty(0.2) == 0.0
+    r = Reward(make_config(reward={"headway_weight": 0.5, "headway_threshold_s": 1.5}))
+    assert r.headway_penalty(float("inf")) == 0.0 and r.headway_penalty(2.0) == 0.0
+    assert r.headway_penalty(0.75) == pytest.approx(0.25) and r.headway_penalty(0.0) == pytest.approx(0.5)
+
+
+def test_headway_term_shapes_the_reward_but_not_the_reported_one(make_env):
+    # Following a car 30 m ahead at 25 m/s: a time gap of 1.2 s, inside the 1.5 s threshold.
+    traffic = {"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0],
+               "initial_speed_mps": [25.0, 25.0]}
+    rewards = {}
+    for weight in (0.0, 0.5):
+        env = make_env(traffic=traffic, ego={"initial_speed_mps": [25.0, 25.0]}, reward={"headway_weight": weight})
+        env.reset(seed=0)
+        _, rewards[weight], _, _, info = env.step(MetaAction.IDLE)
+        gap = env.sim.vehicle_table().ego_time_gap(env.config.vehicle.length_m)
+        assert 0.5 < gap < 1.5
+        assert info["normalised_reward"] == pytest.approx(rewards[0.0])
+        env.close()
+    assert rewards[0.5] == pytest.approx(rewards[0.0] - 0.5 * (1 - gap / 1.5), abs=1e-9)

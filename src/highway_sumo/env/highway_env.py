@@ -74,13 +74,16 @@ class HighwaySumoEnv(gym.Env):
             executed = self._reference_action(result, speed_before, sim.ego_speed())
 
         speed, lane = sim.ego_speed(), sim.ego_lane()
+        table = sim.vehicle_table()
         terms = self.reward_model.terms(result.collision is not None, speed, lane)
         reward = self.reward_model.step_reward(terms)
+        if self.config.reward.headway_weight > 0:
+            reward -= self.reward_model.headway_penalty(table.ego_time_gap(self.config.vehicle.length_m))
         remaining = self.config.simulation.max_policy_steps - self._policy_steps
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
         terminated = result.collision is not None or result.arrived
         truncated = not terminated and remaining <= 0
-        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
+        obs = self.observer.observe(table, sim.ego_start)
         info = self._info(executed, result, terms, arrival_bonus)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 

@@ -15,6 +15,11 @@ Arrival: with a positive step reward, reaching the destination early would lose 
 steps. With ``credit_remaining_on_arrival`` (default) the arrival step also earns the remaining
 steps at its own reward, so arriving is worth what driving on like that would have been. The
 paper road (5000 m) is not reached within 100 s at 40 m/s anyway.
+
+Headway (``headway_weight`` > 0, off by default): a shaping term beyond the paper, for training
+only: each step loses up to ``headway_weight`` as the time gap to the leader shrinks below
+``headway_threshold_s``. ``info["normalised_reward"]``, from which every reported return is
+summed, stays eq. (27) alone, so shaped and unshaped agents compare on the paper's reward.
 """
 
 from __future__ import annotations
@@ -58,6 +63,12 @@ class Reward:
 
     def step_reward(self, terms: RewardTerms) -> float:
         return self.normalised(terms) if self.weights.normalise else terms.raw
+
+    def headway_penalty(self, time_gap_s: float) -> float:
+        """The optional term beyond eq. (27): grows linearly as the time gap to the leader falls
+        below ``headway_threshold_s`` (inf = no leader)."""
+        w = self.weights
+        return w.headway_weight * max(0.0, 1.0 - time_gap_s / w.headway_threshold_s)
 
     def arrival_bonus(self, step_reward: float, remaining_steps: int) -> float:
         if not self.weights.credit_remaining_on_arrival:

@@ -136,17 +136,26 @@ class StudyPlan:
     seeds: tuple[int, ...] = field(init=False)
     test_episodes: int = field(init=False)
     env: EnvConfig = field(init=False)  # the scenario every method and the reference drive in
+    method_envs: dict[str, EnvConfig] = field(init=False)  # the same scenario, each method's observation
 
     def __post_init__(self) -> None:
         q = self.experiment.quick
         self.seeds = q.seeds if self.quick else self.experiment.seeds
         self.test_episodes = q.test_episodes if self.quick else self.experiment.test_episodes
-        envs = {name: env for name, (_, env) in self.methods.items()}
+        envs = {name: self._quick(env) for name, (_, env) in self.methods.items()}
         first = next(iter(envs.values()))
-        if any(env != first for env in envs.values()):
-            raise ValueError("every method of an experiment must drive in the same env configuration")
-        self.env = make_config(first.model_dump(mode="json"), **{"simulation.episode_s": q.episode_s}) \
-            if self.quick else first
+        differ = [name for name, env in envs.items() if _scenario(env) != _scenario(first)]
+        if differ:
+            raise ValueError(f"method {differ[0]} drives in another scenario than {next(iter(envs))}: the methods of "
+                             "an experiment may differ in observation, ego.target_speeds_mps and the headway "
+                             "reward term only")
+        self.method_envs = envs
+        self.env = first  # the scenario; the reference drives in it
+
+    def _quick(self, env: EnvConfig) -> EnvConfig:
+        if not self.quick:
+            return env
+        return make_config(env.model_dump(mode="json"), **{"simulation.episode_s": self.experiment.quick.episode_s})
 
     def agent(self, method: str, seed: int) -> AgentConfig:
         agent = self.methods[method][0]
@@ -184,8 +193,9 @@ def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentC
     try:
         # 1. training runs, the reference on the training seeds, the reference on the test seeds
         calls: list[tuple[Callable, tuple]] = [
-            (train_job, (plan.agent(m, s).model_dump(mode="json"), env_data, str(plan.run_dir(m, s))))
-            for m in plan.methods for s in plan.seeds
+            (train_job, (plan.agent(m, s).model_dump(mode="json"), plan.method_envs[m].model_dump(mode="json"),
+                         str(plan.run_dir(m, s))))
+            for s in plan.seeds for m in plan.methods  # seed-major: every method has a first run early
         ]
         calls += [(reference_curve_job, (env_data, s, plan.episodes, str(plan.out / "reference" / f"curve_seed{s}.csv")))
                   for s in plan.seeds]
@@ -226,6 +236,17 @@ def _featured_episodes(plan: StudyPlan) -> dict[str, tuple[str, int]]:
         if "collision" not in featured and len(crashed):
             featured["collision"] = (policy, int(crashed.iloc[0]["seed"]))
     return featured
+
+
+def _scenario(env: EnvConfig) -> dict:
+    """What the reference and every method must share: the env config less what only the agent sees
+    (observation, the target-speed grid of its meta-actions, the headway shaping of its reward)."""
+    data = env.model_dump(mode="json")
+    data.pop("observation")
+    data["ego"].pop("target_speeds_mps")
+    for key in ("headway_weight", "headway_threshold_s"):
+        data["reward"].pop(key)
+    return data
 
 
 def _describe(plan: StudyPlan) -> str:

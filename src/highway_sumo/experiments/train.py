@@ -1,7 +1,7 @@
 """Headless DQN / dueling DQN training with torchrl.
 
-The environments run in worker processes (torchrl ParallelEnv, one SUMO each); the collector
-gathers ``frames_per_batch`` frames with the epsilon-greedy policy, they go to the replay buffer,
+The environment runs in this process, or with several workers in worker processes (torchrl
+ParallelEnv, one SUMO each); the collector gathers ``frames_per_batch`` frames with the epsilon-greedy policy, they go to the replay buffer,
 and ``updates_per_frame`` gradient steps follow per frame collected. Each finished episode
 appends one row to ``metrics.csv``; a checkpoint (networks, optimiser, epsilon, replay buffer,
 seed positions) is written every ``checkpoint_every_episodes`` and at the end, and ``--resume``
@@ -99,7 +99,9 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
         functools.partial(make_training_env, env_config.model_dump(mode="json"), tr.seed, w, tr.workers, start_index[w])
         for w in range(tr.workers)
     ]
-    env = ParallelEnv(tr.workers, factories)
+    # One worker runs in this process (no pipes: about 1.8x the frames/s of a one-worker ParallelEnv);
+    # several run in worker processes, libsumo allowing one simulation per process.
+    env = factories[0]() if tr.workers == 1 else ParallelEnv(tr.workers, factories)
     frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
     collector = Collector(env, agent.explore, frames_per_batch=frames, total_frames=-1,
                           auto_register_policy_transforms=False)
@@ -175,6 +177,7 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
         if episodes_done < tr.episodes:
             collector, env = make_collector(agent, env_config, agent_config, start_index)
         for batch in (collector if collector is not None else ()):
+            batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers, time]
             agent.store(batch)
             n = batch.numel()
             frames += n

@@ -7,6 +7,7 @@ simulation steps; it reports collisions, arrival and the state of every vehicle.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -54,6 +55,14 @@ class VehicleTable:
     vx: np.ndarray
     vy: np.ndarray
     lane: np.ndarray
+
+    def ego_time_gap(self, vehicle_length: float) -> float:
+        """Bumper gap to the nearest leader in the ego's lane over the ego's speed (inf: none)."""
+        ahead = (self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])
+        if not ahead.any():
+            return math.inf
+        gap = float(self.x[1:][ahead].min()) - vehicle_length - float(self.x[0])
+        return max(gap, 0.0) / max(float(self.vx[0]), 0.1)
 
 
 class HighwaySimulation:

@@ -1,0 +1,18 @@
+# The best DQN-family configuration found (issue 8): dueling DQN plus the levers of the ablation in
+# docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; the README says why.
+base: ddqn.yaml
+name: ddqn_best
+env:
+  overrides:
+    observation:
+      layout: lanes            # leader and follower in the left, own and right lanes
+    reward:
+      headway_weight: 0.5      # training only: a time gap under 1.5 s costs up to 0.5 a step
+dqn:
+  gamma: 0.95                  # the paper's 0.8 sees ~5 s ahead: too short to value not crashing
+  double_dqn: true
+  mask_actions: true
+  batch_size: 128
+  buffer_size: 50000
+  updates_per_frame: 0.25      # one gradient step every 4 frames (Stable-Baselines3's default train_freq)
+  hard_update_period: 100
