@@ -55,3 +55,12 @@ def test_replay_of_a_truncated_fcd_is_one_line_error(tmp_path):
     cut.write_text('<fcd-export>\n    <timestep time="0.00">\n        <vehicle id="ego" x="1.0" y="2.0"')
     proc = run_cli("replay", str(cut), "--no-animation")
     assert proc.returncode == 2 and "cut.xml: truncated" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_evaluate_set_takes_key_value_pairs(tmp_path):
+    proc = run_cli("evaluate", "--policy", "reference", "--set", "traffic.density", "--out", str(tmp_path))
+    assert proc.returncode == 2 and "expected KEY=VALUE" in proc.stderr and "Traceback" not in proc.stderr
+    proc = run_cli("evaluate", "--policy", "reference", "--episodes", "1", "--set", "traffic.vehicles=3",
+                   "--set", "simulation.episode_s=3", "--out", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "episodes.csv").read_text().count("\n") == 2

@@ -15,6 +15,7 @@ adaptability:               # beyond the paper: denser, slower traffic than any 
     density: 1.5
     initial_speed_mps: [17.0, 21.0]
 parallel_jobs: 2
+reference_curve_episodes: 200  # the reference does not learn: its level in Fig. 5-7
 quick:                      # --quick: the same pipeline in minutes
   episodes: 20
   seeds: [0]

@@ -49,11 +49,26 @@ def _cmd_train(args: argparse.Namespace) -> None:
     print(Path(run.summary).read_text())
 
 
+def _settings(pairs: list[str]) -> dict:
+    """``KEY=VALUE`` pairs as dotted overrides, each VALUE read as YAML (numbers, lists, null...)."""
+    import yaml
+
+    from highway_sumo.errors import ConfigError
+
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"--set {pair!r}: expected KEY=VALUE, e.g. traffic.density=1.5")
+        out[key] = yaml.safe_load(value)
+    return out
+
+
 def _cmd_evaluate(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.evaluate import evaluate
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
-                            out_dir=args.out, env_config=args.config)
+                            out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set))
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"tables in {out}")
 
@@ -96,7 +111,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
     p.add_argument("--fcd", default=None, help="write FCD per episode into this folder")
     p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation)")
-    p.add_argument("--config", default=None, help="env YAML for the reference model (default: paper)")
+    p.add_argument("--config", default=None, help="env YAML: the scenario (default: the run's own, or the paper's "
+                   "for the reference); a run keeps its observation and speed grid")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override an env key of the scenario, e.g. --set traffic.density=1.5 (repeatable)")
     p.set_defaults(func=_cmd_evaluate)
 
     p = sub.add_parser("replay", help="metrics, a space-time picture and an animation from an FCD file")

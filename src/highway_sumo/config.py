@@ -491,6 +491,10 @@ class ExperimentConfig(_Section):
         description="env overrides of the similar but unseen scenario (section IV.C)",
     )
     parallel_jobs: int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
+    reference_curve_episodes: int = Field(
+        200, ge=1, description="training seeds the reference model drives per run seed, for the reference level in "
+        "Fig. 5-7 (it does not learn: a few hundred episodes give its level)"
+    )
     quick: QuickConfig = QuickConfig()
 
     @model_validator(mode="after")

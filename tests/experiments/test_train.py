@@ -124,3 +124,21 @@ def test_masked_training_and_evaluation_run_end_to_end(agent_yaml, tmp_path):
     assert torch.load(run.checkpoint, weights_only=False)["updates"] > 0
     _, out = evaluate(str(run.root), episodes=2, out_dir=tmp_path / "eval")
     assert len(pd.read_csv(out / "episodes.csv")) == 2
+
+
+def test_a_trained_policy_drives_in_another_scenario(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml(env={"overrides": {"simulation": {"episode_s": 5.0},
+                                                                 "observation": {"layout": "lanes"}}}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    other = tmp_path / "dense.yaml"
+    other.write_text("simulation:\n  episode_s: 5.0\ntraffic:\n  vehicles: 40\n  density: 1.5\n")
+    _, out = evaluate(str(run.root), episodes=2, env_config=other, out_dir=tmp_path / "dense")
+    assert len(pd.read_csv(out / "episodes.csv")) == 2  # the run's lanes observation, the denser scenario
+    _, out = evaluate(str(run.root), episodes=1, env_overrides={"traffic.vehicles": 9}, out_dir=tmp_path / "nine")
+    assert len(pd.read_csv(out / "episodes.csv")) == 1
+    clash = tmp_path / "clash.yaml"
+    clash.write_text("observation:\n  vehicles: 8\n")
+    with pytest.raises(ConfigError, match="observation differs from the trained policy"):
+        evaluate(str(run.root), episodes=1, env_config=clash, out_dir=tmp_path / "x")
+    with pytest.raises(ConfigError, match="overrides change observation"):
+        evaluate(str(run.root), episodes=1, env_overrides={"observation.layout": "nearest"}, out_dir=tmp_path / "y")

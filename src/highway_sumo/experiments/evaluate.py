@@ -5,7 +5,8 @@ agents/torchrl_env.py), so the two sets are disjoint by construction. The refere
 every trained policy see the same seeds, hence the very same initial traffic.
 
 Writes into the output folder: ``episodes.csv`` (one row per episode), ``actions.csv`` (every
-step: the paper's Fig. 8), ``summary.csv`` (mean and 95% t-interval per metric) and
+step: the paper's Fig. 8), ``summary.csv`` (mean and 95% interval per metric: Wilson for the collision rate, bootstrap otherwise;
+see experiments/statistics.py) and
 ``evaluation.json`` (the test time of Table I), plus FCD per episode on request.
 """
 
@@ -18,15 +19,15 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 import torch
-from scipy import stats
 from tensordict import TensorDict
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
-from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, make_config
+from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, load_yaml, make_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
 from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, write_json
+from highway_sumo.experiments.statistics import summarise
 from highway_sumo.experiments.train import env_spaces, machine_description
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
@@ -58,16 +59,33 @@ def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], En
     return act, env_config, agent_config.name
 
 
-def confidence_table(episodes: pd.DataFrame, metrics: Sequence[str] = SUMMARY_METRICS) -> pd.DataFrame:
-    """Mean and 95% Student-t interval of each metric over episodes."""
-    rows = []
-    n = len(episodes)
-    for m in metrics:
-        x = episodes[m].astype(float).to_numpy()
-        mean = float(np.mean(x))
-        half = float(stats.t.ppf(0.975, n - 1) * np.std(x, ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
-        rows.append({"metric": m, "mean": mean, "ci95_low": mean - half, "ci95_high": mean + half, "n": n})
-    return pd.DataFrame(rows)
+AGENT_VIEW = ("observation", "ego.target_speeds_mps")  # what a trained policy sees and does: kept from its run
+
+
+def _agent_view(config: EnvConfig) -> tuple:
+    return config.observation, config.ego.target_speeds_mps
+
+
+def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> EnvConfig:
+    """Another scenario for a trained policy: the scenario of ``other``, with the observation and the
+    target-speed grid of the run (a policy cannot see or act otherwise). ``other`` setting either to
+    something else is an error that names the key."""
+    source = str(other) if not isinstance(other, EnvConfig) else "the given env config"
+    data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(other)
+    default, trained = EnvConfig().model_dump(mode="json"), trained_in.model_dump(mode="json")
+    for key in AGENT_VIEW:
+        section, _, leaf = key.partition(".")
+        given, base, run_value = data.get(section, {}), default[section], trained[section]
+        if leaf:
+            given, base, run_value = given.get(leaf, base[leaf]), base[leaf], run_value[leaf]
+        else:
+            given = {**base, **given}
+        if given != base and given != run_value:
+            raise ConfigError(f"{source}: {key} differs from the trained policy's ({run_value}); a policy "
+                              "can only be evaluated with the observation and speed grid it was trained with")
+    merged = make_config(data, source=source)
+    return make_config(merged.model_dump(mode="json"), **{
+        "observation": trained["observation"], "ego.target_speeds_mps": trained["ego"]["target_speeds_mps"]})
 
 
 def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
@@ -75,7 +93,8 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
              fcd_format: str = "xml") -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or ``reference`` (driving in ``env_config``, default the paper scenario).
-    ``env_overrides`` change the scenario (e.g. the adaptability test). Returns the summary and the folder."""
+    A run drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
+    ``env_overrides`` change the scenario (e.g. the denser test). Returns the summary and the folder."""
     if policy == REFERENCE:
         if not isinstance(env_config, EnvConfig):
             env_config = load_config(env_config)
@@ -83,11 +102,15 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
         name, default_out, n_default = REFERENCE, Path("runs/reference/evaluation"), 50
     else:
         run = RunFolder(policy)
-        act, env_config, name = greedy_policy(run)
+        act, trained_in, name = greedy_policy(run)
+        env_config = trained_in if env_config is None else _same_agent_view(trained_in, env_config)
         overrides, default_out = {}, run.root / "evaluation"
         n_default = run.read_config()[0].evaluation.episodes
     if env_overrides:
         env_config = make_config(env_config.model_dump(mode="json"), **env_overrides)
+        if policy != REFERENCE and _agent_view(env_config) != _agent_view(trained_in):
+            raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW)}: a policy can only be evaluated "
+                              "with the observation and speed grid it was trained with")
     seed_list = held_out_seeds(episodes or n_default, seeds)
     out = Path(out_dir) if out_dir else default_out
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
@@ -107,7 +130,7 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
     test_time = time.perf_counter() - t0
 
     table = pd.DataFrame(rows)
-    summary = confidence_table(table)
+    summary = summarise([table], SUMMARY_METRICS)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "episodes.csv", table.to_csv(index=False))
     atomic_write_text(out / "actions.csv", pd.DataFrame(steps).to_csv(index=False))

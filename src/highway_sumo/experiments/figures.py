@@ -28,7 +28,7 @@ LANE_COLOURS = ["tab:green", "tab:blue", "tab:purple", "tab:brown", "tab:pink", 
 
 
 def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
-                       collision: float | None = None) -> Path:
+                       collision: float | None = None, title: str | None = None) -> Path:
     ego = fcd[fcd["id"] == EGO_ID].sort_values("time")
     ego_pos = ego.set_index("time")["pos"]
     others = fcd[fcd["id"] != EGO_ID].copy()
@@ -48,7 +48,8 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
         ax.plot([collision], [0.0], "rx", ms=14, mew=3, label=f"collision at {collision:.2f} s")
     ax.set_ylim(-window_m, window_m)
     ax.set_ylabel("position relative to the ego (m)")
-    ax.set_title(f"space-time diagram: ego and the {len(near_ids)} cars within {window_m:.0f} m of it")
+    heading = f"space-time diagram: ego and the {len(near_ids)} cars within {window_m:.0f} m of it"
+    ax.set_title(heading if title is None else f"{title}\n{heading}", fontsize=10)
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
     ax_lane.step(ego["time"], ego["lane_index"], where="post", color=EGO_COLOUR, lw=2)

@@ -85,7 +85,8 @@ def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
 
 
 def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
-           seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint()) -> tuple[dict, Path]:
+           seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint(),
+           title: str | None = None) -> tuple[dict, Path]:
     """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``."""
     from highway_sumo.experiments.figures import animate_episode, space_time_diagram
     from highway_sumo.experiments.run_files import write_json
@@ -99,7 +100,7 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     action_table = pd.read_csv(actions) if actions else None
     if action_table is not None and seed is not None:
         action_table = action_table[action_table["seed"] == seed]
-    space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"])
+    space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"], title=title)
     if animate:
         animate_episode(fcd, out / "episode.gif", footprint, actions=action_table)
     return metrics, out

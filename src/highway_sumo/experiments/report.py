@@ -17,12 +17,17 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from highway_sumo.env.actions import MetaAction  # noqa: E402
-from highway_sumo.experiments.evaluate import confidence_table  # noqa: E402
+from highway_sumo.env.reward import Reward  # noqa: E402
+from highway_sumo.experiments.evaluate import SUMMARY_METRICS  # noqa: E402
 from highway_sumo.experiments.replay import replay  # noqa: E402
 from highway_sumo.experiments.run_files import atomic_write_text  # noqa: E402
+from highway_sumo.experiments.statistics import SAFE_SPEED, summarise  # noqa: E402
+from highway_sumo.experiments.study import SCENARIOS  # noqa: E402
 from highway_sumo.experiments.train import machine_description  # noqa: E402
 
 ROLLING = 50
+SCENARIO_TITLES = {"paper": "paper scenario, held-out seeds (section IV.C)",
+                   "adaptability": "denser, slower traffic (beyond the paper)"}
 PAPER_TABLE_I = {"dqn": (8.0, 27.89), "ddqn": (6.0, 26.56)}  # training h, testing s
 PAPER_STOPS_COLLIDING = {"reference": 1950, "dqn": 1700, "ddqn": 1300}
 COLOURS = {"reference": "tab:gray", "dqn": "tab:blue", "ddqn": "tab:red"}
@@ -102,13 +107,15 @@ def _fig7(plan, curves, path: Path) -> tuple[Path, dict]:
 
 
 def _test_tables(plan) -> pd.DataFrame:
+    """Per scenario and method: pooled means with the intervals of experiments/statistics.py and the
+    per-seed means (the reference drives once, on the same test seeds)."""
     rows = []
-    for scenario in ("paper", "adaptability"):
+    for scenario in SCENARIOS:
         folders = {"reference": [plan.eval_dir("reference", None, scenario)]}
         folders.update({m: [plan.eval_dir(m, s, scenario) for s in plan.seeds] for m in plan.methods})
         for method, dirs in folders.items():
-            episodes = pd.concat([pd.read_csv(d / "episodes.csv") for d in dirs], ignore_index=True)
-            for r in confidence_table(episodes).to_dict("records"):
+            per_seed = [pd.read_csv(d / "episodes.csv") for d in dirs]
+            for r in summarise(per_seed, SUMMARY_METRICS).to_dict("records"):
                 rows.append({"scenario": scenario, "method": method, **r})
     return pd.DataFrame(rows)
 
@@ -135,20 +142,58 @@ def _fig8(plan, path: Path) -> Path:
     return path
 
 
+def _featured_seeds(plan) -> dict[str, int]:
+    """The test seeds of episodes A (Fig. 12, long car following) and B (Fig. 13, a collision)."""
+    seeds = {}
+    for label in ("car_following", "collision"):
+        fcds = sorted((plan.out / "fcd" / label).glob("fcd_*.xml"))
+        if fcds:
+            seeds[label] = int(fcds[0].stem.split("_")[-1])
+    return seeds
+
+
+def _fig10(plan, path: Path) -> Path:
+    """The paper's Fig. 10 as its text reads it: the reward accumulated step by step within the two
+    test episodes A and B it discusses, for every method (training seed ``plan.seeds[0]``)."""
+    reward = Reward(plan.env)
+    featured = _featured_seeds(plan)
+    fig, axes = plt.subplots(1, max(1, len(featured)), figsize=(11, 3.8), squeeze=False)
+    for ax, (label, test_seed) in zip(axes[0], featured.items()):
+        for method in ["reference", *plan.methods]:
+            seed = None if method == "reference" else plan.seeds[0]
+            actions = pd.read_csv(plan.eval_dir(method, seed, "paper") / "actions.csv")
+            steps = actions[actions["seed"] == test_seed]
+            per_step = [reward.normalised(reward.terms(bool(c), v, int(lane)))
+                        for c, v, lane in zip(steps["collision"], steps["speed"], steps["lane"])]
+            name = method if seed is None else f"{method} (seed {seed})"
+            ax.plot(steps["step"], np.cumsum(per_step), color=_colour(method), label=name)
+        letter = "A" if label == "car_following" else "B"
+        ax.set_title(f"episode {letter} (test seed {test_seed}: Fig. {12 if letter == 'A' else 13})", fontsize=9)
+        ax.set_xlabel("policy step (s)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0, 0].set_ylabel("accumulated normalised reward")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _fig11(results: pd.DataFrame, path: Path) -> Path:
     table = results[results["metric"] == "normalised_return"]
     methods = list(dict.fromkeys(table["method"]))
     fig, ax = plt.subplots(figsize=(7, 3.8))
     width = 0.38
-    for k, scenario in enumerate(("paper", "adaptability")):
+    for k, scenario in enumerate(SCENARIOS):
         t = table[table["scenario"] == scenario].set_index("method").loc[methods]
         x = np.arange(len(methods)) + (k - 0.5) * width
         ax.bar(x, t["mean"], width, yerr=[t["mean"] - t["ci95_low"], t["ci95_high"] - t["mean"]],
-               capsize=4, label=f"{scenario} scenario", color=["0.55", "0.8"][k], edgecolor="black")
+               capsize=4, label=SCENARIO_TITLES[scenario], color=["0.55", "0.8"][k], edgecolor="black")
     ax.set_xticks(np.arange(len(methods)), methods)
     ax.axhline(100, color="black", ls=":", lw=1)
     ax.set_ylabel("normalised test return (max 100)")
-    ax.set_title("normalised reward on held-out test seeds (95% interval)", fontsize=9)
+    ax.set_title("normalised reward on held-out test seeds (95% hierarchical bootstrap over seeds and episodes)",
+                 fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -175,7 +220,11 @@ def _replay_figures(plan, figures: Path) -> dict[str, Path]:
     for label, name in (("car_following", "fig12_car_following.png"), ("collision", "fig13_collision.png")):
         fcds = sorted((plan.out / "fcd" / label).glob("fcd_*.xml"))
         if fcds:
-            _, folder = replay(fcds[0], plan.out / "fcd" / label / "replay", animate=False)
+            method = json.loads((plan.out / "fcd" / label / "evaluation.json").read_text())["policy"]
+            who = method if method == "reference" else f"{method}, training seed {plan.seeds[0]}"
+            what = "long car following (A)" if label == "car_following" else "a collision (B)"
+            title = f"Fig. {name[3:5]}: {what}; {who}, test seed {fcds[0].stem.split('_')[-1]}"
+            _, folder = replay(fcds[0], plan.out / "fcd" / label / "replay", animate=False, title=title)
             target = figures / name
             target.write_bytes((folder / "space_time.png").read_bytes())
             out[label] = target
@@ -183,15 +232,31 @@ def _replay_figures(plan, figures: Path) -> dict[str, Path]:
 
 
 def _fmt(row) -> str:
+    if np.isnan(row["mean"]):
+        return "- (no episode)"
     return f"{row['mean']:.3g} [{row['ci95_low']:.3g}, {row['ci95_high']:.3g}]"
+
+
+def _fmt_rate(row) -> str:
+    return f"{row['mean']:.3g} [{row['ci95_low']:.3g}, {row['ci95_high']:.3g}] ({round(row['mean'] * row['n'])}/{row['n']})"
 
 
 def _verdict(a: dict, b: dict) -> str:
     """'a is higher than b' holds when their 95% intervals do not overlap in a's favour."""
+    if np.isnan(a["ci95_low"]) or np.isnan(b["ci95_low"]):
+        return "not shown (too few episodes to compare)"
     if a["ci95_low"] > b["ci95_high"]:
         return "agrees"
     if a["ci95_high"] < b["ci95_low"]:
         return "does not agree (the opposite holds)"
+    return "not shown (the 95% intervals overlap)"
+
+
+def _no_more_collisions(a: dict, b: dict) -> str:
+    if a["mean"] <= b["mean"]:
+        return "agrees"
+    if a["ci95_low"] > b["ci95_high"]:
+        return "does not agree"
     return "not shown (the 95% intervals overlap)"
 
 
@@ -208,8 +273,7 @@ def write_figures_and_report(plan) -> Path:
     _fig8(plan, figures / "fig8_actions.png")
     _curve_figure(plan, curves, figures / "fig9_td_error.png", [("mean_abs_td_error", "mean |TD error|")],
                   "mean Q discrepancy (|TD error|) during training", methods=list(plan.methods))
-    _curve_figure(plan, curves, figures / "fig10_accumulated_reward.png", [("return", "accumulated return")],
-                  "accumulated reward over training", cumulative=True)
+    _fig10(plan, figures / "fig10_accumulated_reward.png")
     results = _test_tables(plan)
     atomic_write_text(plan.out / "test_results.csv", results.to_csv(index=False))
     _fig11(results, figures / "fig11_test_reward.png")
@@ -225,23 +289,35 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
     get = lambda sc, m, metric: results[(results.scenario == sc) & (results.method == m) &  # noqa: E731
                                         (results.metric == metric)].iloc[0].to_dict()
     methods = ["reference", *plan.methods]
+    n_test = plan.test_episodes * len(plan.seeds)
     lines = [
         f"# {plan.experiment.name}: the study of Liao et al. on SUMO{' (quick run)' if plan.quick else ''}",
         "",
         f"Machine: {machine_description()}. Methods: {', '.join(methods)}; training seeds {list(plan.seeds)}, "
         f"{plan.episodes} training episodes each; {plan.test_episodes} held-out test seeds (>= 1e9), the same for "
-        "every method. Intervals are 95% Student-t intervals over all test episodes of all seeds.",
+        "every method and for the reference model, which drives them once.",
         "",
-        "## Test results",
+        "How to read the numbers: each cell is the mean over all test episodes of all training seeds, with a 95% "
+        "interval. Collision rates have Wilson score intervals (with the count); every other metric has a "
+        "hierarchical bootstrap interval (training seeds resampled, then the episodes of each), so the spread "
+        "between seeds counts, not only that between episodes. Progress is the distance driven in the episode: a "
+        "crashed ego makes no more progress, whereas its mean speed keeps the speed of its first seconds, so speed "
+        "is compared on collision-free episodes only. The last column gives the mean progress of each training seed.",
         "",
-        "| scenario | method | normalised return | collision rate | mean speed (m/s) | distance (m) |",
-        "| --- | --- | --- | --- | --- | --- |",
     ]
-    for sc in ("paper", "adaptability"):
+    for sc in SCENARIOS:
+        lines += [f"## Test results: {SCENARIO_TITLES[sc]}", "",
+                  "| method | progress in 100 s (m) | collision rate | normalised return | speed, collision-free "
+                  "episodes (m/s) | mean speed, all episodes (m/s) | progress per seed (m) |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
         for m in methods:
-            cells = [_fmt(get(sc, m, k)) for k in ("normalised_return", "collision", "mean_speed", "distance")]
-            lines.append(f"| {sc} | {m} | " + " | ".join(cells) + " |")
-    lines += ["", "## Table I", "", "| method | training (ours) | training (paper) | test, 10 episodes (ours) | "
+            d = get(sc, m, "distance")
+            cells = [_fmt(d), _fmt_rate(get(sc, m, "collision")), _fmt(get(sc, m, "normalised_return")),
+                     _fmt(get(sc, m, SAFE_SPEED)), _fmt(get(sc, m, "mean_speed")),
+                     "-" if m == "reference" else ", ".join(f"{float(x):.0f}" for x in str(d["per_seed"]).split(";"))]
+            lines.append(f"| {m} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += ["## Table I", "", "| method | training (ours) | training (paper) | test, 10 episodes (ours) | "
               "testing (paper) |", "| --- | --- | --- | --- | --- |"]
     for r in table_i.to_dict("records"):
         lines.append(f"| {r['method']} | {r['training_time_s']:.0f} s ({r['training_time_h']:.3f} h) | "
@@ -259,17 +335,14 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
                        ("does not agree (the opposite holds)" if max(final["ddqn"]) < min(final["dqn"]) else
                         "not shown (the seeds overlap)")))
     for m in plan.methods:
-        a, b = get("paper", m, "normalised_return"), get("paper", "reference", "normalised_return")
-        claims.append((f"{m} earns a higher test reward than the reference model (Fig. 5, 11)",
-                       f"{m} {_fmt(a)} vs reference {_fmt(b)}", _verdict(a, b)))
+        for metric, claim in (("normalised_return", "earns a higher test reward than the reference model (Fig. 5, 11)"),
+                              ("distance", "makes more progress in 100 s than the reference model"),
+                              (SAFE_SPEED, "drives faster than the reference model (collision-free episodes)")):
+            a, b = get("paper", m, metric), get("paper", "reference", metric)
+            claims.append((f"{m} {claim}", f"{m} {_fmt(a)} vs reference {_fmt(b)}", _verdict(a, b)))
         a, b = get("paper", m, "collision"), get("paper", "reference", "collision")
-        no_more = "agrees" if a["mean"] <= b["mean"] else (
-            "does not agree" if a["ci95_low"] > b["ci95_high"] else "not shown (the 95% intervals overlap)")
         claims.append((f"{m} collides no more than the reference model on test seeds",
-                       f"{m} {_fmt(a)} vs reference {_fmt(b)}", no_more))
-        a, b = get("paper", m, "mean_speed"), get("paper", "reference", "mean_speed")
-        claims.append((f"{m} drives faster than the reference model", f"{m} {_fmt(a)} vs reference {_fmt(b)}",
-                       _verdict(a, b)))
+                       f"{m} {_fmt_rate(a)} vs reference {_fmt_rate(b)}", _no_more_collisions(a, b)))
     for m, paper_episode in PAPER_STOPS_COLLIDING.items():
         if m in stops:
             ours = ["never" if s is None else s for s in stops[m]]
@@ -278,16 +351,30 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
                            "agrees" if all(isinstance(s, int) and s <= paper_episode for s in ours)
                            else "does not agree"))
     for r in table_i.to_dict("records"):
-        claims.append((f"{r['method']} trains in {r['paper_training_time_h']:g} h (Table I)",
-                       f"{r['training_time_s']:.0f} s here", "ours is faster" if
-                       r["training_time_h"] < r["paper_training_time_h"] else "ours is slower"))
+        if r["method"] in PAPER_TABLE_I:
+            claims.append((f"{r['method']} trains in {r['paper_training_time_h']:g} h (Table I)",
+                           f"{r['training_time_s']:.0f} s here", "ours is faster" if
+                           r["training_time_h"] < r["paper_training_time_h"] else "ours is slower"))
     for m in plan.methods:
         a, b = get("adaptability", m, "normalised_return"), get("adaptability", "reference", "normalised_return")
-        claims.append((f"{m} adapts to a similar unseen scenario (section IV.C)",
-                       f"adaptability scenario: {m} {_fmt(a)} vs reference {_fmt(b)}; collision rate "
-                       f"{_fmt(get('adaptability', m, 'collision'))}", _verdict(a, b)))
+        claims.append((f"beyond the paper: {m} earns more than the reference model in denser, slower traffic",
+                       f"{m} {_fmt(a)} vs reference {_fmt(b)}; collision rate "
+                       f"{_fmt_rate(get('adaptability', m, 'collision'))}", _verdict(a, b)))
     lines += ["| claim | what we measured | verdict |", "| --- | --- | --- |"]
     lines += [f"| {c} | {w} | {v} |" for c, w, v in claims]
+    beyond = [m for m in plan.methods if m not in PAPER_TABLE_I]
+    if beyond:
+        lines += ["", f"## The bars for a learned driver that wins (paper scenario, {n_test} test episodes per method)",
+                  "", "| method | at most 1 collision | progress above the reference, intervals apart | "
+                  "normalised return above the reference, intervals apart |", "| --- | --- | --- | --- |"]
+        for m in beyond:
+            c = get("paper", m, "collision")
+            hits = round(c["mean"] * c["n"])
+            cells = [f"{'met' if hits <= 1 else 'missed'} ({hits}/{c['n']})"]
+            for metric in ("distance", "normalised_return"):
+                a, b = get("paper", m, metric), get("paper", "reference", metric)
+                cells.append(f"{'met' if a['ci95_low'] > b['ci95_high'] else 'missed'} ({_fmt(a)} vs {_fmt(b)})")
+            lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines += ["", "## Figures", ""]
     for name in sorted(p.name for p in (plan.out / "figures").glob("*.png")):
         lines.append(f"- `figures/{name}`")

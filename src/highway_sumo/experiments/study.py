@@ -197,7 +197,8 @@ def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentC
                          str(plan.run_dir(m, s))))
             for s in plan.seeds for m in plan.methods  # seed-major: every method has a first run early
         ]
-        calls += [(reference_curve_job, (env_data, s, plan.episodes, str(plan.out / "reference" / f"curve_seed{s}.csv")))
+        reference_episodes = min(plan.episodes, experiment.reference_curve_episodes)
+        calls += [(reference_curve_job, (env_data, s, reference_episodes, str(plan.out / "reference" / f"curve_seed{s}.csv")))
                   for s in plan.seeds]
         calls += [(evaluate_job, ("reference", str(plan.eval_dir("reference", None, sc)), plan.test_episodes, env_data,
                                   plan.overrides(sc))) for sc in SCENARIOS]
