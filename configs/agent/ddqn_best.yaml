@@ -6,6 +6,7 @@ env:
   overrides:
     observation:
       layout: lanes            # leader and follower in the left, own and right lanes
+      features: [presence, x, y, vx, vy, gap]  # gap: bumper distance, negative alongside (20 m scale)
     reward:
       headway_weight: 0.5      # training only: a time gap under 1.5 s costs up to 0.5 a step
 dqn:

@@ -1,10 +1,8 @@
-# The study of the paper on the faithful scenario: both agents with the paper protocol and the best
-# configuration found, for several seeds, evaluated with the reference model on the same held-out
-# test seeds (keys in src/highway_sumo/config.py). Methods may differ in what the agent observes,
-# never in the scenario.
+# The study of the paper on the faithful scenario: both agents with the paper protocol for several
+# seeds, evaluated with the reference model on the same held-out test seeds (keys in
+# src/highway_sumo/config.py). The best configuration has its own study: best.yaml.
 name: paper
 methods:
-  ddqn_best: ../agent/ddqn_best.yaml   # listed first so that its runs start first
   dqn: ../agent/dqn.yaml
   ddqn: ../agent/ddqn.yaml
 seeds: [0, 1, 2]

@@ -87,6 +87,10 @@ def _cmd_experiment(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.study import run_experiment
 
     experiment, methods = load_experiment_config(args.config)
+    if args.seeds:
+        experiment = experiment.model_copy(update={"seeds": tuple(args.seeds)})
+    if args.jobs:
+        experiment = experiment.model_copy(update={"parallel_jobs": args.jobs})
     out = args.out or f"runs/experiment_{experiment.name}{'_quick' if args.quick else ''}"
     report = run_experiment(experiment, methods, out, quick=args.quick, ray_address=args.ray)
     print(f"report: {report}")
@@ -131,6 +135,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: runs/experiment_NAME)")
     p.add_argument("--ray", default=None, metavar="ADDRESS",
                    help="run the jobs on a Ray cluster: an address, 'auto', or 'local' to start one here")
+    p.add_argument("--seeds", type=int, nargs="+", default=None,
+                   help="training seeds to run instead of the config's (e.g. --seeds 0 for a first look)")
+    p.add_argument("--jobs", type=int, default=None, help="independent runs at once (default: parallel_jobs)")
     p.set_defaults(func=_cmd_experiment)
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")

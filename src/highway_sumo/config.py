@@ -215,7 +215,7 @@ class EgoConfig(_Section):
         return self
 
 
-ObservationFeature = Literal["presence", "x", "y", "vx", "vy"]
+ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap"]
 
 
 class ObservationConfig(_Section):
@@ -230,6 +230,10 @@ class ObservationConfig(_Section):
     perception_m: float = Field(200.0, gt=0, description="vehicles farther than this are not seen")
     x_scale_m: float = Field(100.0, gt=0, description="relative x is divided by this, then clipped to [-1, 1]")
     v_scale_mps: float = Field(20.0, gt=0, description="relative speeds are divided by this, then clipped")
+    gap_scale_m: float = Field(
+        20.0, gt=0, description="feature gap: the bumper-to-bumper distance along the road (negative while the "
+        "two overlap, side by side) divided by this, then clipped"
+    )
     absolute_differences: bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
 
     @model_validator(mode="after")

@@ -176,3 +176,15 @@ def test_lanes_layout_puts_each_neighbour_in_its_slot(make_env):
     assert list(obs[1:, 0]) == [1.0, 0.0, 1.0, 0.0, 1.0, 0.0]
     assert obs[1, 2] > 0 and obs[3, 2] == pytest.approx(0.0) and obs[5, 2] < 0  # left / own / right lateral
     assert np.all(obs[[1, 3, 5], 1] > 0)  # all ahead
+
+
+def test_gap_feature_is_the_bumper_distance_and_negative_alongside(make_env):
+    env = make_env(observation={"layout": "lanes", "features": ["presence", "x", "gap"], "gap_scale_m": 100.0},
+                   traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]})
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (7, 3) and obs[0, 2] == 0.0
+    assert obs[3, 2] == pytest.approx(0.30, abs=1e-4)  # own lane's leader, 30 m bumper to bumper
+    v = env.sim.traci.vehicle
+    v.moveTo("car2_0", "highway_2", v.getLanePosition("ego") - 2.0)  # on the left, 2 m behind the ego's front
+    obs = env.observer.observe(env.sim.vehicle_table(), env.sim.ego_start)
+    assert obs[2, 0] == 1.0 and obs[2, 2] == pytest.approx(-0.03, abs=1e-4)  # left follower, overlapping by 3 m

@@ -50,7 +50,7 @@ def _check_outputs(out: Path, featured_may_be_missing: bool = False):
     results = pd.read_csv(out / "test_results.csv")
     assert set(results["method"]) == {"reference", "dqn", "ddqn"}
     assert set(results["scenario"]) == {"paper", "adaptability"}
-    for needle in ("## Test results", "## Table I", "8 h", "6 h", "27.89", "26.56", "adapts to a similar unseen"):
+    for needle in ("## Test results", "## Table I", "8 h", "6 h", "27.89", "26.56", "beyond the paper", "progress in 100 s", "Wilson"):
         assert needle in report
 
 

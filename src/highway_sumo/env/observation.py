@@ -10,6 +10,9 @@ With ``layout: lanes`` rows 1..6 are instead fixed slots: the leader then the fo
 left lane, the ego's lane and the right lane (nearest ahead / behind within ``perception_m``;
 a lane off the road or an empty slot is a row of zeros).
 With ``absolute_differences`` the relative x and vx are the paper's |dx| and |dv| (eq. 25-26).
+The optional feature ``gap`` is the bumper-to-bumper distance along the road / ``gap_scale_m``
+(negative while two vehicles overlap side by side; 0 for the ego): x at 100 m scale tells a car
+alongside (|dx| < 5 m) from one 20 m away by 0.15 only.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ class Observer:
             "y": table.lateral[0] / self.width,
             "vx": table.vx[0] / v_max,
             "vy": table.vy[0] / v_max,
+            "gap": 0.0,
         }
         out[0] = [ego[f] for f in self.features]
         slots = self._lane_slots(table) if obs.layout == "lanes" else self._nearest(table)
@@ -58,12 +62,18 @@ class Observer:
             "y": (table.lateral[idx] - table.lateral[0]) / self.width,
             "vx": (table.vx[idx] - table.vx[0]) / obs.v_scale_mps,
             "vy": (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
+            "gap": self._bumper_gaps(table.x[idx] - table.x[0]) / obs.gap_scale_m,
         }
         if obs.absolute_differences:
             rel["x"], rel["vx"] = np.abs(rel["x"]), np.abs(rel["vx"])
         rows = np.stack([rel[f] for f in self.features], axis=1)
         out[1 + np.asarray(filled)] = np.clip(rows, -1.0, 1.0)
         return out
+
+    def _bumper_gaps(self, dx: np.ndarray) -> np.ndarray:
+        """Bumper-to-bumper distance along the road to each vehicle (front positions ``dx`` apart),
+        negative while they overlap: what a lane change into its lane must not meet."""
+        return np.abs(dx) - self.config.vehicle.length_m
 
     def _nearest(self, table: VehicleTable) -> list[int | None]:
         """Row indices of the N nearest vehicles by |dx| (ties by id), nearest first."""

@@ -46,6 +46,10 @@ def _curves(plan) -> dict[str, list[pd.DataFrame]]:
 
 
 def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str, cumulative: bool = False) -> None:
+    if label == "reference":  # it does not learn: its level over the episodes it drove, and their spread
+        values = np.concatenate([t[column].astype(float).to_numpy() for t in tables])
+        ax.axhline(np.mean(values), color=colour, ls="-.", label=f"reference (mean of {len(values)} episodes)")
+        return
     n = min(len(t) for t in tables)
     window = max(1, min(ROLLING, n // 5 or 1))
     series = []
