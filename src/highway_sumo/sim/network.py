@@ -21,6 +21,7 @@ from pathlib import Path
 
 from highway_sumo.config import EnvConfig, RoadConfig
 from highway_sumo.errors import SumoError
+from highway_sumo.files import atomic_write_text
 
 EDGE_ID = "highway"
 ROUTE_ID = "highway_route"
@@ -113,14 +114,6 @@ def strip_generated_header(net_xml: str) -> str:
     return re.sub(r"<!--.*?-->\s*", "", net_xml, count=1, flags=re.S)
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def build_network(road: RoadConfig, out_dir: Path) -> Path:
     """Write the sources into ``out_dir`` and compile them with netconvert; returns the .net.xml."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -177,7 +170,7 @@ def scenario_files(config: EnvConfig) -> ScenarioFiles:
     routes_text = routes_xml(config)
     routes = cache_dir() / "routes" / f"{_digest(routes_text)}.rou.xml"
     if not routes.exists():
-        _atomic_write(routes, routes_text)
+        atomic_write_text(routes, routes_text)
     return ScenarioFiles(net=net, routes=routes)
 
 
@@ -200,7 +193,7 @@ def write_committed_files(config: EnvConfig, out_dir: Path = REPO_NET_DIR) -> li
     """Regenerate ``sumo_net/``: sources, net, vehicle types and a sumo-gui configuration (``build-net``)."""
     net = build_network(config.road, out_dir)
     routes = out_dir / f"{NET_BASENAME}.rou.xml"
-    _atomic_write(routes, routes_xml(config))
+    atomic_write_text(routes, routes_xml(config))
     sumocfg = out_dir / f"{NET_BASENAME}.sumocfg"
-    _atomic_write(sumocfg, gui_config(config.simulation.step_s))
+    atomic_write_text(sumocfg, gui_config(config.simulation.step_s))
     return [out_dir / n for n in network_sources(config.road)] + [net, routes, sumocfg]
