@@ -64,3 +64,8 @@ def test_evaluate_set_takes_key_value_pairs(tmp_path):
                    "--set", "simulation.episode_s=3", "--out", str(tmp_path))
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "episodes.csv").read_text().count("\n") == 2
+
+
+def test_version():
+    proc = run_cli("--version")
+    assert proc.returncode == 0 and proc.stdout.startswith("highway-sumo ")

@@ -11,6 +11,7 @@ import json
 import sys
 from pathlib import Path
 
+from highway_sumo import __version__
 from highway_sumo.errors import HighwaySumoError
 
 
@@ -98,6 +99,7 @@ def _cmd_experiment(args: argparse.Namespace) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="highway-sumo", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("train", help="train DQN or dueling DQN headless")

@@ -188,3 +188,23 @@ def test_gap_feature_is_the_bumper_distance_and_negative_alongside(make_env):
     v.moveTo("car2_0", "highway_2", v.getLanePosition("ego") - 2.0)  # on the left, 2 m behind the ego's front
     obs = env.observer.observe(env.sim.vehicle_table(), env.sim.ego_start)
     assert obs[2, 0] == 1.0 and obs[2, 2] == pytest.approx(-0.03, abs=1e-4)  # left follower, overlapping by 3 m
+
+
+def test_info_has_the_same_keys_and_types_after_reset_and_step(make_env):
+    # Vector envs stack infos key by key: a None at reset and a dict later breaks them.
+    env = make_env(config={"traffic": {"vehicles": 6}})  # config as a dict, as highway-env users pass it
+    _, first = env.reset(seed=0)
+    _, _, _, _, later = env.step(MetaAction.IDLE)
+    assert first.keys() == later.keys()
+    for key in first:
+        assert type(first[key]) is type(later[key]), key
+    assert first["reward_terms"].keys() == later["reward_terms"].keys()
+    assert first["collision_partner"] == "" and first["collision_type"] == ""
+
+
+def test_action_masks_is_the_info_mask_and_changes_nothing(make_env):
+    env = make_env(traffic={"vehicles": 0}, ego={"start_lane": 2})
+    _, info = env.reset(seed=0)
+    before = (env.upper.lane, env.upper.speed_index)
+    assert np.array_equal(env.action_masks(), info["action_mask"]) and not env.action_masks()[MetaAction.LANE_LEFT]
+    assert (env.upper.lane, env.upper.speed_index) == before

@@ -45,10 +45,12 @@ class UpperLevel:
     def target_speed(self) -> float:
         return self.grid[self.speed_index]
 
-    def action_mask(self, changing_lane: bool) -> np.ndarray:
+    def action_mask(self, changing_lane: bool, lane: int | None = None) -> np.ndarray:
+        """Meaningful actions with the ego in ``lane`` (default: the target lane held)."""
+        lane = self.lane if lane is None else lane
         mask = np.ones(N_ACTIONS, dtype=bool)
-        mask[MetaAction.LANE_LEFT] = not changing_lane and self.lane + 1 < self.lanes
-        mask[MetaAction.LANE_RIGHT] = not changing_lane and self.lane > 0
+        mask[MetaAction.LANE_LEFT] = not changing_lane and lane + 1 < self.lanes
+        mask[MetaAction.LANE_RIGHT] = not changing_lane and lane > 0
         mask[MetaAction.FASTER] = self.speed_index + 1 < len(self.grid)
         mask[MetaAction.SLOWER] = self.speed_index > 0
         return mask

@@ -30,10 +30,12 @@ REFERENCE_SPEED_CHANGE_MPS = 0.5
 class HighwaySumoEnv(gym.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, config: EnvConfig | str | Path | None = None, fcd_output: str | Path | None = None,
+    def __init__(self, config: EnvConfig | dict | str | Path | None = None, fcd_output: str | Path | None = None,
                  **overrides: Any):
         if isinstance(config, EnvConfig):
             config = make_config(config.model_dump(), **overrides) if overrides else config
+        elif isinstance(config, dict):
+            config = make_config(config, **overrides)
         else:
             config = load_config(config, **overrides)
         self.config = config
@@ -99,11 +101,16 @@ class HighwaySumoEnv(gym.Env):
         return self.sim
 
     def action_mask(self) -> np.ndarray:
+        """Which of the five meta-actions would do something now (the others act as IDLE)."""
         sim = self._simulation()
         if self.config.ego.driver == "reference":
             return np.ones(N_ACTIONS, dtype=bool)
-        self.upper.lane = sim.ego_lane() if not sim.ego_changing_lane() else self.upper.lane
-        return self.upper.action_mask(sim.ego_changing_lane())
+        changing = sim.ego_changing_lane()
+        return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane())
+
+    def action_masks(self) -> np.ndarray:
+        """sb3-contrib's MaskablePPO asks the env for ``action_masks()``: the same as ``action_mask``."""
+        return self.action_mask()
 
     def _reference_action(self, result: AdvanceResult, before: float, after: float) -> MetaAction:
         if result.lane_changes:
@@ -131,13 +138,15 @@ class HighwaySumoEnv(gym.Env):
             "action": -1 if executed is None else int(executed),  # -1: no action yet (reset)
             "action_mask": self.action_mask(),
             "collision": c is not None,
-            "collision_partner": c.partner if c else None,
-            "collision_type": c.kind if c else None,
+            "collision_partner": c.partner if c else "",  # always a str: vector envs stack infos by type
+            "collision_type": c.kind if c else "",
             "arrived": result.arrived,
             "lane_changes": len(result.lane_changes),
             "normalised_reward": 0.0 if terms is None else self.reward_model.normalised(terms),
             "arrival_bonus": arrival_bonus,
-            "reward_terms": None if terms is None else {
-                "collision": terms.collision, "speed": terms.speed, "lane": terms.lane,
+            "reward_terms": {  # zeros at reset, so that every info has the same keys and types
+                "collision": 0.0 if terms is None else terms.collision,
+                "speed": 0.0 if terms is None else terms.speed,
+                "lane": 0.0 if terms is None else terms.lane,
             },
         }
