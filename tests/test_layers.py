@@ -1,0 +1,27 @@
+"""The layering of docs/architecture.md: a module imports only its own layer and those above it."""
+
+import ast
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parents[1] / "src" / "highway_sumo"
+LAYER = {"errors": 1, "files": 1, "config": 1, "sim": 2, "env": 3, "agents": 4, "experiments": 5, "cli": 5,
+         "__init__": 0}
+
+
+def _layer(module: str) -> int:
+    return LAYER[module.split(".")[1]] if module.count(".") else LAYER["__init__"]
+
+
+def test_no_import_runs_up_a_layer():
+    upward = []
+    for path in PACKAGE.rglob("*.py"):
+        rel = path.relative_to(PACKAGE.parent).with_suffix("")
+        name = ".".join(rel.parts[:-1] if rel.name == "__init__" else rel.parts)
+        own = _layer(name) if name != "highway_sumo" else 0
+        for node in ast.walk(ast.parse(path.read_text())):
+            targets = [node.module] if isinstance(node, ast.ImportFrom) and node.module else \
+                [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            for target in targets:
+                if target.startswith("highway_sumo.") and _layer(target) > own:
+                    upward.append(f"{name} imports {target}")
+    assert not upward, upward
