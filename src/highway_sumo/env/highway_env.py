@@ -18,8 +18,10 @@ import gymnasium as gym
 import numpy as np
 
 from highway_sumo.config import EnvConfig, load_config, make_config
+from highway_sumo.errors import ConfigError
 from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
 from highway_sumo.env.observation import Observer
+from highway_sumo.env.render import FrameRenderer
 from highway_sumo.env.reward import Reward, RewardTerms
 from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 
@@ -28,10 +30,14 @@ REFERENCE_SPEED_CHANGE_MPS = 0.5
 
 
 class HighwaySumoEnv(gym.Env):
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
 
     def __init__(self, config: EnvConfig | dict | str | Path | None = None, fcd_output: str | Path | None = None,
-                 **overrides: Any):
+                 render_mode: str | None = None, **overrides: Any):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame) "
+                              "or None; for sumo-gui open sumo_net/highway.sumocfg with an FCD replay (README)")
+        self.render_mode = render_mode
         if isinstance(config, EnvConfig):
             config = make_config(config.model_dump(), **overrides) if overrides else config
         elif isinstance(config, dict):
@@ -43,6 +49,8 @@ class HighwaySumoEnv(gym.Env):
         self.observation_space = self.observer.space
         self.action_space = gym.spaces.Discrete(N_ACTIONS)
         self.reward_model = Reward(config)
+        self.renderer = FrameRenderer(config)
+        self.metadata = {**self.metadata, "render_fps": 1.0 / config.simulation.policy_period_s}
         self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
         self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output)
         self._policy_steps = 0
@@ -88,6 +96,13 @@ class HighwaySumoEnv(gym.Env):
         obs = self.observer.observe(table, sim.ego_start)
         info = self._info(executed, result, terms, arrival_bonus)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
+
+    def render(self):
+        """An RGB frame (H, W, 3) of the road around the ego, with ``render_mode="rgb_array"``."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
+            return None
+        return self.renderer.frame(self._simulation().vehicle_table())
 
     def close(self):
         if self.sim is not None:
