@@ -208,3 +208,33 @@ def test_action_masks_is_the_info_mask_and_changes_nothing(make_env):
     before = (env.upper.lane, env.upper.speed_index)
     assert np.array_equal(env.action_masks(), info["action_mask"]) and not env.action_masks()[MetaAction.LANE_LEFT]
     assert (env.upper.lane, env.upper.speed_index) == before
+
+
+@pytest.mark.parametrize("bad", [2.5, 2.0, "1", True, 5, -1, [1, 2]])
+def test_an_invalid_action_raises(make_env, bad):
+    env = make_env(traffic={"vehicles": 0})
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="is not one of the integers 0..4"):
+        env.step(bad)
+
+
+def test_integer_arrays_are_valid_actions(make_env):
+    env = make_env(traffic={"vehicles": 0})
+    env.reset(seed=0)
+    env.step(np.int64(3))
+    _, _, _, _, info = env.step(np.array([4]))
+    assert info["action"] == MetaAction.SLOWER
+
+
+def test_stepping_a_finished_episode_raises_until_reset(make_env):
+    env = make_env(traffic={"vehicles": 0}, simulation={"episode_s": 2.0})
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step(MetaAction.IDLE)  # never reset
+    env.reset(seed=0)
+    env.step(MetaAction.IDLE)
+    _, _, _, truncated, _ = env.step(MetaAction.IDLE)
+    assert truncated
+    with pytest.raises(RuntimeError, match="no episode is running"):
+        env.step(MetaAction.IDLE)
+    env.reset(seed=1)
+    env.step(MetaAction.IDLE)

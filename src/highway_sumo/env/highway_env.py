@@ -55,13 +55,16 @@ class HighwaySumoEnv(gym.Env):
         self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output)
         self._policy_steps = 0
         self._episode_seed = -1
+        self._running = False  # an episode is under way: reset succeeded and it has not ended
 
     # --------------------------------------------------------------------------------- api
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self._episode_seed = -1 if seed is None else int(seed)
         sim = self._simulation()
+        self._running = False  # stays so if the reset fails
         sim.reset(self.np_random, seed)
+        self._running = True
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
@@ -70,13 +73,15 @@ class HighwaySumoEnv(gym.Env):
 
     def step(self, action):
         sim = self._simulation()
-        if not self.action_space.contains(action) and not self.action_space.contains(int(action)):
-            raise ValueError(f"action {action!r} is not one of 0..{N_ACTIONS - 1}")
+        action = self._action_index(action)
+        if not self._running:
+            raise RuntimeError("no episode is running: call reset() first (after the end of an episode, or a "
+                               "failed reset)")
         speed_before = sim.ego_speed()
         if self.config.ego.driver == "reference":
             executed = None
         else:
-            executed = self.upper.apply(int(action), sim.ego_lane(), sim.ego_changing_lane())
+            executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane())
             sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         result = sim.advance(self.config.simulation.steps_per_action)
         self._policy_steps += 1
@@ -93,6 +98,7 @@ class HighwaySumoEnv(gym.Env):
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
         terminated = result.collision is not None or result.arrived
         truncated = not terminated and remaining <= 0
+        self._running = not (terminated or truncated)
         obs = self.observer.observe(table, sim.ego_start)
         info = self._info(executed, result, terms, arrival_bonus)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
@@ -110,6 +116,15 @@ class HighwaySumoEnv(gym.Env):
             self.sim = None
 
     # ----------------------------------------------------------------------------- helpers
+    def _action_index(self, action) -> int:
+        """The action as an int in 0..4: ints and one-element integer arrays (collectors pass those);
+        a bool, a float, a string or anything else is refused, as Gymnasium's Discrete refuses it."""
+        value = np.asarray(action)
+        if value.dtype.kind not in "iu" or value.size != 1 or not 0 <= int(value.reshape(())) < N_ACTIONS:
+            raise ValueError(f"action {action!r} is not one of the integers 0..{N_ACTIONS - 1} "
+                             f"({', '.join(m.name for m in MetaAction)})")
+        return int(value.reshape(()))
+
     def _simulation(self) -> HighwaySimulation:
         if self.sim is None:
             raise RuntimeError("the environment is closed")
