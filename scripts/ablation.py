@@ -19,7 +19,7 @@ import pandas as pd
 
 from highway_sumo.experiments.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
 from highway_sumo.experiments.run_files import RunFolder, atomic_write_text
-from highway_sumo.experiments.statistics import SAFE_SPEED, summarise
+from highway_sumo.experiments.statistics import SAFE_SPEED, short_number, summarise
 
 COLUMNS = {"distance": "progress (m)", "collision": "collision rate", "normalised_return": "normalised return",
            SAFE_SPEED: "speed, collision-free (m/s)"}
@@ -32,8 +32,16 @@ def episodes_of(run: str, test_episodes: int, reference_dir: Path) -> pd.DataFra
     return pd.read_csv(out / "episodes.csv")
 
 
+def training_wall_time(run: str) -> float:
+    """From train_summary.json; a run stopped early has only its checkpoint (which model.pt matches)."""
+    folder = RunFolder(run)
+    if folder.summary.exists():
+        return json.loads(folder.summary.read_text())["training_wall_time_s"]
+    return float(folder.load(folder.checkpoint)["wall_time_s"])
+
+
 def cell(row: dict, metric: str) -> str:
-    text = f"{row['mean']:.3g} [{row['ci95_low']:.3g}, {row['ci95_high']:.3g}]"
+    text = f"{short_number(row['mean'])} [{short_number(row['ci95_low'])}, {short_number(row['ci95_high'])}]"
     return f"{text} ({round(row['mean'] * row['n'])}/{row['n']})" if metric == "collision" else text
 
 
@@ -55,8 +63,7 @@ def main() -> None:
     for label, runs in rows:
         per_seed = [episodes_of(r, args.test_episodes, out / "reference_eval") for r in runs]
         table = summarise(per_seed, SUMMARY_METRICS).set_index("metric")
-        walls = [] if runs == [REFERENCE] else [
-            json.loads((Path(r) / "train_summary.json").read_text())["training_wall_time_s"] for r in runs]
+        walls = [] if runs == [REFERENCE] else [training_wall_time(r) for r in runs]
         seeds = "-" if runs == [REFERENCE] else ", ".join(
             str(RunFolder(r).read_config()[0].training.seed) for r in runs)
         cells = [cell(table.loc[m].to_dict(), m) for m in COLUMNS]

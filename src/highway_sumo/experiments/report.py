@@ -21,7 +21,7 @@ from highway_sumo.env.reward import Reward  # noqa: E402
 from highway_sumo.experiments.evaluate import SUMMARY_METRICS  # noqa: E402
 from highway_sumo.experiments.replay import replay  # noqa: E402
 from highway_sumo.experiments.run_files import atomic_write_text  # noqa: E402
-from highway_sumo.experiments.statistics import SAFE_SPEED, summarise  # noqa: E402
+from highway_sumo.experiments.statistics import SAFE_SPEED, short_number, summarise  # noqa: E402
 from highway_sumo.experiments.study import SCENARIOS  # noqa: E402
 from highway_sumo.experiments.train import machine_description  # noqa: E402
 
@@ -238,7 +238,7 @@ def _replay_figures(plan, figures: Path) -> dict[str, Path]:
 def _fmt(row) -> str:
     if np.isnan(row["mean"]):
         return "- (no episode)"
-    return f"{row['mean']:.3g} [{row['ci95_low']:.3g}, {row['ci95_high']:.3g}]"
+    return f"{short_number(row['mean'])} [{short_number(row['ci95_low'])}, {short_number(row['ci95_high'])}]"
 
 
 def _fmt_rate(row) -> str:

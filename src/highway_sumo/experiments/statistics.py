@@ -23,6 +23,11 @@ RATE_METRICS = ("collision",)
 SAFE_SPEED = "mean_speed_collision_free"
 
 
+def short_number(x: float) -> str:
+    """Three significant digits, but whole metres rather than 2.12e+03."""
+    return f"{x:.0f}" if abs(x) >= 1000 else f"{x:.3g}"
+
+
 def t_interval(x: np.ndarray) -> tuple[float, float]:
     n = len(x)
     if n < 2:
