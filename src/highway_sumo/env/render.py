@@ -2,8 +2,8 @@
 
 The frame follows the ego (it sits at ``EGO_AT`` of the width, the road ahead to its right), the
 leftmost lane on top as seen in the driving direction; the ego is orange, the other cars green,
-at their true length and width. Drawing is array slicing only, so a frame costs far less than a
-policy step (see scripts/bench_env.py for the env's own rate).
+at their true length and width. Drawing is numpy array slicing, no plotting library: about 5 ms
+a frame on this project's 2-core machine, so recording costs about as much as a few policy steps.
 """
 
 from __future__ import annotations
