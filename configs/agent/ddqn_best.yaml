@@ -17,3 +17,5 @@ dqn:
   buffer_size: 50000
   updates_per_frame: 0.25      # one gradient step every 4 frames (Stable-Baselines3's default train_freq)
   hard_update_period: 100
+training:
+  episodes: 1500               # the paper's 2000, cut to fit this session's compute: 3 seeds on 2 cores
