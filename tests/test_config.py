@@ -79,3 +79,10 @@ def test_agent_config_inherits_from_its_base(tmp_path):
     loop.write_text("base: loop.yaml\n")
     with pytest.raises(ConfigError, match="includes itself"):
         load_agent_config(loop)
+
+
+@pytest.mark.parametrize("section,key,value", [("traffic", "vehicles", True), ("traffic", "vehicles", 3.5),
+                                               ("reward", "normalise", "yes"), ("road", "lanes", "3")])
+def test_counts_and_switches_take_no_look_alikes(section, key, value):
+    with pytest.raises(ConfigError, match=rf"{section}\.{key}"):
+        make_config({section: {key: value}})

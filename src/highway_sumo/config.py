@@ -10,13 +10,18 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Any, Literal, Mapping
+from typing import Annotated, Any, Literal, Mapping
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
 
 from highway_sumo.errors import ConfigError
 
+
+
+# Counts and switches take no look-alikes: `true` is not 1, 3.5 is not 3, "yes" is not true.
+Int = Annotated[int, Strict()]
+Bool = Annotated[bool, Strict()]
 
 
 class _Section(BaseModel):
@@ -32,7 +37,7 @@ def _range_ok(lo_hi: tuple[float, float], name: str) -> None:
 class RoadConfig(_Section):
     """A straight highway of one edge; SUMO lane 0 is the rightmost."""
 
-    lanes: int = Field(3, ge=1, le=8)
+    lanes: Int = Field(3, ge=1, le=8)
     length_m: float = Field(5000.0, gt=100)
     lane_width_m: float = Field(4.0, gt=2, le=6)
     speed_limit_mps: float = Field(50.0, gt=0, description="above every desired speed, so IDM's v0 rules")
@@ -97,7 +102,7 @@ class IdmConfig(_Section):
     emergency_decel: float = Field(9.0, gt=0, description="SUMO emergencyDecel: the hardest braking allowed")
     time_headway_s: float = Field(1.5, gt=0, description="T (SUMO tau)")
     d0_m: float = Field(10.0, ge=0, description="minimum distance d0")
-    d0_centre_to_centre: bool = True
+    d0_centre_to_centre: Bool = True
     delta: float = Field(4.0, gt=0, description="acceleration exponent (SUMO delta)")
 
     @model_validator(mode="after")
@@ -115,7 +120,7 @@ class MobilConfig(_Section):
     b_safe: float = Field(2.0, gt=0, description="maximum braking imposed on the new follower, m/s2")
     a_threshold: float = Field(0.2, ge=0, description="a_th, m/s2")
     decision_period_s: float = Field(1.0, gt=0, description="LANE_CHANGE_DELAY: one decision per vehicle per period")
-    decision_slots: int = Field(
+    decision_slots: Int = Field(
         4, ge=1, description="vehicles decide in this many staggered groups per period (fewer = faster)"
     )
 
@@ -139,19 +144,19 @@ class TrafficConfig(_Section):
         "highway_env", description="highway_env: one car after another in random lanes (the paper's simulator); "
         "per_lane: each lane filled from the ego's front at random gaps"
     )
-    vehicles: int = Field(30, ge=0, le=600, description="surrounding cars in all (placement highway_env)")
+    vehicles: Int = Field(30, ge=0, le=600, description="surrounding cars in all (placement highway_env)")
     density: float = Field(1.0, gt=0, description="highway-env vehicles_density: offsets are divided by it")
     spacing_base_m: float = Field(12.0, ge=0, description="highway-env default_spacing = 12 + 1.0 * v")
     spacing_per_speed_s: float = Field(1.0, ge=0, description="highway-env default_spacing = 12 + 1.0 * v")
     spacing_jitter: tuple[float, float] = Field(
         (0.9, 1.1), description="each offset is multiplied by U(lo, hi) (highway-env: uniform(0.9, 1.1))"
     )
-    safe_start: bool = Field(
+    safe_start: Bool = Field(
         True, description="placement highway_env: move a car forward where its follower in that lane (the ego "
         "included) would brake harder than idm.b at t = 0 (highway-env has no such check: its starts brake at "
         "ACC_MAX)"
     )
-    vehicles_per_lane: int | None = Field(
+    vehicles_per_lane: Int | None = Field(
         None, ge=0, le=200, description="M, placement per_lane only: 3M surrounding cars in all"
     )
     initial_speed_mps: tuple[float, float] = (20.0, 23.0)
@@ -189,9 +194,9 @@ class EgoConfig(_Section):
     )
     initial_speed_mps: tuple[float, float] = (23.0, 25.0)
     max_speed_mps: float = Field(40.0, gt=0)
-    start_lane: int | None = Field(None, ge=0, description="SUMO lane index; null = the middle lane")
+    start_lane: Int | None = Field(None, ge=0, description="SUMO lane index; null = the middle lane")
     start_position_m: float = Field(50.0, ge=0)
-    preferred_lane: int = Field(0, ge=0, description="SUMO lane index where L = 1 (0 = rightmost)")
+    preferred_lane: Int = Field(0, ge=0, description="SUMO lane index where L = 1 (0 = rightmost)")
     target_speeds_mps: tuple[float, ...] = Field(
         (10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0), description="FASTER/SLOWER step along this grid"
     )
@@ -225,7 +230,7 @@ class ObservationConfig(_Section):
         "nearest", description="nearest: the N nearest by |dx|; lanes: leader and follower in each of the "
         "left, own and right lanes (N = 6 rows)"
     )
-    vehicles: int = Field(5, ge=0, le=60, description="N nearest surrounding vehicles observed (layout nearest)")
+    vehicles: Int = Field(5, ge=0, le=60, description="N nearest surrounding vehicles observed (layout nearest)")
     features: tuple[ObservationFeature, ...] = ("presence", "x", "y", "vx", "vy")
     perception_m: float = Field(200.0, gt=0, description="vehicles farther than this are not seen")
     x_scale_m: float = Field(100.0, gt=0, description="relative x is divided by this, then clipped to [-1, 1]")
@@ -234,7 +239,7 @@ class ObservationConfig(_Section):
         20.0, gt=0, description="feature gap: the bumper-to-bumper distance along the road (negative while the "
         "two overlap, side by side) divided by this, then clipped"
     )
-    absolute_differences: bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
+    absolute_differences: Bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
 
     @model_validator(mode="after")
     def _features(self) -> "ObservationConfig":
@@ -249,8 +254,8 @@ class RewardConfig(_Section):
     collision_weight: float = Field(1.0, ge=0)
     speed_weight: float = Field(0.1, ge=0)
     lane_weight: float = Field(0.4, ge=0)
-    normalise: bool = Field(True, description="map each step linearly to [0, 1]; false = raw eq. (27)")
-    credit_remaining_on_arrival: bool = Field(
+    normalise: Bool = Field(True, description="map each step linearly to [0, 1]; false = raw eq. (27)")
+    credit_remaining_on_arrival: Bool = Field(
         True, description="on arrival, credit the remaining steps at the arrival step's reward"
     )
     headway_weight: float = Field(
@@ -376,7 +381,7 @@ class NetworkConfig(_Section):
 
     kind: Literal["mlp", "dueling"] = "dueling"
     trunk: tuple[int, ...] = Field((256, 128), description="hidden units of the shared layers")
-    stream_units: int = Field(128, ge=1, description="units of the value and advantage streams (and the mlp head)")
+    stream_units: Int = Field(128, ge=1, description="units of the value and advantage streams (and the mlp head)")
     aggregation: Literal["max", "mean"] = Field(
         "max", description="dueling: Q = V + A - max A (paper eq. 19) or - mean A (Wang et al.)"
     )
@@ -387,14 +392,14 @@ class DqnConfig(_Section):
     learning_rate: float = Field(
         5e-4, gt=0, description="Adam step size; the paper's 0.2 is a tabular Q-learning rate, not an optimiser's"
     )
-    batch_size: int = Field(64, ge=1)
-    buffer_size: int = Field(15000, ge=1)
-    warmup_frames: int = Field(256, ge=0, description="frames collected before the first update")
+    batch_size: Int = Field(64, ge=1)
+    buffer_size: Int = Field(15000, ge=1)
+    warmup_frames: Int = Field(256, ge=0, description="frames collected before the first update")
     updates_per_frame: float = Field(1.0, gt=0)
     loss: Literal["l2", "smooth_l1"] = "l2"
-    double_dqn: bool = False
+    double_dqn: Bool = False
     target_update: Literal["hard", "soft"] = "hard"
-    hard_update_period: int = Field(50, ge=1, description="updates between target-network copies")
+    hard_update_period: Int = Field(50, ge=1, description="updates between target-network copies")
     soft_update_tau: float = Field(0.005, gt=0, le=1)
     grad_clip_norm: float | None = Field(10.0, gt=0)
     epsilon_start: float = Field(1.0, ge=0, le=1)
@@ -404,28 +409,28 @@ class DqnConfig(_Section):
         "rl-agents' EpsilonGreedy, whose tau = 6000 the paper's values match; linear: eps_end reached at frame "
         "epsilon_anneal_frames (torchrl's EGreedyModule)"
     )
-    epsilon_anneal_frames: int = Field(6000, ge=1, description="exponential: time constant tau; linear: length")
-    mask_actions: bool = Field(
+    epsilon_anneal_frames: Int = Field(6000, ge=1, description="exponential: time constant tau; linear: length")
+    mask_actions: Bool = Field(
         False, description="exploration and the greedy choice consider only the meaningful actions of "
         "info['action_mask'] (a meaningless one acts as IDLE anyway)"
     )
-    prioritized_replay: bool = False
+    prioritized_replay: Bool = False
     priority_alpha: float = Field(0.6, ge=0)
     priority_beta: float = Field(0.4, ge=0)
-    n_step: int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
+    n_step: Int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
 
 
 class TrainingConfig(_Section):
-    episodes: int = Field(2000, ge=1)
-    seed: int = Field(0, ge=0, lt=TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN)
-    workers: int = Field(1, ge=1, description="environment worker processes, one SUMO each")
-    frames_per_batch: int = Field(10, ge=1, description="frames collected between bursts of updates")
-    checkpoint_every_episodes: int = Field(100, ge=1)
-    torch_threads: int = Field(1, ge=1)
+    episodes: Int = Field(2000, ge=1)
+    seed: Int = Field(0, ge=0, lt=TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN)
+    workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
+    frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
+    checkpoint_every_episodes: Int = Field(100, ge=1)
+    torch_threads: Int = Field(1, ge=1)
 
 
 class EvaluationConfig(_Section):
-    episodes: int = Field(50, ge=1)
+    episodes: Int = Field(50, ge=1)
 
 
 class EnvSource(_Section):
@@ -476,9 +481,9 @@ def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, 
 class QuickConfig(_Section):
     """``--quick``: the same pipeline, scaled down to minutes."""
 
-    episodes: int = Field(20, ge=1)
+    episodes: Int = Field(20, ge=1)
     seeds: tuple[int, ...] = (0,)
-    test_episodes: int = Field(3, ge=2)
+    test_episodes: Int = Field(3, ge=2)
     episode_s: float = Field(15.0, gt=0)
 
 
@@ -489,13 +494,13 @@ class ExperimentConfig(_Section):
         description="method name -> agent YAML (relative to this file)",
     )
     seeds: tuple[int, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
-    test_episodes: int = Field(50, ge=2, description="held-out test seeds, the same for every method")
+    test_episodes: Int = Field(50, ge=2, description="held-out test seeds, the same for every method")
     adaptability: dict[str, Any] = Field(
         default_factory=lambda: {"traffic": {"vehicles_per_lane": 14, "initial_speed_mps": [17.0, 21.0]}},
         description="env overrides of the similar but unseen scenario (section IV.C)",
     )
-    parallel_jobs: int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
-    reference_curve_episodes: int = Field(
+    parallel_jobs: Int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
+    reference_curve_episodes: Int = Field(
         200, ge=1, description="training seeds the reference model drives per run seed, for the reference level in "
         "Fig. 5-7 (it does not learn: a few hundred episodes give its level)"
     )
