@@ -23,7 +23,7 @@ from highway_sumo.config import load_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
 from highway_sumo.sim.session import import_libsumo, sumo_arguments
-from highway_sumo.sim.traffic import plan_traffic
+from highway_sumo.sim.traffic import EgoStart, plan_traffic
 
 
 def bench_ours(config, seconds: float, seed: int) -> tuple[float, list[int]]:
@@ -57,7 +57,7 @@ def bench_bare_libsumo(config, lengths: list[int], seed: int) -> float:
     start = time.perf_counter()
     for n in lengths:
         traci.load(sumo_arguments(config, files, seed, None))
-        for car in plan_traffic(config, rng, ego_start):
+        for car in plan_traffic(config, rng, EgoStart(config.ego_start_lane, ego_start, 24.0)):
             traci.vehicle.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
                               departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
             traci.vehicle.setMaxSpeed(car.id, car.desired_speed)
@@ -78,7 +78,7 @@ def bench_highway_env(config, seconds: float, seed: int) -> float | None:
         return None
     env = gym.make("highway-v0", config={
         "lanes_count": config.road.lanes,
-        "vehicles_count": config.traffic.vehicles_per_lane * config.road.lanes,
+        "vehicles_count": config.traffic_vehicles,
         "duration": config.simulation.max_policy_steps,
         "simulation_frequency": round(1 / config.simulation.step_s),
         "policy_frequency": round(1 / config.simulation.policy_period_s),

@@ -24,7 +24,7 @@ def record(path: Path, seconds: float, per_lane: int) -> None:
     """One reference episode written to ``path`` (a subprocess: one SUMO per process)."""
     from highway_sumo.env.highway_env import HighwaySumoEnv
 
-    env = HighwaySumoEnv(fcd_output=path, simulation={"episode_s": seconds}, traffic={"vehicles_per_lane": per_lane},
+    env = HighwaySumoEnv(fcd_output=path, simulation={"episode_s": seconds}, traffic={"placement": "per_lane", "vehicles_per_lane": per_lane},
                          ego={"driver": "reference"}, **LONG_ROAD)
     env.reset(seed=0)
     done = False

@@ -1,0 +1,21 @@
+"""The benchmark and analysis scripts still run against the current API (tiny sizes: behaviour, not speed)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+
+
+@pytest.mark.parametrize("script,args", [
+    ("bench_env.py", ["--seconds", "1", "--highway-env-seconds", "1"]),
+    ("start_braking.py", ["--seeds", "2"]),
+    ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
+    ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
+])
+def test_script_runs(script, args):
+    proc = subprocess.run([sys.executable, str(SCRIPTS / script), *args], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip()
