@@ -86,3 +86,12 @@ def test_agent_config_inherits_from_its_base(tmp_path):
 def test_counts_and_switches_take_no_look_alikes(section, key, value):
     with pytest.raises(ConfigError, match=rf"{section}\.{key}"):
         make_config({section: {key: value}})
+
+
+def test_scenario_of_leaves_out_what_only_the_agent_has():
+    from highway_sumo.config import scenario_of
+
+    agent_side = make_config(observation={"layout": "lanes"}, ego={"target_speeds_mps": [20, 30]},
+                             reward={"headway_weight": 0.5})
+    assert scenario_of(agent_side) == scenario_of(EnvConfig())
+    assert scenario_of(make_config(traffic={"density": 2.0})) != scenario_of(EnvConfig())

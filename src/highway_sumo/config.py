@@ -311,6 +311,34 @@ class EnvConfig(_Section):
         return math.ceil(self.simulation.lane_change_duration_s / self.simulation.step_s - 1e-9)
 
 
+# What belongs to the agent rather than to the scenario: what it sees and how its actions act, and
+# the reward shaping that only its training uses. Everything else of an EnvConfig is the scenario.
+AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps")
+TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s")
+
+
+def _dig(data: dict, dotted: str) -> tuple[dict, str]:
+    *path, leaf = dotted.split(".")
+    for key in path:
+        data = data[key]
+    return data, leaf
+
+
+def config_value(config: EnvConfig, dotted: str) -> Any:
+    """The JSON value of a dotted key (``ego.target_speeds_mps``) of an env config."""
+    parent, leaf = _dig(config.model_dump(mode="json"), dotted)
+    return parent[leaf]
+
+
+def scenario_of(config: EnvConfig) -> dict[str, Any]:
+    """The env config less the agent's keys: what two policies must share to be compared."""
+    data = config.model_dump(mode="json")
+    for dotted in (*AGENT_VIEW_KEYS, *TRAINING_ONLY_KEYS):
+        parent, leaf = _dig(data, dotted)
+        parent.pop(leaf)
+    return data
+
+
 def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
     """Deep-merge ``overrides`` into ``base``; a dotted key ``"a.b"`` addresses ``base["a"]["b"]``."""
     out = dict(base)

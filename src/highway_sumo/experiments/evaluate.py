@@ -22,7 +22,9 @@ import torch
 from tensordict import TensorDict
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
-from highway_sumo.config import TEST_SEED_BASE, EnvConfig, load_config, load_yaml, make_config
+from highway_sumo.config import (
+    AGENT_VIEW_KEYS, TEST_SEED_BASE, EnvConfig, config_value, load_config, load_yaml, make_config,
+)
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
@@ -59,11 +61,8 @@ def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], En
     return act, env_config, agent_config.name
 
 
-AGENT_VIEW = ("observation", "ego.target_speeds_mps")  # what a trained policy sees and does: kept from its run
-
-
 def _agent_view(config: EnvConfig) -> tuple:
-    return config.observation, config.ego.target_speeds_mps
+    return tuple(config_value(config, key) for key in AGENT_VIEW_KEYS)
 
 
 def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> EnvConfig:
@@ -72,20 +71,15 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
     something else is an error that names the key."""
     source = str(other) if not isinstance(other, EnvConfig) else "the given env config"
     data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(other)
-    default, trained = EnvConfig().model_dump(mode="json"), trained_in.model_dump(mode="json")
-    for key in AGENT_VIEW:
-        section, _, leaf = key.partition(".")
-        given, base, run_value = data.get(section, {}), default[section], trained[section]
-        if leaf:
-            given, base, run_value = given.get(leaf, base[leaf]), base[leaf], run_value[leaf]
-        else:
-            given = {**base, **given}
-        if given != base and given != run_value:
+    scenario = make_config(data, source=source)
+    default = EnvConfig()
+    for key in AGENT_VIEW_KEYS:
+        given, run_value = config_value(scenario, key), config_value(trained_in, key)
+        if given != config_value(default, key) and given != run_value:
             raise ConfigError(f"{source}: {key} differs from the trained policy's ({run_value}); a policy "
                               "can only be evaluated with the observation and speed grid it was trained with")
-    merged = make_config(data, source=source)
-    return make_config(merged.model_dump(mode="json"), **{
-        "observation": trained["observation"], "ego.target_speeds_mps": trained["ego"]["target_speeds_mps"]})
+    kept = {key: config_value(trained_in, key) for key in AGENT_VIEW_KEYS}
+    return make_config(scenario.model_dump(mode="json"), **kept)
 
 
 def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
@@ -109,7 +103,7 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
     if env_overrides:
         env_config = make_config(env_config.model_dump(mode="json"), **env_overrides)
         if policy != REFERENCE and _agent_view(env_config) != _agent_view(trained_in):
-            raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW)}: a policy can only be evaluated "
+            raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and speed grid it was trained with")
     seed_list = held_out_seeds(episodes or n_default, seeds)
     out = Path(out_dir) if out_dir else default_out

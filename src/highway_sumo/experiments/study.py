@@ -28,7 +28,9 @@ from typing import Any, Callable
 
 import pandas as pd
 
-from highway_sumo.config import AgentConfig, EnvConfig, ExperimentConfig, make_config
+from highway_sumo.config import (
+    AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
+)
 from highway_sumo.experiments.run_files import RunFolder, atomic_write_text
 
 SCENARIOS = ("paper", "adaptability")
@@ -144,11 +146,10 @@ class StudyPlan:
         self.test_episodes = q.test_episodes if self.quick else self.experiment.test_episodes
         envs = {name: self._quick(env) for name, (_, env) in self.methods.items()}
         first = next(iter(envs.values()))
-        differ = [name for name, env in envs.items() if _scenario(env) != _scenario(first)]
+        differ = [name for name, env in envs.items() if scenario_of(env) != scenario_of(first)]
         if differ:
             raise ValueError(f"method {differ[0]} drives in another scenario than {next(iter(envs))}: the methods of "
-                             "an experiment may differ in observation, ego.target_speeds_mps and the headway "
-                             "reward term only")
+                             f"an experiment may differ in {', '.join(AGENT_VIEW_KEYS + TRAINING_ONLY_KEYS)} only")
         self.method_envs = envs
         self.env = first  # the scenario; the reference drives in it
 
@@ -237,17 +238,6 @@ def _featured_episodes(plan: StudyPlan) -> dict[str, tuple[str, int]]:
         if "collision" not in featured and len(crashed):
             featured["collision"] = (policy, int(crashed.iloc[0]["seed"]))
     return featured
-
-
-def _scenario(env: EnvConfig) -> dict:
-    """What the reference and every method must share: the env config less what only the agent sees
-    (observation, the target-speed grid of its meta-actions, the headway shaping of its reward)."""
-    data = env.model_dump(mode="json")
-    data.pop("observation")
-    data["ego"].pop("target_speeds_mps")
-    for key in ("headway_weight", "headway_threshold_s"):
-        data["reward"].pop(key)
-    return data
 
 
 def _describe(plan: StudyPlan) -> str:
