@@ -45,7 +45,7 @@ def _curves(plan) -> dict[str, list[pd.DataFrame]]:
     return curves
 
 
-def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str, cumulative: bool = False) -> None:
+def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str) -> None:
     if label == "reference":  # it does not learn: its level over the episodes it drove, and their spread
         values = np.concatenate([t[column].astype(float).to_numpy() for t in tables])
         ax.axhline(np.mean(values), color=colour, ls="-.", label=f"reference (mean of {len(values)} episodes)")
@@ -55,7 +55,7 @@ def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str, 
     series = []
     for t in tables:
         x = t[column].astype(float).iloc[:n].reset_index(drop=True)
-        series.append(x.cumsum() if cumulative else x.rolling(window, min_periods=1).mean())
+        series.append(x.rolling(window, min_periods=1).mean())
     data = np.vstack([s.to_numpy() for s in series])
     episodes = np.arange(1, n + 1)
     ax.plot(episodes, data.mean(axis=0), color=colour, label=label)
@@ -73,17 +73,16 @@ def stops_colliding(table: pd.DataFrame) -> int | None:
 
 
 def _curve_figure(plan, curves, path: Path, panels: list[tuple[str, str]], title: str,
-                  cumulative: bool = False, methods: list[str] | None = None) -> Path:
+                  methods: list[str] | None = None) -> Path:
     fig, axes = plt.subplots(len(panels), 1, figsize=(9, 3.4 * len(panels)), sharex=True, squeeze=False)
     for ax, (column, ylabel) in zip(axes[:, 0], panels):
         for method in methods or curves:
-            _band(ax, curves[method], column, method, _colour(method), cumulative)
+            _band(ax, curves[method], column, method, _colour(method))
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[-1, 0].set_xlabel("training episode")
-    axes[0, 0].set_title(title + ("" if cumulative else f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)"),
-                         fontsize=9)
+    axes[0, 0].set_title(title + f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -146,23 +145,24 @@ def _fig8(plan, path: Path) -> Path:
     return path
 
 
-def _featured_seeds(plan) -> dict[str, int]:
-    """The test seeds of episodes A (Fig. 12, long car following) and B (Fig. 13, a collision)."""
-    seeds = {}
+def _featured_fcds(plan) -> dict[str, tuple[Path, int]]:
+    """The FCD file and test seed of episodes A (Fig. 12, long car following) and B (Fig. 13, a
+    collision), where the study recorded them (``fcd/{label}/fcd_{seed}.xml``)."""
+    featured = {}
     for label in ("car_following", "collision"):
         fcds = sorted((plan.out / "fcd" / label).glob("fcd_*.xml"))
         if fcds:
-            seeds[label] = int(fcds[0].stem.split("_")[-1])
-    return seeds
+            featured[label] = (fcds[0], int(fcds[0].stem.split("_")[-1]))
+    return featured
 
 
 def _fig10(plan, path: Path) -> Path:
     """The paper's Fig. 10 as its text reads it: the reward accumulated step by step within the two
     test episodes A and B it discusses, for every method (training seed ``plan.seeds[0]``)."""
     reward = Reward(plan.env)
-    featured = _featured_seeds(plan)
+    featured = _featured_fcds(plan)
     fig, axes = plt.subplots(1, max(1, len(featured)), figsize=(11, 3.8), squeeze=False)
-    for ax, (label, test_seed) in zip(axes[0], featured.items()):
+    for ax, (label, (_, test_seed)) in zip(axes[0], featured.items()):
         for method in ["reference", *plan.methods]:
             seed = None if method == "reference" else plan.seeds[0]
             actions = pd.read_csv(plan.eval_dir(method, seed, "paper") / "actions.csv")
@@ -221,17 +221,17 @@ def _table_i(plan) -> pd.DataFrame:
 
 def _replay_figures(plan, figures: Path) -> dict[str, Path]:
     out = {}
-    for label, name in (("car_following", "fig12_car_following.png"), ("collision", "fig13_collision.png")):
-        fcds = sorted((plan.out / "fcd" / label).glob("fcd_*.xml"))
-        if fcds:
-            method = json.loads((plan.out / "fcd" / label / "evaluation.json").read_text())["policy"]
-            who = method if method == "reference" else f"{method}, training seed {plan.seeds[0]}"
-            what = "long car following (A)" if label == "car_following" else "a collision (B)"
-            title = f"Fig. {name[3:5]}: {what}; {who}, test seed {fcds[0].stem.split('_')[-1]}"
-            _, folder = replay(fcds[0], plan.out / "fcd" / label / "replay", animate=False, title=title)
-            target = figures / name
-            target.write_bytes((folder / "space_time.png").read_bytes())
-            out[label] = target
+    names = {"car_following": "fig12_car_following.png", "collision": "fig13_collision.png"}
+    for label, (fcd, test_seed) in _featured_fcds(plan).items():
+        name = names[label]
+        method = json.loads((fcd.parent / "evaluation.json").read_text())["policy"]
+        who = method if method == "reference" else f"{method}, training seed {plan.seeds[0]}"
+        what = "long car following (A)" if label == "car_following" else "a collision (B)"
+        title = f"Fig. {name[3:5]}: {what}; {who}, test seed {test_seed}"
+        _, folder = replay(fcd, fcd.parent / "replay", animate=False, title=title)
+        target = figures / name
+        target.write_bytes((folder / "space_time.png").read_bytes())
+        out[label] = target
     return out
 
 
@@ -377,7 +377,7 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
             cells = [f"{'met' if hits <= 1 else 'missed'} ({hits}/{c['n']})"]
             for metric in ("distance", "normalised_return"):
                 a, b = get("paper", m, metric), get("paper", "reference", metric)
-                cells.append(f"{'met' if a['ci95_low'] > b['ci95_high'] else 'missed'} ({_fmt(a)} vs {_fmt(b)})")
+                cells.append(f"{'met' if _verdict(a, b) == 'agrees' else 'missed'} ({_fmt(a)} vs {_fmt(b)})")
             lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines += ["", "## Figures", ""]
     for name in sorted(p.name for p in (plan.out / "figures").glob("*.png")):
