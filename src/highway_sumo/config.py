@@ -263,7 +263,15 @@ class RewardConfig(_Section):
         "max(0, 1 - THW / headway_threshold_s), THW the time gap to the leader in the ego's lane; "
         "0 = the paper's reward. info['normalised_reward'] stays eq. (27) alone"
     )
-    headway_threshold_s: float = Field(1.5, gt=0, description="time gap below which the headway term acts")
+    headway_threshold_s: float = Field(1.5, gt=0, description="time gap below which the headway terms act")
+    follower_headway_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: as headway_weight, for the time gap of "
+        "the nearest follower in the ego's lane behind the ego (cutting in front of a close follower costs)"
+    )
+    lane_change_cost: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: subtracted in each step whose action "
+        "starts a lane change"
+    )
 
 
 class EnvConfig(_Section):
@@ -314,7 +322,8 @@ class EnvConfig(_Section):
 # What belongs to the agent rather than to the scenario: what it sees and how its actions act, and
 # the reward shaping that only its training uses. Everything else of an EnvConfig is the scenario.
 AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps")
-TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s")
+TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
+                      "reward.lane_change_cost")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

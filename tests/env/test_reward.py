@@ -1,5 +1,6 @@
 """Eq. (27), its normalisation, and the two traps of design.md."""
 
+import numpy as np
 import pytest
 
 from highway_sumo.config import EnvConfig, make_config
@@ -89,3 +90,28 @@ def test_headway_term_shapes_the_reward_but_not_the_reported_one(make_env):
         assert info["normalised_reward"] == pytest.approx(rewards[0.0])
         env.close()
     assert rewards[0.5] == pytest.approx(rewards[0.0] - 0.5 * (1 - gap / 1.5), abs=1e-9)
+
+
+def test_follower_time_gap_is_the_nearest_follower_in_the_ego_lane():
+    from highway_sumo.sim.simulation import VehicleTable
+    # ego at 100 m in lane 1; followers in lane 1 at 70 m (20 m/s) and 40 m; a car alongside in lane 0.
+    table = VehicleTable(ids=["ego", "a", "b", "c"], x=np.array([100.0, 70.0, 40.0, 99.0]),
+                         lateral=np.zeros(4), vx=np.array([25.0, 20.0, 30.0, 25.0]), vy=np.zeros(4),
+                         lane=np.array([1, 1, 1, 0]))
+    assert table.follower_time_gap(5.0) == pytest.approx((100 - 5 - 70) / 20)
+    assert VehicleTable(ids=["ego"], x=np.array([1.0]), lateral=np.zeros(1), vx=np.ones(1), vy=np.zeros(1),
+                        lane=np.zeros(1, int)).follower_time_gap(5.0) == float("inf")
+    r = Reward(make_config(reward={"follower_headway_weight": 0.4, "lane_change_cost": 0.1}))
+    assert r.shaping_penalty(float("inf"), 0.75, False) == pytest.approx(0.2)
+    assert r.shaping_penalty(float("inf"), float("inf"), True) == pytest.approx(0.1)
+
+
+def test_lane_change_cost_is_taken_when_a_lane_change_starts(make_env):
+    env = make_env(traffic={"vehicles": 0}, reward={"lane_change_cost": 0.1})
+    env.reset(seed=0)
+    _, idle_reward, _, _, idle = env.step(MetaAction.IDLE)
+    _, change_reward, _, _, change = env.step(MetaAction.LANE_LEFT)
+    assert idle["shaping"] == 0.0 and change["shaping"] == pytest.approx(0.1)
+    assert change_reward == pytest.approx(change["normalised_reward"] - 0.1)
+    assert idle_reward == pytest.approx(idle["normalised_reward"])
+    env.close()

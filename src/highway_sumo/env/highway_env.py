@@ -92,15 +92,20 @@ class HighwaySumoEnv(gym.Env):
         table = sim.vehicle_table()
         terms = self.reward_model.terms(result.collision is not None, speed, lane)
         reward = self.reward_model.step_reward(terms)
-        if self.config.reward.headway_weight > 0:
-            reward -= self.reward_model.headway_penalty(table.ego_time_gap(self.config.vehicle.length_m))
+        shaping = 0.0
+        if self.reward_model.shaped:
+            length = self.config.vehicle.length_m
+            started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
+            shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
+                                                        started)
+            reward -= shaping
         remaining = self.config.simulation.max_policy_steps - self._policy_steps
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
         terminated = result.collision is not None or result.arrived
         truncated = not terminated and remaining <= 0
         self._running = not (terminated or truncated)
         obs = self.observer.observe(table, sim.ego_start)
-        info = self._info(executed, result, terms, arrival_bonus)
+        info = self._info(executed, result, terms, arrival_bonus, shaping)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 
     def render(self):
@@ -153,7 +158,7 @@ class HighwaySumoEnv(gym.Env):
         return MetaAction.IDLE
 
     def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None,
-              arrival_bonus: float = 0.0) -> dict:
+              arrival_bonus: float = 0.0, shaping: float = 0.0) -> dict:
         sim = self._simulation()
         c = result.collision
         return {
@@ -174,6 +179,7 @@ class HighwaySumoEnv(gym.Env):
             "lane_changes": len(result.lane_changes),
             "normalised_reward": 0.0 if terms is None else self.reward_model.normalised(terms),
             "arrival_bonus": arrival_bonus,
+            "shaping": shaping,  # the training-only terms taken from the reward (0 with the paper's)
             "reward_terms": {  # zeros at reset, so that every info has the same keys and types
                 "collision": 0.0 if terms is None else terms.collision,
                 "speed": 0.0 if terms is None else terms.speed,

@@ -64,6 +64,16 @@ class VehicleTable:
         gap = float(self.x[1:][ahead].min()) - vehicle_length - float(self.x[0])
         return max(gap, 0.0) / max(float(self.vx[0]), 0.1)
 
+    def follower_time_gap(self, vehicle_length: float) -> float:
+        """Bumper gap from the nearest follower in the ego's lane to the ego, over the follower's
+        speed (inf: none)."""
+        behind = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] <= self.x[0])) + 1
+        if behind.size == 0:
+            return math.inf
+        nearest = behind[np.argmax(self.x[behind])]
+        gap = float(self.x[0]) - vehicle_length - float(self.x[nearest])
+        return max(gap, 0.0) / max(float(self.vx[nearest]), 0.1)
+
 
 class HighwaySimulation:
     def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None):
