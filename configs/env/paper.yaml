@@ -1,5 +1,7 @@
 # The paper scenario (Liao et al., sections II and III.D), the environment's default.
 # Every key is documented in src/highway_sumo/config.py; a test keeps this file equal to those defaults.
+sumo:
+  backend: libsumo          # or traci: a SUMO program per env, several envs in one process
 road:
   lanes: 3
   length_m: 5000.0          # not reached in 100 s at 40 m/s: episodes end by collision or time

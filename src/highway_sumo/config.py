@@ -274,7 +274,18 @@ class RewardConfig(_Section):
     )
 
 
+class SumoConfig(_Section):
+    """How SUMO runs; never what it simulates (the same seed gives the same episode either way)."""
+
+    backend: Literal["libsumo", "traci"] = Field(
+        "libsumo", description="libsumo: SUMO inside this process, fastest, one simulation per process "
+        "(a second falls back to traci with a warning); traci: a SUMO program per environment, so several "
+        "live in one process (SyncVectorEnv, DummyVecEnv, check_env, sumo-gui)"
+    )
+
+
 class EnvConfig(_Section):
+    sumo: SumoConfig = SumoConfig()
     road: RoadConfig = RoadConfig()
     simulation: SimulationConfig = SimulationConfig()
     vehicle: VehicleConfig = VehicleConfig()
@@ -322,6 +333,7 @@ class EnvConfig(_Section):
 # What belongs to the agent rather than to the scenario: what it sees and how its actions act, and
 # the reward shaping that only its training uses. Everything else of an EnvConfig is the scenario.
 AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps")
+RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost")
 
@@ -340,9 +352,9 @@ def config_value(config: EnvConfig, dotted: str) -> Any:
 
 
 def scenario_of(config: EnvConfig) -> dict[str, Any]:
-    """The env config less the agent's keys: what two policies must share to be compared."""
+    """The env config less the agent's and the runtime's keys: what two policies must share to be compared."""
     data = config.model_dump(mode="json")
-    for dotted in (*AGENT_VIEW_KEYS, *TRAINING_ONLY_KEYS):
+    for dotted in (*AGENT_VIEW_KEYS, *TRAINING_ONLY_KEYS, *RUNTIME_KEYS):
         parent, leaf = _dig(data, dotted)
         parent.pop(leaf)
     return data

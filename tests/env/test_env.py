@@ -129,10 +129,10 @@ def test_fcd_output_is_written(make_env, tmp_path):
     assert len([r for r in rows if r.id == "ego"]) == 3 * 20 + 1
 
 
-def test_second_environment_in_one_process_is_refused(make_env):
+def test_second_environment_in_one_process_falls_back_to_traci(make_env):
     make_env()
-    with pytest.raises(SumoError, match="one simulation per process"):
-        HighwaySumoEnv()
+    with pytest.warns(UserWarning, match="already runs this process's one simulation"):
+        assert make_env().sim.session.backend == "traci"
 
 
 def test_closed_env_frees_libsumo(make_env):

@@ -25,8 +25,8 @@ def test_rgb_array_frame_shows_the_ego_and_its_neighbours(make_env):
 
 
 def test_unsupported_render_mode_is_named():
-    with pytest.raises(ConfigError, match="render_mode 'human' is not supported"):
-        highway_sumo.env.highway_env.HighwaySumoEnv(render_mode="human")
+    with pytest.raises(ConfigError, match="render_mode 'ansi' is not supported"):
+        highway_sumo.env.highway_env.HighwaySumoEnv(render_mode="ansi")
 
 
 def test_record_video_writes_a_file(tmp_path):

@@ -23,6 +23,7 @@ from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
 from highway_sumo.env.observation import Observer
 from highway_sumo.env.render import FrameRenderer
 from highway_sumo.env.reward import Reward, RewardTerms
+from highway_sumo.sim.session import display_available
 from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 
 # A reference step counts as FASTER / SLOWER when its speed changed by more than this.
@@ -30,13 +31,13 @@ REFERENCE_SPEED_CHANGE_MPS = 0.5
 
 
 class HighwaySumoEnv(gym.Env):
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
 
     def __init__(self, config: EnvConfig | dict | str | Path | None = None, fcd_output: str | Path | None = None,
                  render_mode: str | None = None, **overrides: Any):
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame) "
-                              "or None; for sumo-gui open sumo_net/highway.sumocfg with an FCD replay (README)")
+            raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame), "
+                              "'human' (sumo-gui, through TraCI) or None")
         self.render_mode = render_mode
         if isinstance(config, EnvConfig):
             config = make_config(config.model_dump(), **overrides) if overrides else config
@@ -50,9 +51,13 @@ class HighwaySumoEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(N_ACTIONS)
         self.reward_model = Reward(config)
         self.renderer = FrameRenderer(config)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / config.simulation.policy_period_s}
+        # "human" is listed where sumo-gui can open a window (tools like check_env try every listed mode).
+        modes = [m for m in self.metadata["render_modes"] if m != "human" or display_available()]
+        self.metadata = {**self.metadata, "render_modes": modes, "render_fps": 1.0 / config.simulation.policy_period_s}
         self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
-        self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output)
+        # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
+        self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output,
+                                                               gui=render_mode == "human")
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
@@ -113,6 +118,8 @@ class HighwaySumoEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
             return None
+        if self.render_mode == "human":
+            return None  # sumo-gui draws the simulation as it runs
         return self.renderer.frame(self._simulation().vehicle_table())
 
     def close(self):

@@ -1,14 +1,23 @@
-"""The libsumo session: the one SUMO simulation a process may hold.
+"""The SUMO session: libsumo in this process (one per process), or a SUMO program over TraCI.
 
-libsumo runs SUMO inside this process and keeps one simulation per process, so a second session
-is refused with a clear error: parallel environments need processes. Each episode is a
-``libsumo.load`` of the same files (a few ms), which also closes the previous episode's FCD file.
+Each episode is a ``load`` of the same files (a few ms with libsumo), which also closes the
+previous episode's FCD file.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
+import os
+import shutil
+import subprocess
+import warnings
 from pathlib import Path
 from types import ModuleType
+from typing import Any
+
+import sumolib
+from sumolib.miscutils import getFreeSocketPort
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
@@ -55,32 +64,101 @@ def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_outpu
     return args
 
 
-class SumoSession:
-    """Owns libsumo for this process from construction until :meth:`close`."""
+def display_available() -> bool:
+    """Whether sumo-gui can open a window here."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) or os.name == "nt"
 
-    def __init__(self) -> None:
+
+def _traci_module() -> ModuleType:
+    import traci  # the pure-Python client, pinned with libsumo (same version, same API)
+
+    return traci
+
+
+class SumoSession:
+    """One SUMO simulation, from construction until :meth:`close`.
+
+    ``libsumo`` (the default) runs SUMO inside this process: fastest, but one simulation per
+    process. ``traci`` starts a SUMO program per session and talks to it over a socket (each
+    session its own free port), so any number live in one process: check_env,
+    SyncVectorEnv, Stable-Baselines3's DummyVecEnv and sumo-gui need it. Exceptions and results
+    are the same (one SUMO), so a seed gives the same episode bit for bit on either backend. A second libsumo session
+    in one process falls back to TraCI with a warning rather than failing. SUMO starts at the
+    first :meth:`load` (the env's first reset), not at construction.
+    """
+
+    def __init__(self, backend: str = "libsumo", gui: bool = False) -> None:
         global _active_session
-        if _active_session is not None:
-            raise SumoError(
-                "libsumo runs one simulation per process and this process already has one: close the "
-                "other environment first, or run environments in separate processes (torchrl ParallelEnv)"
-            )
-        self.traci = import_libsumo()
+        if gui and backend == "libsumo":
+            backend = "traci"  # sumo-gui is a program of its own: only TraCI drives it
+        if backend == "libsumo" and _active_session is not None:
+            warnings.warn("libsumo already runs this process's one simulation; this environment uses "
+                          "sumo.backend: traci instead (a SUMO process of its own, slower per step)",
+                          stacklevel=3)
+            backend = "traci"
+        self.backend = backend
+        self.gui = gui
         self._started = False
-        _active_session = self
+        if backend == "libsumo":
+            self._module = import_libsumo()
+            self.traci: Any = self._module
+            _active_session = self
+        else:
+            self._module = _traci_module()
+            self.traci = None  # the connection, from the first load on
+        self._errors = (self._module.TraCIException, *self._fatal_errors())
+
+    def _fatal_errors(self) -> tuple[type[BaseException], ...]:
+        fatal = getattr(self._module, "FatalTraCIError", None)
+        return (fatal,) if fatal is not None else ()
+
+    def _program(self) -> str:
+        name = "sumo-gui" if self.gui else "sumo"
+        if self.gui and not display_available():
+            raise SumoError("render_mode='human' opens sumo-gui, which needs a display (DISPLAY is not set); "
+                            "use render_mode='rgb_array' for frames without one")
+        binary = sumolib.checkBinary(name)
+        if self.backend == "traci" and shutil.which(binary) is None:
+            raise SumoError(f"the SUMO program {name!r} was not found (looked in SUMO_HOME/bin and PATH); "
+                            "install the pinned eclipse-sumo==1.28.0 (pip install -e . here)")
+        return binary
+
+    def _start_program(self, arguments: list[str]) -> Any:
+        """SUMO as a program on a free port, and a TraCI connection to it. traci.start would poll the
+        port once a second; polling every 10 ms (quietly: traci prints each retry) starts it in ~0.1 s."""
+        port = getFreeSocketPort()
+        extra = ["--start", "--quit-on-end"] if self.gui else []
+        process = subprocess.Popen([self._program(), "--remote-port", str(port), *arguments, *extra],
+                                   stdout=subprocess.DEVNULL)
+        with contextlib.redirect_stdout(io.StringIO()):
+            return self._module.connect(port, numRetries=1000, proc=process, waitBetweenRetries=0.01)
 
     def load(self, arguments: list[str]) -> None:
         try:
             if self._started:
                 self.traci.load(arguments)
-            else:
+            elif self.backend == "libsumo":
                 self.traci.start(["sumo", *arguments])
                 self._started = True
-        except self.traci.TraCIException as err:
+            else:
+                self.traci = self._start_program(arguments)
+                self._started = True
+        except self._errors as err:
+            if self.backend == "traci" and self._started:
+                self.close()  # a refused load ends the SUMO program; the next reset starts a new one
             raise SumoError(f"SUMO refused the scenario: {err}") from None
 
     def close(self) -> None:
         global _active_session
+        if self.backend == "traci":
+            if self._started:
+                try:
+                    self.traci.close()
+                except self._errors:
+                    pass  # the SUMO program is already gone
+                self._started = False
+                self.traci = None
+            return
         if _active_session is not self:
             return
         if self._started:

@@ -76,12 +76,11 @@ class VehicleTable:
 
 
 class HighwaySimulation:
-    def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None):
+    def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False):
         self.config = config
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
-        self.session = SumoSession()
-        self.traci = self.session.traci
+        self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
@@ -92,6 +91,11 @@ class HighwaySimulation:
             self.recorded = RecordedTraffic(config.traffic.replay_fcd, self.dt, config.simulation.lane_change_duration_s)
         self.episode = 0
         self._reset_state()
+
+    @property
+    def traci(self):
+        """libsumo, or the TraCI connection of this simulation's SUMO program."""
+        return self.session.traci
 
     def _reset_state(self) -> None:
         self.step_index = 0
