@@ -6,6 +6,7 @@ import sys
 
 import pytest
 
+from highway_sumo.cli import main
 from highway_sumo.errors import SumoError
 
 
@@ -69,3 +70,12 @@ def test_evaluate_set_takes_key_value_pairs(tmp_path):
 def test_version():
     proc = run_cli("--version")
     assert proc.returncode == 0 and proc.stdout.startswith("highway-sumo ")
+
+
+@pytest.mark.parametrize("command", [["episode", "--episodes", "0"], ["episode", "--episodes", "-1"],
+                                     ["evaluate", "--policy", "reference", "--episodes", "0"],
+                                     ["evaluate", "--policy", "reference", "--episodes", "-1"]])
+def test_episode_counts_below_one_are_one_line_errors(command, capsys):
+    assert main(command) == 2
+    err = capsys.readouterr().err
+    assert "at least one episode" in err and "Traceback" not in err

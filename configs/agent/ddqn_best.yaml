@@ -9,6 +9,7 @@ env:
       features: [presence, x, y, vx, vy, gap]  # gap: bumper distance, negative alongside (20 m scale)
     reward:
       headway_weight: 0.5      # training only: a time gap under 1.5 s costs up to 0.5 a step
+      lane_change_cost: 0.1    # training only: each lane change started costs 0.1 (v1 changed lane ~35 times an episode)
 dqn:
   gamma: 0.95                  # the paper's 0.8 sees ~5 s ahead: too short to value not crashing
   double_dqn: true
@@ -18,4 +19,4 @@ dqn:
   updates_per_frame: 0.25      # one gradient step every 4 frames (Stable-Baselines3's default train_freq)
   hard_update_period: 100
 training:
-  episodes: 1500               # the paper's 2000, cut to fit this session's compute: 3 seeds on 2 cores
+  episodes: 1000               # the paper's 2000, cut to fit the compute: 3 seeds on 2 cores (~20 min each, 2 at once)

@@ -1,6 +1,7 @@
 """highway-sumo: highway decision-making with deep RL on Eclipse SUMO.
 
-``import highway_sumo`` registers ``HighwaySumo-v0`` with Gymnasium.
+``import highway_sumo`` registers ``HighwaySumo-v0`` (the paper scenario) and its variants with
+Gymnasium, each with the shipped env config of the same name (``configs/env/``).
 """
 
 import gymnasium as gym
@@ -8,7 +9,12 @@ import gymnasium as gym
 __version__ = "0.1.0"
 
 ENV_ID = "HighwaySumo-v0"
+# id -> shipped env config: denser, slower traffic; the per-lane observation; SUMO's LC2013 traffic.
+VARIANTS = {ENV_ID: "paper", "HighwaySumo-dense-v0": "dense", "HighwaySumo-lanes-v0": "lanes",
+            "HighwaySumo-lc2013-v0": "lc2013"}
 
-if ENV_ID not in gym.registry:
-    gym.register(id=ENV_ID, entry_point="highway_sumo.env.highway_env:HighwaySumoEnv")
+for _id, _config in VARIANTS.items():
+    if _id not in gym.registry:
+        # The entry point adds the TimeLimit of the configured episode (env.spec.max_episode_steps).
+        gym.register(id=_id, entry_point="highway_sumo.env.highway_env:make_registered", kwargs={"config": _config})
 

@@ -45,7 +45,7 @@ def _cmd_train(args: argparse.Namespace) -> None:
         overrides["training.seed"] = args.seed
     agent, env = load_agent_config(args.config, **overrides)
     out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
-    run = train(agent, env, out, resume=args.resume, progress=not args.no_progress)
+    run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
     print(f"run folder: {run.root}")
     print(Path(run.summary).read_text())
 
@@ -69,7 +69,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.evaluate import evaluate
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
-                            out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set))
+                            out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
+                            progress=not args.no_progress)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"tables in {out}")
 
@@ -103,17 +104,21 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("train", help="train DQN or dueling DQN headless")
-    p.add_argument("--config", default="configs/agent/ddqn.yaml", help="agent YAML (default: %(default)s)")
+    p.add_argument("--config", default="ddqn", help="agent YAML, or the name of a shipped one: dqn, ddqn, "
+                   "ddqn_best, ... (default: %(default)s)")
     p.add_argument("--episodes", type=int, default=None, help="override training.episodes")
     p.add_argument("--seed", type=int, default=None, help="override training.seed")
     p.add_argument("--out", default=None, help="run folder (default: runs/NAME_seedS)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its last checkpoint")
+    p.add_argument("--overwrite", action="store_true", help="start again in an --out that holds a run (its files "
+                   "are replaced)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
     p.add_argument("--policy", required=True, help="a run folder, or 'reference'")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
     p.add_argument("--fcd", default=None, help="write FCD per episode into this folder")
     p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation)")
@@ -132,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_replay)
 
     p = sub.add_parser("experiment", help="the study end to end: train, evaluate, figures, Table I, report")
-    p.add_argument("config", help="experiment YAML, e.g. configs/experiments/paper.yaml")
+    p.add_argument("config", help="experiment YAML, or a shipped name: paper, best")
     p.add_argument("--quick", action="store_true", help="the same pipeline in a few minutes")
     p.add_argument("--out", default=None, help="output folder (default: runs/experiment_NAME)")
     p.add_argument("--ray", default=None, metavar="ADDRESS",

@@ -309,6 +309,10 @@ class EnvConfig(_Section):
             raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
         return self
 
+    def to_yaml(self) -> str:
+        """Every key as YAML, readable back by ``load_config`` (or ``config=`` of the env)."""
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
     @property
     def traffic_vehicles(self) -> int:
         """Surrounding cars of a planned episode, whatever the placement."""
@@ -394,6 +398,24 @@ def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides"
         raise ConfigError(_format_error(err, source)) from None
 
 
+# The configs shipped with the package (in the source tree, a link to the repository's configs/).
+PACKAGED_CONFIGS = Path(__file__).resolve().parent / "configs"
+
+
+def config_path(name: str | Path, kind: str) -> Path:
+    """A config file: a path as given, or the name of a shipped one of ``kind`` (``agent``, ``env``,
+    ``experiments``): ``ddqn`` is ``configs/agent/ddqn.yaml`` of the package, from any folder."""
+    path = Path(name)
+    if path.exists() or path.suffix in (".yaml", ".yml"):
+        return path
+    shipped = PACKAGED_CONFIGS / kind / f"{name}.yaml"
+    if shipped.exists():
+        return shipped
+    names = sorted(p.relative_to(PACKAGED_CONFIGS / kind).with_suffix("").as_posix()
+                   for p in (PACKAGED_CONFIGS / kind).rglob("*.yaml"))
+    raise ConfigError(f"{name!r} is neither a config file nor a shipped {kind} config ({', '.join(names)})")
+
+
 def load_yaml(path: str | Path) -> dict[str, Any]:
     """Read a YAML mapping, with errors naming the file (and line, where YAML says it)."""
     path = Path(path)
@@ -401,6 +423,8 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
         text = path.read_text()
     except OSError as err:
         raise ConfigError(f"cannot read config file {path}: {err.strerror}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path} is not a YAML text file (it is not UTF-8 text)") from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:
@@ -415,7 +439,8 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
-    """The env config from a YAML file (or the paper defaults) with overrides on top."""
+    """The env config from a YAML file or a shipped name (or the paper defaults) with overrides on top."""
+    path = config_path(path, "env") if path is not None else None
     data = load_yaml(path) if path is not None else {}
     return make_config(data, source=str(path) if path else "overrides", **overrides)
 
@@ -468,6 +493,12 @@ class DqnConfig(_Section):
     priority_beta: float = Field(0.4, ge=0)
     n_step: Int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
 
+    @model_validator(mode="after")
+    def _epsilon_falls(self) -> "DqnConfig":
+        if self.epsilon_end > self.epsilon_start:
+            raise ValueError(f"epsilon_end ({self.epsilon_end}) must not exceed epsilon_start ({self.epsilon_start})")
+        return self
+
 
 class TrainingConfig(_Section):
     episodes: Int = Field(2000, ge=1)
@@ -475,6 +506,10 @@ class TrainingConfig(_Section):
     workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
     frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
     checkpoint_every_episodes: Int = Field(100, ge=1)
+    checkpoint_every_s: float = Field(
+        300.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "
+        "at most this much training"
+    )
     torch_threads: Int = Field(1, ge=1)
 
 
@@ -514,8 +549,8 @@ def _agent_yaml(path: Path, top_dir: Path, seen: tuple[Path, ...] = ()) -> dict[
 
 def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, EnvConfig]:
     """An agent YAML (which may name a ``base:`` YAML it changes) and the env config it names
-    (resolved relative to the YAML that names it)."""
-    path = Path(path)
+    (resolved relative to the YAML that names it). ``path`` may be a shipped name (``ddqn``)."""
+    path = config_path(path, "agent")
     data = _merge(_agent_yaml(path.resolve(), path.resolve().parent), overrides)
     try:
         agent = AgentConfig.model_validate(data)
@@ -565,8 +600,8 @@ class ExperimentConfig(_Section):
 
 
 def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str, tuple[AgentConfig, EnvConfig]]]:
-    """The experiment YAML and, per method, its agent and env configs."""
-    path = Path(path)
+    """The experiment YAML (or a shipped name: ``paper``) and, per method, its agent and env configs."""
+    path = config_path(path, "experiments")
     try:
         experiment = ExperimentConfig.model_validate(load_yaml(path))
     except ValidationError as err:

@@ -32,3 +32,26 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
+
+
+def ensure_writable(folder: Path) -> Path:
+    """Create ``folder`` and prove a file can be written there, before any work is spent: a
+    read-only or missing-permission output then fails at once with one line naming it."""
+    from highway_sumo.errors import HighwaySumoError
+
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as err:
+        raise HighwaySumoError(f"cannot write to {folder}: {err.strerror or err}") from None
+    return folder
+
+
+def remove_stale_temp_files(folder: Path) -> list[Path]:
+    """The temporary files an interrupted atomic write left (a kill between write and rename)."""
+    stale = sorted(Path(folder).glob(".*.tmp"))
+    for path in stale:
+        path.unlink(missing_ok=True)
+    return stale

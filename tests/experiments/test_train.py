@@ -38,7 +38,7 @@ def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path
 def test_resume_continues_from_the_last_checkpoint(agent_yaml, tmp_path):
     agent, env = load_agent_config(agent_yaml())
     train(agent, env, tmp_path / "run", progress=False)
-    with pytest.raises(RunFolderError, match="already holds a run"):
+    with pytest.raises(RunFolderError, match="already holds a finished run: pass --resume .* --overwrite"):
         train(agent, env, tmp_path / "run", progress=False)
     longer, _ = load_agent_config(agent_yaml(), **{"training.episodes": 9})
     run = train(longer, env, tmp_path / "run", resume=True, progress=False)

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+from gymnasium.utils import EzPickle
 import numpy as np
 
 from highway_sumo.config import EnvConfig, load_config, make_config
@@ -30,11 +31,18 @@ from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 REFERENCE_SPEED_CHANGE_MPS = 0.5
 
 
-class HighwaySumoEnv(gym.Env):
+class HighwaySumoEnv(gym.Env, EzPickle):
+    """The paper's highway in SUMO behind Gymnasium's API (README "Using the environment").
+
+    Pickling keeps the constructor's arguments (Gymnasium's EzPickle, as its MuJoCo envs do): an
+    unpickled env is a new one with the same configuration, to be reset.
+    """
+
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
 
     def __init__(self, config: EnvConfig | dict | str | Path | None = None, fcd_output: str | Path | None = None,
                  render_mode: str | None = None, **overrides: Any):
+        EzPickle.__init__(self, config, fcd_output, render_mode, **overrides)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame), "
                               "'human' (sumo-gui, through TraCI) or None")
@@ -193,3 +201,11 @@ class HighwaySumoEnv(gym.Env):
                 "lane": 0.0 if terms is None else terms.lane,
             },
         }
+
+
+def make_registered(**kwargs: Any) -> gym.Wrapper:
+    """gym.make's entry point: the env in a TimeLimit of its own episode length, so that
+    ``env.spec.max_episode_steps`` is right whatever ``simulation.episode_s`` is (the env truncates
+    there itself; a fixed limit in the registration would cut longer episodes silently)."""
+    env = HighwaySumoEnv(**kwargs)
+    return gym.wrappers.TimeLimit(env, env.config.simulation.max_policy_steps)

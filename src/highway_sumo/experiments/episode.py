@@ -9,6 +9,7 @@ import pandas as pd
 
 from highway_sumo.agents.reference import Policy, fixed_policy
 from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.errors import ConfigError
 
 
 def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
@@ -42,6 +43,8 @@ def run_episode(env: HighwaySumoEnv, policy: Policy, seed: int) -> tuple[dict, l
 
 def run_episodes(config: str | Path | None, policy: str = "reference", episodes: int = 1, seed: int = 0,
                  fcd_output: str | None = None) -> pd.DataFrame:
+    if episodes < 1:
+        raise ConfigError(f"--episodes {episodes}: run at least one episode")
     act, overrides = fixed_policy(policy, seed)
     env = HighwaySumoEnv(config, fcd_output=fcd_output, **overrides)
     rows = []

@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 import torch
 from tensordict import TensorDict
+from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.config import (
@@ -28,7 +29,7 @@ from highway_sumo.config import (
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
-from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, write_json
+from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, ensure_writable, write_json
 from highway_sumo.experiments.statistics import summarise
 from highway_sumo.experiments.train import env_spaces, machine_description
 
@@ -85,7 +86,7 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
 def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
-             fcd_format: str = "xml") -> tuple[pd.DataFrame, Path]:
+             fcd_format: str = "xml", progress: bool = False) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or ``reference`` (driving in ``env_config``, default the paper scenario).
     A run drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
     ``env_overrides`` change the scenario (e.g. the denser test). Returns the summary and the folder."""
@@ -105,17 +106,21 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
         if policy != REFERENCE and _agent_view(env_config) != _agent_view(trained_in):
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and speed grid it was trained with")
-    seed_list = held_out_seeds(episodes or n_default, seeds)
-    out = Path(out_dir) if out_dir else default_out
+    if episodes is not None and episodes < 1:
+        raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
+    seed_list = held_out_seeds(n_default if episodes is None else episodes, seeds)
+    out = ensure_writable(Path(out_dir) if out_dir else default_out)  # before the episodes, not after
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
 
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
     rows, steps = [], []
     t0 = time.perf_counter()
     try:
-        for k, seed in enumerate(seed_list):
+        bar = tqdm(seed_list, desc=f"evaluate {name}", unit="ep", disable=not progress, dynamic_ncols=True)
+        for k, seed in enumerate(bar):
             summary, infos = run_episode(env, act, seed)
             rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
+            bar.set_postfix(collisions=sum(r["collision"] for r in rows), refresh=False)
             steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
                        "lane": info["lane"], "distance": info["distance"], "collision": info["collision"]}
                       for i, info in enumerate(infos[1:], start=1)]
@@ -125,7 +130,6 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS)
-    out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "episodes.csv", table.to_csv(index=False))
     atomic_write_text(out / "actions.csv", pd.DataFrame(steps).to_csv(index=False))
     atomic_write_text(out / "summary.csv", summary.to_csv(index=False))

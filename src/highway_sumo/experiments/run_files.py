@@ -8,7 +8,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import fcntl
 import io
 import json
 import os
@@ -18,10 +20,13 @@ from typing import Any, Iterable
 import pandas as pd
 import torch
 import yaml
+from pydantic import ValidationError
 
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.errors import HighwaySumoError
-from highway_sumo.files import atomic_write_bytes, atomic_write_text  # noqa: F401 (re-exported for the run folder users)
+from highway_sumo.files import (  # noqa: F401 (re-exported for the run folder users)
+    atomic_write_bytes, atomic_write_text, ensure_writable, remove_stale_temp_files,
+)
 
 
 class RunFolderError(HighwaySumoError):
@@ -52,10 +57,19 @@ class MetricsFile:
         return out.getvalue()
 
     def append(self, row: dict[str, Any]) -> None:
+        """One whole row or none: a short write (a full disk) is cut back to the last whole row."""
         line = self._line(row.get(c, "") for c in self.columns).encode()
         fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
         try:
-            os.write(fd, line)
+            size = os.fstat(fd).st_size
+            try:
+                written = os.write(fd, line)
+            except OSError as err:
+                written, error = -1, err
+            if written != len(line):
+                os.ftruncate(fd, size)
+                reason = error.strerror if written < 0 else "short write"
+                raise RunFolderError(f"cannot append to {self.path} ({reason}); it keeps its last whole row")
         finally:
             os.close(fd)
 
@@ -91,8 +105,50 @@ class RunFolder:
     def read_config(self) -> tuple[AgentConfig, EnvConfig]:
         if not self.config.exists():
             raise RunFolderError(f"{self.root} is not a run folder: {self.config.name} is missing")
-        data = yaml.safe_load(self.config.read_text())
-        return AgentConfig.model_validate(data["agent"]), EnvConfig.model_validate(data["env"])
+        try:
+            data = yaml.safe_load(self.config.read_text())
+            return AgentConfig.model_validate(data["agent"]), EnvConfig.model_validate(data["env"])
+        except (yaml.YAMLError, UnicodeDecodeError, KeyError, TypeError, ValidationError) as err:
+            first = str(err).splitlines()[0] if str(err) else type(err).__name__
+            raise RunFolderError(f"{self.config} is not a run configuration this version can read: {first}") from None
+
+    # ------------------------------------------------------------------ state and lock
+    @property
+    def state(self) -> str:
+        """``new`` (nothing there), ``created`` (started, never checkpointed: nothing to resume),
+        ``checkpointed`` (resumable) or ``finished`` (train_summary.json written)."""
+        if self.summary.exists():
+            return "finished"
+        if self.checkpoint.exists():
+            return "checkpointed"
+        return "created" if self.config.exists() or self.metrics.exists() else "new"
+
+    def clear(self) -> None:
+        """Forget a run: its config, metrics, checkpoint, model and summary (evaluations stay)."""
+        for path in (self.summary, self.checkpoint, self.model, self.metrics, self.config):
+            path.unlink(missing_ok=True)
+
+    @contextlib.contextmanager
+    def lock(self):
+        """Held while a process trains into this folder: a second one fails at once, naming it."""
+        ensure_writable(self.root)
+        with open(self.root / ".lock", "a+") as handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.seek(0)
+                holder = handle.read().strip() or "another process"
+                raise RunFolderError(f"{self.root} is in use: {holder} is training into it") from None
+            handle.seek(0)
+            handle.truncate()
+            handle.write(f"process {os.getpid()}")
+            handle.flush()
+            try:
+                remove_stale_temp_files(self.root)
+                yield self
+            finally:
+                handle.seek(0)
+                handle.truncate()
 
     def load(self, path: Path) -> dict:
         try:

@@ -43,11 +43,9 @@ def train_job(agent_data: dict, env_data: dict, out: str) -> str:
     from highway_sumo.experiments.train import train
 
     run = RunFolder(out)
-    if run.summary.exists():
+    if run.state == "finished":
         return f"{out}: reused"
-    resume = run.checkpoint.exists()
-    if not resume and run.root.exists():
-        shutil.rmtree(run.root)  # killed before its first checkpoint: nothing to resume
+    resume = run.state == "checkpointed"  # a run killed before its first checkpoint starts again
     train(AgentConfig.model_validate(agent_data), EnvConfig.model_validate(env_data), out, resume=resume,
           progress=False)
     return f"{out}: {'resumed' if resume else 'trained'}"

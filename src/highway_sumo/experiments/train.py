@@ -122,9 +122,29 @@ def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes:
 
 
 def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path, resume: bool = False,
-          progress: bool = True) -> RunFolder:
-    """Train until ``agent_config.training.episodes`` episodes have finished; returns the run folder."""
+          progress: bool = True, overwrite: bool = False) -> RunFolder:
+    """Train until ``agent_config.training.episodes`` episodes have finished; returns the run folder.
+
+    The folder is locked while training (a second process fails at once). A plain start refuses a
+    folder holding a checkpointed or finished run (``resume`` continues it, ``overwrite`` starts
+    again); a start that never reached its first checkpoint left nothing to resume and is redone.
+    """
     run = RunFolder(out_dir)
+    with run.lock():
+        state = run.state
+        if resume and state in ("new", "created"):
+            raise RunFolderError(f"--resume: nothing to resume in {run.root}: no checkpoint was written (the run "
+                                 "stopped before its first); start it again without --resume")
+        if not resume:
+            if state in ("checkpointed", "finished") and not overwrite:
+                raise RunFolderError(f"{run.root} already holds a {state} run: pass --resume to continue it, "
+                                     "--overwrite to start it again, or choose another --out")
+            run.clear()
+        return _train_locked(run, agent_config, env_config, resume, progress)
+
+
+def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, resume: bool,
+                  progress: bool) -> RunFolder:
     tr = agent_config.training
     torch.set_num_threads(tr.torch_threads)
     observation_shape, action_spec = env_spaces(env_config)
@@ -137,10 +157,7 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                                  "(only training.episodes and the checkpoint period may change)")
         state = run.load(run.checkpoint)
     else:
-        if run.metrics.exists() or run.checkpoint.exists():
-            raise RunFolderError(f"{run.root} already holds a run: pass --resume, or choose another --out")
         state = None
-    run.root.mkdir(parents=True, exist_ok=True)
     run.write_config(agent_config, env_config)
 
     torch.manual_seed(tr.seed)
@@ -159,7 +176,11 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
     # episodes that finished but were not recorded (past the target, or after a kill) are replayed.
     next_seed_index = list(start_index)
 
+    last_checkpoint = time.perf_counter()
+
     def checkpoint() -> None:
+        nonlocal last_checkpoint
+        last_checkpoint = time.perf_counter()
         atomic_torch_save({
             "agent": agent.state_dict(), "torch_rng": torch.get_rng_state(), "episodes": episodes_done,
             "frames": frames, "updates": updates, "wall_time_s": wall_before + time.perf_counter() - t0,
@@ -206,7 +227,8 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                                 coll=f"{np.mean([r['collision'] for r in recent]):.2f}",
                                 eps=f"{row['epsilon']:.2f}", fps=f"{frames / max(wall_before + elapsed, 1e-9):.0f}",
                                 refresh=False)
-                if episodes_done % tr.checkpoint_every_episodes == 0:
+                if (episodes_done % tr.checkpoint_every_episodes == 0
+                        or time.perf_counter() - last_checkpoint >= tr.checkpoint_every_s):
                     checkpoint()
                 if episodes_done >= tr.episodes:
                     break

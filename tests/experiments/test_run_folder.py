@@ -1,0 +1,113 @@
+"""A run folder as a state machine with one lock: created, checkpointed, finished; overwrite,
+stale temporary files, a corrupt config, full disks and read-only outputs."""
+
+import errno
+import os
+import subprocess
+import sys
+import time
+
+import pandas as pd
+import pytest
+
+from highway_sumo.config import load_agent_config
+from highway_sumo.errors import ConfigError, HighwaySumoError
+from highway_sumo.experiments.evaluate import evaluate
+from highway_sumo.experiments.run_files import MetricsFile, RunFolder, RunFolderError
+from highway_sumo.experiments.train import train
+
+
+def test_a_start_that_never_checkpointed_is_redone_and_cannot_be_resumed(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = RunFolder(tmp_path / "run")
+    run.root.mkdir()
+    run.config.write_text("agent: {}\n")  # what a start killed before its first checkpoint leaves
+    run.metrics.write_text(",".join(["episode", "return"]) + "\n")
+    assert run.state == "created"
+    with pytest.raises(RunFolderError, match="nothing to resume .* start it again without --resume"):
+        train(agent, env, run.root, resume=True, progress=False)
+    train(agent, env, run.root, progress=False)
+    assert run.state == "finished" and len(pd.read_csv(run.metrics)) == 6
+
+
+def test_overwrite_starts_a_finished_run_again(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    first = pd.read_csv(run.metrics)
+    train(agent, env, run.root, progress=False, overwrite=True)
+    pd.testing.assert_frame_equal(pd.read_csv(run.metrics).drop(columns="wall_time_s"),
+                                  first.drop(columns="wall_time_s"))
+
+
+def test_stale_temporary_files_are_removed_at_start(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    stale = run.root / ".checkpoint.pt.abc123.tmp"  # a kill between write and rename leaves this
+    stale.write_bytes(b"x" * 1000)
+    longer, _ = load_agent_config(agent_yaml(), **{"training.episodes": 7})
+    train(longer, env, run.root, resume=True, progress=False)
+    assert not stale.exists()
+
+
+def test_a_second_process_training_into_the_same_folder_is_refused(agent_yaml, tmp_path):
+    path = agent_yaml(training={"episodes": 400})
+    out = tmp_path / "run"
+    first = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
+                              "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 60
+        while not (out / "metrics.csv").exists() and time.time() < deadline:
+            time.sleep(0.1)
+        for extra in ([], ["--resume"]):
+            second = subprocess.run([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
+                                     "--out", str(out), "--no-progress", *extra], capture_output=True, text=True)
+            assert second.returncode == 2
+            assert f"is in use: process {first.pid} is training into it" in second.stderr
+            assert "Traceback" not in second.stderr
+    finally:
+        first.kill()
+        first.wait()
+
+
+def test_corrupt_run_config_is_named(tmp_path):
+    run = RunFolder(tmp_path / "run")
+    run.root.mkdir()
+    run.config.write_text("agent: [unclosed\n")
+    with pytest.raises(RunFolderError, match="config.yaml is not a run configuration this version can read"):
+        run.read_config()
+    run.config.write_text("agent: {dqn: {gamma: 7}}\nenv: {}\n")
+    with pytest.raises(RunFolderError, match="config.yaml is not a run configuration"):
+        run.read_config()
+
+
+def test_a_full_disk_leaves_whole_rows(tmp_path, monkeypatch):
+    metrics = MetricsFile(tmp_path / "metrics.csv", ["episode", "return"])
+    metrics.append({"episode": 1, "return": 2.5})
+    real_write = os.write
+
+    def short_write(fd, data):  # the disk fills half way through the row
+        real_write(fd, data[: len(data) // 2])
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "write", short_write)
+    with pytest.raises(RunFolderError, match="No space left on device.*keeps its last whole row"):
+        metrics.append({"episode": 2, "return": 3.5})
+    monkeypatch.setattr(os, "write", real_write)
+    assert (tmp_path / "metrics.csv").read_text() == "episode,return\n1,2.5\n"
+
+
+def test_unwritable_output_fails_before_any_episode(agent_yaml, tmp_path):
+    blocker = tmp_path / "a_file"  # a folder cannot be made under a file (as under a read-only mount)
+    blocker.write_text("")
+    agent, env = load_agent_config(agent_yaml())
+    with pytest.raises(HighwaySumoError, match="cannot write to .*a_file/run"):
+        train(agent, env, blocker / "run", progress=False)
+    started = time.perf_counter()
+    with pytest.raises(HighwaySumoError, match="cannot write to .*a_file/eval"):
+        evaluate("reference", episodes=50, out_dir=blocker / "eval")
+    assert time.perf_counter() - started < 5  # refused before the 50 episodes, not after
+
+
+def test_epsilon_that_rises_is_a_config_error(agent_yaml):
+    with pytest.raises(ConfigError, match="epsilon_end .* must not exceed epsilon_start"):
+        load_agent_config(agent_yaml(dqn={"epsilon_start": 0.1, "epsilon_end": 0.5}))
