@@ -4,10 +4,14 @@ Runs, in one process and one after the other on the same machine:
   1. environment only: the collector with a random policy (no updates);
   2. updates only: DQNLoss + Adam steps on a filled replay buffer (no environment);
   3. training: collector + one gradient step per frame (what `highway-sumo train` does);
+  4. Stable-Baselines3's DQN (`pip install -e '.[sb3]'`) on `gym.make("HighwaySumo-v0")` of the same
+     scenario, in this process, with the same network (an MLP of trunk + stream units: SB3 has no
+     dueling head), learning rate, buffer, warm-up, batch, gamma, gradient steps per frame and
+     target-copy period, for the frames our training took;
 and prints frames (or updates) per second and the ratios, plus an estimate of the paper
 protocol's wall time from the measured rate.
 
-    python scripts/bench_train.py [--config configs/agent/ddqn.yaml] [--frames 3000]
+    python scripts/bench_train.py [--config configs/agent/dqn.yaml] [--frames 3000] [--episodes 150]
 """
 
 from __future__ import annotations
@@ -52,9 +56,34 @@ def bench_updates(agent, updates: int) -> float:
     return updates / (time.perf_counter() - start)
 
 
+def bench_sb3(agent_config, env_config, frames: int) -> float | None:
+    try:
+        from stable_baselines3 import DQN
+    except ImportError:
+        return None
+    import gymnasium as gym
+
+    import highway_sumo
+
+    d, net = agent_config.dqn, agent_config.network
+    period = max(1, round(1 / d.updates_per_frame))  # SB3: one gradient step every train_freq frames
+    env = gym.make(highway_sumo.ENV_ID, config=env_config)
+    model = DQN("MlpPolicy", env, policy_kwargs={"net_arch": [*net.trunk, net.stream_units]},
+                learning_rate=d.learning_rate, buffer_size=d.buffer_size, learning_starts=d.warmup_frames,
+                batch_size=d.batch_size, gamma=d.gamma, train_freq=period, gradient_steps=1,
+                target_update_interval=d.hard_update_period * period, exploration_fraction=0.1,
+                max_grad_norm=d.grad_clip_norm or 1e9, seed=0, device="cpu")
+    start = time.perf_counter()
+    model.learn(total_timesteps=frames)
+    elapsed = time.perf_counter() - start
+    env.close()
+    return frames / elapsed
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--config", default="configs/agent/ddqn.yaml")
+    parser.add_argument("--config", default="dqn", help="agent config (a path or a shipped name; default: "
+                        "%(default)s, the paper's MLP, which SB3's DQN can match)")
     parser.add_argument("--frames", type=int, default=3000)
     parser.add_argument("--episodes", type=int, default=150, help="episodes of the training measurement")
     args = parser.parse_args()
@@ -72,6 +101,7 @@ def main() -> None:
         run = train(short, env_config, tmp, progress=False)
         summary = json.loads(run.summary.read_text())
     train_fps = summary["frames_per_s"]
+    sb3_fps = bench_sb3(agent_config, env_config, summary["frames"])
 
     print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
           f"batch {agent_config.dqn.batch_size}")
@@ -79,6 +109,11 @@ def main() -> None:
     print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
     print(f"training, 1 update per frame                {train_fps:8.0f} frames/s  "
           f"(= {train_fps / env_fps:.2f} x env only, {train_fps / update_rate:.2f} x updates only)")
+    if sb3_fps is None:
+        print("Stable-Baselines3 DQN: not installed (pip install -e '.[sb3]')")
+    else:
+        print(f"Stable-Baselines3 DQN, same settings        {sb3_fps:8.0f} frames/s  "
+              f"(ours = {train_fps / sb3_fps:.2f} x SB3)")
     print("paper protocol (2000 episodes) takes about frames / this rate; the full run's train_summary.json "
           "has the measured wall time")
 

@@ -78,7 +78,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 def _cmd_replay(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.replay import replay
 
-    metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation)
+    metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation,
+                          progress=True)
     for key, value in metrics.items():
         print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
     print(f"metrics, pictures and animation in {out}")

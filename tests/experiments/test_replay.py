@@ -6,7 +6,7 @@ import pytest
 
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.experiments.replay import fcd_metrics, replay
-from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.fcd import FcdError, read_fcd
 
 
 def _episode(make_env, tmp_path, actions, **overrides):
@@ -56,3 +56,12 @@ def test_replay_writes_metrics_picture_and_animation(make_env, tmp_path):
 
     with Image.open(out / "episode.gif") as gif:
         assert gif.n_frames >= 20  # 4 s at 5 frames a second, plus the last instant
+
+
+def test_a_bad_actions_file_is_named_before_anything_is_written(make_env, tmp_path):
+    _episode(make_env, tmp_path, [MetaAction.IDLE] * 2, traffic={"vehicles": 4})
+    actions = tmp_path / "actions.csv"
+    actions.write_text("not,an,actions\n1,2,3\n")
+    with pytest.raises(FcdError, match="not an actions table of evaluate"):
+        replay(tmp_path / "fcd.xml", tmp_path / "replay", actions=actions)
+    assert not (tmp_path / "replay").exists()

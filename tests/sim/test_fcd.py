@@ -75,3 +75,40 @@ def test_vehicle_count_sees_matches_across_read_blocks(tmp_path):
     block = 1 << 22
     path.write_bytes(b"x" * (block - 4) + b"<vehicle " + b"y" * 10 + b"<vehicle ")
     assert fcd._count_occurrences(path, b"<vehicle ") == 2
+
+
+def test_csv_cut_mid_row_or_between_rows_and_non_numbers_are_named(recorded, tmp_path):
+    lines = recorded["csv"].read_text().splitlines()
+    mid = tmp_path / "mid.csv"
+    mid.write_text("\n".join(lines)[: -20])  # cut inside the last row
+    with pytest.raises(FcdError, match=r"mid\.csv: looks cut mid-row"):
+        read_fcd(mid)
+    between = tmp_path / "between.csv"
+    between.write_text("\n".join(lines[:-3]) + "\n")  # three whole rows of the last step lost
+    with pytest.raises(FcdError, match=r"between\.csv: looks cut: its last time step .* lists 4 of the 7"):
+        read_fcd(between)
+    fields = lines[5].split(";")
+    fields[2] = "abc"  # vehicle_x
+    bad = tmp_path / "nan.csv"
+    bad.write_text("\n".join([*lines[:5], ";".join(fields), *lines[6:]]) + "\n")
+    with pytest.raises(FcdError, match=r"nan\.csv: line 6: a number is missing or does not parse"):
+        read_fcd(bad)
+
+
+def test_binary_other_xml_folders_and_time_gaps_are_named(recorded, tmp_path):
+    binary = tmp_path / "bin.xml"
+    binary.write_bytes(b"\x7fELF\x02\x01\x01\x00" + bytes(range(256)) * 4)
+    with pytest.raises(FcdError, match=r"bin\.xml: not an FCD file: it is not XML text"):
+        read_fcd(binary)
+    routes = tmp_path / "routes.xml"
+    routes.write_text('<?xml version="1.0"?>\n<!-- a route file -->\n<routes><vehicle id="a"/></routes>\n')
+    with pytest.raises(FcdError, match=r"routes\.xml: not an FCD file: its root element is <routes>"):
+        read_fcd(routes)
+    with pytest.raises(FcdError, match="is a folder"):
+        read_fcd(tmp_path)
+    text = recorded["xml"].read_text()
+    cut_at = text.index('<timestep time="2.000"')
+    gap = tmp_path / "gap.xml"
+    gap.write_text(text[:cut_at] + text[cut_at:].replace('<timestep time="', '<timestep time="1000'))
+    with pytest.raises(FcdError, match=r"time jumps from 1\.95 s to 10002 s"):
+        read_fcd(gap)

@@ -3,8 +3,9 @@
 - ``space_time_diagram``: position relative to the ego against time for every car that came
   within ``window_m`` of it, coloured by its lane (a line crossing 0 is an overtake), the ego being
   the orange line at 0; below, the ego's lane and speed; a collision is marked.
-- ``animate_episode``: a top-down view that follows the ego (orange), with time, speed and, when
-  an action table is given, the meta-action, written as GIF (Pillow) or MP4 (ffmpeg, if present).
+- ``animate_episode``: the environment's top-down ``rgb_array`` frame (ego orange) redrawn from
+  the recorded cars, with time, speed and, when an action table is given, the meta-action, written
+  as a GIF (Pillow).
 """
 
 from __future__ import annotations
@@ -17,11 +18,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from matplotlib import animation  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
-
+from highway_sumo.config import RoadConfig, make_config  # noqa: E402
 from highway_sumo.env.actions import MetaAction  # noqa: E402
+from highway_sumo.env.render import FrameRenderer  # noqa: E402
 from highway_sumo.sim.network import EGO_ID  # noqa: E402
+from highway_sumo.sim.simulation import VehicleTable  # noqa: E402
 
 EGO_COLOUR = "tab:orange"
 LANE_COLOURS = ["tab:green", "tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
@@ -66,52 +67,45 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
 
 
 def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFrame | None = None,
-                    fps: int = 5, view_m: tuple[float, float] = (-60.0, 140.0)) -> Path:
+                    fps: int = 5, progress: bool = False) -> Path:
+    """The env's own rgb_array frames (env/render.py, numpy) of the recorded cars, with time,
+    speed, lane and the meta-action written on top, saved as a GIF by Pillow."""
+    from PIL import Image, ImageDraw
+    from tqdm import tqdm
+
     times = np.unique(fcd["time"].to_numpy())
     period = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
     stride = max(1, round(1.0 / (fps * period)))  # real time at `fps` frames a second
     frames = times[::stride]
     if frames[-1] != times[-1]:
         frames = np.append(frames, times[-1])  # always show the last instant (a collision)
-    by_time = {t: g for t, g in fcd.groupby("time")}
-    lanes = int(fcd["lane_index"].max()) + 1
-    y_lo, y_hi = fcd["y"].min() - 3, fcd["y"].max() + 3
+    lane_y = fcd.groupby("lane_index")["y"].median()
+    steps = np.diff(lane_y.to_numpy()) / np.maximum(np.diff(lane_y.index.to_numpy()), 1)
+    lane_width = float(np.median(steps)) if len(steps) else RoadConfig().lane_width_m
+    lane0_y = float(np.median(lane_y.to_numpy() - lane_y.index.to_numpy() * lane_width))
+    renderer = FrameRenderer(make_config(road={"lanes": int(fcd["lane_index"].max()) + 1, "lane_width_m": lane_width},
+                                         vehicle={"length_m": footprint.length_m, "width_m": footprint.width_m}))
     action_at = None
     if actions is not None and len(actions):
         action_at = actions.sort_values("step")[["step", "action"]].to_numpy()
+    by_time = dict(tuple(fcd.groupby("time")))
 
-    fig, ax = plt.subplots(figsize=(12, 1.9))
-    fig.subplots_adjust(left=0.02, right=0.99, top=0.82, bottom=0.16)
-
-    def draw(t):
-        ax.clear()
+    images = []
+    for t in tqdm(frames, desc="animation", unit="frame", disable=not progress):
         now = by_time[t]
-        ego = now[now["id"] == EGO_ID].iloc[0]
-        ax.set_xlim(ego["x"] + view_m[0], ego["x"] + view_m[1])
-        ax.set_ylim(y_lo, y_hi)
-        ax.set_aspect("equal")  # cars look like cars: 5 m x 2 m
-        ax.set_facecolor("0.35")
-        lane_ys = sorted(fcd.groupby("lane_index")["y"].median())
-        for k in range(lanes - 1):
-            ax.axhline((lane_ys[k] + lane_ys[k + 1]) / 2, color="white", ls="--", lw=0.8)
-        for _, car in now.iterrows():
-            is_ego = car["id"] == EGO_ID
-            ax.add_patch(Rectangle((car["x"] - footprint.length_m, car["y"] - footprint.width_m / 2),
-                                   footprint.length_m, footprint.width_m,
-                                   color=EGO_COLOUR if is_ego else "tab:green", ec="black", lw=0.5))
-        label = f"t = {t:5.1f} s   ego speed {ego['speed']:5.1f} m/s   lane {int(ego['lane_index'])}"
+        order = np.argsort(now["id"].to_numpy() != EGO_ID, kind="stable")  # the ego first, as the env has it
+        now = now.iloc[order]
+        table = VehicleTable(ids=now["id"].tolist(), x=now["x"].to_numpy(), lateral=now["y"].to_numpy() - lane0_y,
+                             vx=now["speed"].to_numpy(), vy=np.zeros(len(now)), lane=now["lane_index"].to_numpy())
+        ego = now.iloc[0]
+        label = f"t = {t:5.1f} s   {ego['speed']:5.1f} m/s   lane {int(ego['lane_index'])}"
         if action_at is not None:
             k = np.searchsorted(action_at[:, 0], np.floor(t) + 1, side="left")
             if k < len(action_at):
-                label += f"   action {MetaAction(int(action_at[k, 1])).name}"
-        ax.set_title(label, fontsize=10, family="monospace")
-        ax.set_yticks([])
-
-    anim = animation.FuncAnimation(fig, draw, frames=frames, interval=1000 / fps)
-    if path.suffix == ".mp4" and animation.writers.is_available("ffmpeg"):
-        anim.save(path, writer=animation.FFMpegWriter(fps=fps))
-    else:
-        path = path.with_suffix(".gif")
-        anim.save(path, writer=animation.PillowWriter(fps=fps))
-    plt.close(fig)
+                label += f"   {MetaAction(int(action_at[k, 1])).name}"
+        image = Image.fromarray(renderer.frame(table))
+        ImageDraw.Draw(image).text((6, 4), label, fill=(255, 255, 255))
+        images.append(image)
+    path = path.with_suffix(".gif")
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
     return path

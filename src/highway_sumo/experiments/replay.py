@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.sim.network import EGO_ID
 
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
@@ -86,21 +86,40 @@ def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
 
 def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
            seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint(),
-           title: str | None = None) -> tuple[dict, Path]:
-    """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``."""
+           title: str | None = None, progress: bool = False) -> tuple[dict, Path]:
+    """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``.
+    Every input is read and checked, and the output proved writable, before anything is written."""
     from highway_sumo.experiments.figures import animate_episode, space_time_diagram
-    from highway_sumo.experiments.run_files import write_json
+    from highway_sumo.experiments.run_files import ensure_writable, write_json
 
     fcd_path = Path(fcd_path)
     fcd = read_fcd(fcd_path, require=EGO_ID)
+    action_table = read_actions(actions, seed) if actions else None
     metrics = fcd_metrics(fcd, footprint)
-    out = Path(out_dir) if out_dir else fcd_path.with_suffix("").with_name(fcd_path.stem + "_replay")
-    out.mkdir(parents=True, exist_ok=True)
+    out = ensure_writable(Path(out_dir) if out_dir else fcd_path.with_suffix("").with_name(fcd_path.stem + "_replay"))
     write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
-    action_table = pd.read_csv(actions) if actions else None
-    if action_table is not None and seed is not None:
-        action_table = action_table[action_table["seed"] == seed]
     space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"], title=title)
     if animate:
-        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table)
+        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress)
     return metrics, out
+
+
+def read_actions(path: str | Path, seed: int | None = None) -> pd.DataFrame:
+    """An ``actions.csv`` of ``evaluate`` (columns step and action; seed to pick one episode)."""
+    path = Path(path)
+    try:
+        table = pd.read_csv(path)
+    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
+        raise FcdError(f"{path}: not a readable actions table ({getattr(err, 'strerror', None) or err})") from None
+    needed = ["step", "action"] + (["seed"] if seed is not None else [])
+    missing = [c for c in needed if c not in table.columns]
+    if missing:
+        raise FcdError(f"{path}: not an actions table of evaluate: columns {missing} are missing")
+    if seed is not None:
+        table = table[table["seed"] == seed]
+        if table.empty:
+            raise FcdError(f"{path}: no actions of seed {seed}")
+    actions = pd.to_numeric(table["action"], errors="coerce")
+    if actions.isna().any() or not actions.between(0, 4).all():
+        raise FcdError(f"{path}: an action is not one of the meta-actions 0..4")
+    return table

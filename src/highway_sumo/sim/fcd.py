@@ -75,14 +75,34 @@ def _first_unparsed_vehicle_line(path: Path) -> int | None:
     return None
 
 
+def _check_root_element(path: Path) -> None:
+    """An FCD XML starts with <fcd-export>: anything else (binary data, another SUMO file) is named."""
+    with open(path, "rb") as f:
+        head = f.read(4096)
+    try:
+        text = head.decode("utf8")
+    except UnicodeDecodeError as err:
+        if err.start < len(head) - 4:  # not merely a character cut at the end of the block
+            raise FcdError(f"{path}: not an FCD file: it is not XML text (binary data at byte {err.start})") from None
+        text = head[:err.start].decode("utf8")
+    root = re.search(r"<([A-Za-z_][\w.-]*)", re.sub(r"<\?.*?\?>|<!--.*?-->", "", text, flags=re.S))
+    if root is None or root.group(1) != "fcd-export":
+        found = f"<{root.group(1)}>" if root else "no XML element"
+        raise FcdError(f"{path}: not an FCD file: its root element is {found}, not <fcd-export>")
+
+
 def _read_xml(path: Path) -> pd.DataFrame:
+    _check_root_element(path)
     records = sumolib.xml.parse_fast_nested(str(path), "timestep", ["time"], "vehicle", XML_ATTRIBUTES,
                                             optional=True)
     times, cols = [], {a: [] for a in XML_ATTRIBUTES}
-    for step, vehicle in records:
-        times.append(step.time)
-        for a in XML_ATTRIBUTES:
-            cols[a].append(getattr(vehicle, a))
+    try:
+        for step, vehicle in records:
+            times.append(step.time)
+            for a in XML_ATTRIBUTES:
+                cols[a].append(getattr(vehicle, a))
+    except UnicodeDecodeError as err:
+        raise FcdError(f"{path}: not an FCD file: not UTF-8 text past byte {err.start} of a block") from None
     _check_xml_whole(path, len(times))
     frame = pd.DataFrame({"time": times, **cols})
     numeric = ["time", "x", "y", "angle", "speed", "pos", "acceleration"]
@@ -102,12 +122,53 @@ def _read_table(path: Path) -> pd.DataFrame:
             frame = pd.read_csv(path, sep=";")
     except Exception as err:  # pyarrow and the CSV parser raise many types for a damaged file
         raise FcdError(f"{path}: not a readable FCD table: {err}") from None
+    if path.suffix == ".csv":
+        with open(path, "rb") as f:
+            f.seek(max(0, path.stat().st_size - 1))
+            if f.read(1) not in (b"\n", b""):
+                raise FcdError(f"{path}: looks cut mid-row: it does not end with a line break, as SUMO's rows do")
     missing = [c for c in ("timestep_time", "vehicle_id", "vehicle_x", "vehicle_pos") if c not in frame.columns]
     if missing:
         raise FcdError(f"{path}: not an FCD table: columns {missing} are missing")
     frame = frame.rename(columns=_TABLE_NAMES)
     frame = frame.dropna(subset=["id"])  # SUMO writes a row without vehicle for empty time steps
+    numeric = [c for c in ("time", "x", "y", "speed", "pos") if c in frame.columns]
+    values = frame[numeric].apply(pd.to_numeric, errors="coerce")
+    bad = values.isna().any(axis=1)
+    if bad.any():
+        row = int(np.flatnonzero(bad.to_numpy())[0])
+        line = int(frame.index[row]) + 2  # the header is line 1
+        last = " (the last row: the file looks cut mid-row)" if row == len(frame) - 1 else ""
+        raise FcdError(f"{path}: line {line}: a number is missing or does not parse in {numeric}{last}")
+    frame[numeric] = values
+    _check_last_step_whole(path, frame)
     return frame
+
+
+def _check_last_step_whole(path: Path, frame: pd.DataFrame) -> None:
+    """A table has no closing tag: a file cut between rows shows as a last time step that lists
+    only some of the vehicles of the step before."""
+    times = np.unique(frame["time"].to_numpy())
+    if len(times) < 2:
+        return
+    before = set(frame.loc[frame["time"] == times[-2], "id"])
+    last = set(frame.loc[frame["time"] == times[-1], "id"])
+    if not before <= last:
+        raise FcdError(f"{path}: looks cut: its last time step ({times[-1]:g} s) lists {len(last)} of the "
+                       f"{len(before)} vehicles of the step before")
+
+
+def _check_regular_steps(path: Path, time: np.ndarray) -> None:
+    """SUMO writes every step: a jump in time (a splice, an edit) would make a long episode of a short one."""
+    steps = np.diff(np.unique(time))
+    if len(steps) < 2:
+        return
+    period = float(np.median(steps))
+    k = int(np.argmax(steps))
+    if steps[k] > 1.5 * period + 1e-9:
+        at = float(np.unique(time)[k])
+        raise FcdError(f"{path}: time jumps from {at:g} s to {at + steps[k]:g} s; the steps are {period:g} s apart "
+                       "elsewhere")
 
 
 def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
@@ -115,6 +176,8 @@ def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
     path = Path(path)
     if not path.exists():
         raise FcdError(f"{path}: no such FCD file")
+    if path.is_dir():
+        raise FcdError(f"{path}: is a folder, not an FCD file")
     frame = _read_table(path) if path.suffix in (".csv", ".parquet") else _read_xml(path)
     if frame.empty:
         raise FcdError(f"{path}: holds no vehicle")
@@ -124,4 +187,5 @@ def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
     frame = frame[COLUMNS].astype({"time": float, "x": float, "y": float, "speed": float, "pos": float})
     if require is not None and not (frame["id"] == require).any():
         raise FcdError(f"{path}: no vehicle '{require}' in it")
+    _check_regular_steps(path, frame["time"].to_numpy())
     return frame.sort_values(["time", "id"], kind="stable").reset_index(drop=True)
