@@ -23,7 +23,9 @@ def episode(env, seed):
 
 
 def test_sumo_seed_does_not_change_an_episode(make_env, monkeypatch):
-    a = episode(make_env(mobil={"model": "lc2013"}), 5)
+    first = make_env(mobil={"model": "lc2013"})
+    a = episode(first, 5)
+    first.close()
     make_env_args = simulation.sumo_arguments
     monkeypatch.setattr(simulation, "sumo_arguments", lambda cfg, files, seed, fcd: make_env_args(cfg, files, 99, fcd))
     b = episode(make_env(mobil={"model": "lc2013"}), 5)
