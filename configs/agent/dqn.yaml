@@ -38,5 +38,6 @@ training:
   checkpoint_every_episodes: 100
   checkpoint_every_s: 300.0  # and at least this often: a kill loses at most 5 minutes
   torch_threads: 1
+  loggers: [csv]            # torchrl loggers in RUN/logs (csv, tensorboard, wandb), beside metrics.csv
 evaluation:
   episodes: 50

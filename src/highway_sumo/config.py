@@ -511,6 +511,9 @@ class TrainingConfig(_Section):
         "at most this much training"
     )
     torch_threads: Int = Field(1, ge=1)
+    loggers: tuple[Literal["csv", "tensorboard", "wandb"], ...] = Field(
+        ("csv",), description="torchrl loggers of each episode's scalars, in RUN/logs, beside metrics.csv"
+    )
 
 
 class EvaluationConfig(_Section):

@@ -142,3 +142,23 @@ def test_a_trained_policy_drives_in_another_scenario(agent_yaml, tmp_path):
         evaluate(str(run.root), episodes=1, env_config=clash, out_dir=tmp_path / "x")
     with pytest.raises(ConfigError, match="overrides change observation"):
         evaluate(str(run.root), episodes=1, env_overrides={"observation.layout": "nearest"}, out_dir=tmp_path / "y")
+
+
+def test_torchrl_csv_logger_writes_the_episode_scalars(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    scalars = run.root / "logs" / agent.name / "scalars"
+    logged = pd.read_csv(scalars / "distance.csv", header=None, names=["episode", "value"])
+    metrics = pd.read_csv(run.metrics)
+    assert list(logged["episode"]) == list(metrics["episode"])
+    assert logged["value"].to_numpy() == pytest.approx(metrics["distance"].to_numpy(), rel=1e-6)
+
+
+def test_a_logger_whose_package_is_missing_is_named(agent_yaml, tmp_path):
+    import importlib.util
+
+    if importlib.util.find_spec("tensorboard") is not None:
+        pytest.skip("tensorboard is installed")
+    agent, env = load_agent_config(agent_yaml(training={"loggers": ["csv", "tensorboard"]}))
+    with pytest.raises(ConfigError, match="training.loggers: tensorboard needs the tensorboard package"):
+        train(agent, env, tmp_path / "run", progress=False)

@@ -14,6 +14,7 @@ import fcntl
 import io
 import json
 import os
+import shutil
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -124,9 +125,10 @@ class RunFolder:
         return "created" if self.config.exists() or self.metrics.exists() else "new"
 
     def clear(self) -> None:
-        """Forget a run: its config, metrics, checkpoint, model and summary (evaluations stay)."""
+        """Forget a run: its config, metrics, logs, checkpoint, model and summary (evaluations stay)."""
         for path in (self.summary, self.checkpoint, self.model, self.metrics, self.config):
             path.unlink(missing_ok=True)
+        shutil.rmtree(self.root / "logs", ignore_errors=True)
 
     @contextlib.contextmanager
     def lock(self):

@@ -26,6 +26,7 @@ from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.experiments.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
+from highway_sumo.experiments.train_logs import TrainingLoggers
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 METRIC_COLUMNS = [
@@ -165,6 +166,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     episodes_done, frames, updates, wall_before = 0, 0, 0, 0.0
     start_index = [0] * tr.workers
     metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
+    loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)
     if state is not None:
         agent.load_state_dict(state["agent"])
         torch.set_rng_state(state["torch_rng"])
@@ -220,6 +222,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
                 row.update(episode=episodes_done, frames=frames, epsilon=float(agent.greedy.eps),
                            wall_time_s=wall_before + elapsed)
                 metrics.append(row)
+                loggers.log(row, episodes_done)
                 next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
                 recent.append(row)
                 bar.update(1)
