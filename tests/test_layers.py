@@ -4,7 +4,7 @@ import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "highway_sumo"
-LAYER = {"errors": 1, "files": 1, "config": 1, "sim": 2, "env": 3, "agents": 4, "experiments": 5, "cli": 5,
+LAYER = {"errors": 1, "files": 1, "machine": 1, "config": 1, "sim": 2, "env": 3, "agents": 4, "experiments": 5, "cli": 5,
          "__init__": 0}
 
 

@@ -12,13 +12,14 @@ from typing import Any
 
 import gymnasium as gym
 import torch
-from torchrl.data import Unbounded
+from torchrl.data import Categorical, Unbounded
 from torchrl.envs import GymWrapper
 from torchrl.envs.gym_like import default_info_dict_reader
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY
 from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS
+from highway_sumo.env.observation import Observer
 
 # info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
@@ -80,3 +81,8 @@ def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int
     wrapped = GymWrapper(env, categorical_action_encoding=True)
     wrapped.set_info_dict_reader(InfoReader())
     return wrapped
+
+
+def env_spaces(env_config: EnvConfig):
+    """The observation shape and the torchrl action spec of an env config (no SUMO started)."""
+    return Observer(env_config).shape, Categorical(N_ACTIONS, dtype=torch.int64)

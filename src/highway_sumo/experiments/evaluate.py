@@ -23,6 +23,7 @@ from tensordict import TensorDict
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
+from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, TEST_SEED_BASE, EnvConfig, config_value, load_config, load_yaml, make_config,
 )
@@ -31,7 +32,7 @@ from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
 from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, ensure_writable, write_json
 from highway_sumo.experiments.statistics import summarise
-from highway_sumo.experiments.train import env_spaces, machine_description
+from highway_sumo.machine import machine_description
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"

@@ -23,7 +23,7 @@ from highway_sumo.experiments.replay import replay  # noqa: E402
 from highway_sumo.experiments.run_files import atomic_write_text  # noqa: E402
 from highway_sumo.experiments.statistics import SAFE_SPEED, short_number, summarise  # noqa: E402
 from highway_sumo.experiments.study import SCENARIOS  # noqa: E402
-from highway_sumo.experiments.train import machine_description  # noqa: E402
+from highway_sumo.machine import machine_description  # noqa: E402
 
 ROLLING = 50
 SCENARIO_TITLES = {"paper": "paper scenario, held-out seeds (section IV.C)",

@@ -20,13 +20,14 @@ import torch
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import DqnAgent, build_dqn
-from highway_sumo.agents.torchrl_env import make_training_env, training_episode_index
+from highway_sumo.agents.torchrl_env import env_spaces, make_training_env, training_episode_index
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.experiments.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
 from highway_sumo.experiments.train_logs import TrainingLoggers
+from highway_sumo.machine import machine_description
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 METRIC_COLUMNS = [
@@ -107,14 +108,6 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     collector = Collector(env, agent.explore, frames_per_batch=frames, total_frames=-1,
                           auto_register_policy_transforms=False)
     return collector, env
-
-
-def env_spaces(env_config: EnvConfig):
-    from torchrl.data import Categorical
-
-    from highway_sumo.env.observation import Observer
-
-    return Observer(env_config).shape, Categorical(N_ACTIONS, dtype=torch.int64)
 
 
 def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
@@ -256,16 +249,3 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
         "machine": machine_description(),
     })
     return run
-
-
-def machine_description() -> str:
-    import os
-    import platform
-
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return f"{cpu}, {os.cpu_count()} cores, torch {torch.__version__}"
