@@ -1,15 +1,15 @@
 """Environment throughput on the paper scenario, side by side in one run.
 
-Prints random-policy policy steps per second for
+Prints policy steps per second, for a random policy and for IDLE (long, fixed episodes), of
   1. HighwaySumo-v0 (this project),
   2. bare libsumo stepping the same scenario (the same net, vehicle types and spawned traffic,
      no control, no MOBIL, no observation), with the very episode lengths of run 1, so both pay
      for the same number of resets: the floor;
   3. highway-env's highway-v0 configured like the paper, when highway-env is installed
      (pip install -e '.[bench]');
-and the ratios. Targets: >= 100x highway-env and >= 0.5x the floor.
+and the ratios. Targets: >= 150x highway-env and >= 0.5x the floor.
 
-    python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20]
+    python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20] [--policies random idle]
 """
 
 from __future__ import annotations
@@ -26,7 +26,14 @@ from highway_sumo.sim.session import import_libsumo, sumo_arguments
 from highway_sumo.sim.traffic import EgoStart, plan_traffic
 
 
-def bench_ours(config, seconds: float, seed: int) -> tuple[float, list[int]]:
+IDLE = 1  # the same index in highway-env's DiscreteMetaAction
+
+
+def choose(policy: str, rng: np.random.Generator) -> int:
+    return int(rng.integers(5)) if policy == "random" else IDLE
+
+
+def bench_ours(config, seconds: float, seed: int, policy: str) -> tuple[float, list[int]]:
     env = HighwaySumoEnv(config)
     rng = np.random.default_rng(seed)
     lengths, steps, episode = [], 0, 0
@@ -36,7 +43,7 @@ def bench_ours(config, seconds: float, seed: int) -> tuple[float, list[int]]:
         episode += 1
         n, done = 0, False
         while not done:
-            _, _, terminated, truncated, _ = env.step(int(rng.integers(5)))
+            _, _, terminated, truncated, _ = env.step(choose(policy, rng))
             n += 1
             done = terminated or truncated
         lengths.append(n)
@@ -70,7 +77,7 @@ def bench_bare_libsumo(config, lengths: list[int], seed: int) -> float:
     return sum(lengths) / elapsed
 
 
-def bench_highway_env(config, seconds: float, seed: int) -> float | None:
+def bench_highway_env(config, seconds: float, seed: int, policy: str) -> float | None:
     try:
         import gymnasium as gym
         import highway_env  # noqa: F401  (registers highway-v0)
@@ -93,7 +100,7 @@ def bench_highway_env(config, seconds: float, seed: int) -> float | None:
         episode += 1
         done = False
         while not done:
-            _, _, terminated, truncated, _ = env.step(int(rng.integers(5)))
+            _, _, terminated, truncated, _ = env.step(choose(policy, rng))
             steps += 1
             done = terminated or truncated
     elapsed = time.perf_counter() - start
@@ -107,20 +114,23 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--highway-env-seconds", type=float, default=20.0)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--policies", nargs="+", choices=["random", "idle"], default=["random", "idle"])
     args = parser.parse_args()
     config = load_config(args.config)
 
-    ours, lengths = bench_ours(config, args.seconds, args.seed)
-    floor = bench_bare_libsumo(config, lengths, args.seed)
-    henv = bench_highway_env(config, args.highway_env_seconds, args.seed)
+    for policy in args.policies:
+        ours, lengths = bench_ours(config, args.seconds, args.seed, policy)
+        floor = bench_bare_libsumo(config, lengths, args.seed)
+        henv = bench_highway_env(config, args.highway_env_seconds, args.seed, policy)
 
-    print(f"episodes: {len(lengths)}, mean length {np.mean(lengths):.1f} policy steps (random policy)")
-    print(f"HighwaySumo-v0        {ours:10.1f} policy steps/s")
-    print(f"bare libsumo (floor)  {floor:10.1f} policy steps/s   ours/floor = {ours / floor:.2f}  (target >= 0.5)")
-    if henv is None:
-        print("highway-env           not installed (pip install -e '.[bench]')")
-    else:
-        print(f"highway-env highway-v0{henv:10.1f} policy steps/s   ours/highway-env = {ours / henv:.0f}x  (target >= 100x)")
+        print(f"policy {policy}: {len(lengths)} episodes, mean length {np.mean(lengths):.1f} policy steps")
+        print(f"  HighwaySumo-v0        {ours:10.1f} policy steps/s")
+        print(f"  bare libsumo (floor)  {floor:10.1f} policy steps/s   ours/floor = {ours / floor:.2f}  (target >= 0.5)")
+        if henv is None:
+            print("  highway-env           not installed (pip install -e '.[bench]')")
+        else:
+            print(f"  highway-env highway-v0{henv:10.1f} policy steps/s   ours/highway-env = {ours / henv:.0f}x  "
+                  "(target >= 150x)")
 
 
 if __name__ == "__main__":
