@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from pathlib import Path
 
@@ -34,9 +35,16 @@ def _cmd_episode(args: argparse.Namespace) -> None:
         Path(args.json).write_text(json.dumps(summary.to_dict(orient="records"), indent=2))
 
 
+def _quiet_torchrl() -> None:
+    """torchrl logs INFO lines to stdout (buffer creation...), which break the progress bar."""
+    logging.getLogger("torchrl").setLevel(logging.WARNING)
+
+
 def _cmd_train(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_agent_config
     from highway_sumo.experiments.train import train
+
+    _quiet_torchrl()
 
     overrides = {}
     if args.episodes is not None:
@@ -67,6 +75,8 @@ def _settings(pairs: list[str]) -> dict:
 
 def _cmd_evaluate(args: argparse.Namespace) -> None:
     from highway_sumo.experiments.evaluate import evaluate
+
+    _quiet_torchrl()
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
