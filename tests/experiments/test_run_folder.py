@@ -111,3 +111,18 @@ def test_unwritable_output_fails_before_any_episode(agent_yaml, tmp_path):
 def test_epsilon_that_rises_is_a_config_error(agent_yaml):
     with pytest.raises(ConfigError, match="epsilon_end .* must not exceed epsilon_start"):
         load_agent_config(agent_yaml(dqn={"epsilon_start": 0.1, "epsilon_end": 0.5}))
+
+
+def test_a_model_of_another_network_is_named(agent_yaml, tmp_path):
+    import torch
+
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    other, _ = load_agent_config(agent_yaml(network={"trunk": [8]}))
+    other_run = train(other, env, tmp_path / "other", progress=False)
+    run.model.write_bytes(other_run.model.read_bytes())
+    with pytest.raises(RunFolderError, match="model.pt does not hold the network .*config.yaml describes"):
+        evaluate(str(run.root), episodes=1, out_dir=tmp_path / "eval")
+    torch.save({"something": "else"}, run.model)
+    with pytest.raises(RunFolderError, match="does not hold the network"):
+        evaluate(str(run.root), episodes=1, out_dir=tmp_path / "eval")

@@ -30,7 +30,7 @@ from highway_sumo.config import (
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.experiments.episode import fixed_policy, run_episode
-from highway_sumo.experiments.run_files import RunFolder, atomic_write_text, ensure_writable, write_json
+from highway_sumo.experiments.run_files import RunFolder, RunFolderError, atomic_write_text, ensure_writable, write_json
 from highway_sumo.experiments.statistics import summarise
 from highway_sumo.machine import machine_description
 
@@ -50,8 +50,12 @@ def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[in
 def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], EnvConfig, str]:
     agent_config, env_config = run.read_config()
     state = run.load(run.model)
-    actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
-    actor.load_state_dict(state["actor"])
+    try:
+        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
+        actor.load_state_dict(state["actor"])
+    except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
+        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+        raise RunFolderError(f"{run.model} does not hold the network {run.config} describes: {first}") from None
     actor.eval()
 
     def act(obs: np.ndarray, info: dict) -> int:
