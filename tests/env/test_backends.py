@@ -9,7 +9,6 @@ import pytest
 
 import highway_sumo
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import SumoError
 
 SHORT = {"simulation": {"episode_s": 6.0}, "traffic": {"vehicles": 10}}

@@ -1,4 +1,4 @@
-from pathlib import Path
+"""The SUMO network and vehicle-type files: generated from the config, checked by sumolib."""
 
 import sumolib
 

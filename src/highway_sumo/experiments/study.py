@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import concurrent.futures
 import multiprocessing
-import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable

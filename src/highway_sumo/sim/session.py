@@ -80,9 +80,9 @@ class SumoSession:
 
     ``libsumo`` (the default) runs SUMO inside this process: fastest, but one simulation per
     process. ``traci`` starts a SUMO program per session and talks to it over a socket (each
-    session its own free port), so any number live in one process: check_env,
-    SyncVectorEnv, Stable-Baselines3's DummyVecEnv and sumo-gui need it. Exceptions and results
-    are the same (one SUMO), so a seed gives the same episode bit for bit on either backend. A second libsumo session
+    session its own free port), so any number live in one process: check_env, SyncVectorEnv,
+    Stable-Baselines3's DummyVecEnv and sumo-gui need it. It is the same SUMO behind the same
+    API, so a seed gives the same episode bit for bit on either backend. A second libsumo session
     in one process falls back to TraCI with a warning rather than failing. SUMO starts at the
     first :meth:`load` (the env's first reset), not at construction.
     """
@@ -118,7 +118,7 @@ class SumoSession:
             raise SumoError("render_mode='human' opens sumo-gui, which needs a display (DISPLAY is not set); "
                             "use render_mode='rgb_array' for frames without one")
         binary = sumolib.checkBinary(name)
-        if self.backend == "traci" and shutil.which(binary) is None:
+        if shutil.which(binary) is None:
             raise SumoError(f"the SUMO program {name!r} was not found (looked in SUMO_HOME/bin and PATH); "
                             "install the pinned eclipse-sumo==1.28.0 (pip install -e . here)")
         return binary
