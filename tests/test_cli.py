@@ -79,3 +79,13 @@ def test_episode_counts_below_one_are_one_line_errors(command, capsys):
     assert main(command) == 2
     err = capsys.readouterr().err
     assert "at least one episode" in err and "Traceback" not in err
+
+
+def test_the_shipped_best_model_drives_a_test_episode(tmp_path, capsys):
+    """models/best is a run folder this version reads: its config, its network, a held-out episode."""
+    from pathlib import Path
+
+    best = Path(__file__).resolve().parents[1] / "models" / "best"
+    assert main(["evaluate", "--policy", str(best), "--episodes", "1", "--out", str(tmp_path), "--no-progress"]) == 0
+    assert (tmp_path / "episodes.csv").exists()
+    assert "ddqn_best" in (best / "config.yaml").read_text()

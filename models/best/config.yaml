@@ -14,6 +14,7 @@ agent:
         - gap
       reward:
         headway_weight: 0.5
+        lane_change_cost: 0.1
   network:
     kind: dueling
     trunk:
@@ -44,15 +45,20 @@ agent:
     priority_beta: 0.4
     n_step: 1
   training:
-    episodes: 1500
+    episodes: 1000
     seed: 0
     workers: 1
     frames_per_batch: 10
     checkpoint_every_episodes: 100
+    checkpoint_every_s: 300.0
     torch_threads: 1
+    loggers:
+    - csv
   evaluation:
     episodes: 50
 env:
+  sumo:
+    backend: libsumo
   road:
     lanes: 3
     length_m: 5000.0
@@ -147,3 +153,5 @@ env:
     credit_remaining_on_arrival: true
     headway_weight: 0.5
     headway_threshold_s: 1.5
+    follower_headway_weight: 0.0
+    lane_change_cost: 0.1

@@ -14,7 +14,7 @@ experiment:
       initial_speed_mps:
       - 17.0
       - 21.0
-  parallel_jobs: 3
+  parallel_jobs: 2
   reference_curve_episodes: 200
   quick:
     episodes: 20
@@ -28,8 +28,10 @@ seeds:
 - 1
 - 2
 test_episodes: 50
-episodes: 1500
+episodes: 1000
 env:
+  sumo:
+    backend: libsumo
   road:
     lanes: 3
     length_m: 5000.0
@@ -124,3 +126,5 @@ env:
     credit_remaining_on_arrival: true
     headway_weight: 0.5
     headway_threshold_s: 1.5
+    follower_headway_weight: 0.0
+    lane_change_cost: 0.1

@@ -323,10 +323,13 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
         lines.append("")
     lines += ["## Table I", "", "| method | training (ours) | training (paper) | test, 10 episodes (ours) | "
               "testing (paper) |", "| --- | --- | --- | --- | --- |"]
+    def paper(value: float, unit: str) -> str:
+        return "-" if np.isnan(value) else f"{value:g} {unit}"  # the paper has no such method
+
     for r in table_i.to_dict("records"):
         lines.append(f"| {r['method']} | {r['training_time_s']:.0f} s ({r['training_time_h']:.3f} h) | "
-                     f"{r['paper_training_time_h']:g} h | {r['test_time_10_episodes_s']:.2f} s | "
-                     f"{r['paper_testing_time_s']:g} s |")
+                     f"{paper(r['paper_training_time_h'], 'h')} | {r['test_time_10_episodes_s']:.2f} s | "
+                     f"{paper(r['paper_testing_time_s'], 's')} |")
     lines += ["", "## The paper's claims, against these numbers", ""]
     claims = []
     if "ddqn" in plan.methods and "dqn" in plan.methods:
