@@ -162,3 +162,4 @@ def test_a_logger_whose_package_is_missing_is_named(agent_yaml, tmp_path):
     agent, env = load_agent_config(agent_yaml(training={"loggers": ["csv", "tensorboard"]}))
     with pytest.raises(ConfigError, match="training.loggers: tensorboard needs the tensorboard package"):
         train(agent, env, tmp_path / "run", progress=False)
+    assert not (tmp_path / "run" / "config.yaml").exists()  # refused before any file of the run is written

@@ -152,6 +152,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
         state = run.load(run.checkpoint)
     else:
         state = None
+    loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
     run.write_config(agent_config, env_config)
 
     torch.manual_seed(tr.seed)
@@ -159,7 +160,6 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     episodes_done, frames, updates, wall_before = 0, 0, 0, 0.0
     start_index = [0] * tr.workers
     metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
-    loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)
     if state is not None:
         agent.load_state_dict(state["agent"])
         torch.set_rng_state(state["torch_rng"])
