@@ -2,7 +2,7 @@
 the reference model, on the same held-out test seeds of the paper scenario.
 
 Each run is evaluated greedily into RUN/eval_paper (reused when there), then every row gets the
-intervals of highway_sumo.experiments.statistics (Wilson for collisions, hierarchical bootstrap
+intervals of highway_sumo.evaluation.statistics (Wilson for collisions, hierarchical bootstrap
 over seeds and episodes otherwise) and the training wall time per seed.
 
     python scripts/ablation.py --row "paper ddqn=runs/ddqn_seed0" \\
@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from highway_sumo.experiments.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
-from highway_sumo.experiments.run_files import RunFolder, atomic_write_text
-from highway_sumo.experiments.statistics import SAFE_SPEED, short_number, summarise
+from highway_sumo.evaluation.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
+from highway_sumo.training.run_files import RunFolder, atomic_write_text
+from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise
 
 COLUMNS = {"distance": "progress (m)", "collision": "collision rate", "normalised_return": "normalised return",
            SAFE_SPEED: "speed, collision-free (m/s)"}

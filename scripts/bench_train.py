@@ -26,7 +26,7 @@ import torch
 from highway_sumo.agents.dqn import build_dqn
 from highway_sumo.config import load_agent_config
 from highway_sumo.agents.torchrl_env import env_spaces
-from highway_sumo.experiments.train import make_collector, train
+from highway_sumo.training.train import make_collector, train
 
 
 def bench_collector(agent, env_config, agent_config, frames: int) -> float:

@@ -26,7 +26,7 @@ def _cmd_build_net(args: argparse.Namespace) -> None:
 
 
 def _cmd_episode(args: argparse.Namespace) -> None:
-    from highway_sumo.experiments.episode import run_episodes
+    from highway_sumo.evaluation.episode import run_episodes
 
     summary = run_episodes(args.config, policy=args.policy, episodes=args.episodes, seed=args.seed,
                            fcd_output=args.fcd)
@@ -42,7 +42,7 @@ def _quiet_torchrl() -> None:
 
 def _cmd_train(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_agent_config
-    from highway_sumo.experiments.train import train
+    from highway_sumo.training.train import train
 
     _quiet_torchrl()
 
@@ -74,7 +74,7 @@ def _settings(pairs: list[str]) -> dict:
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> None:
-    from highway_sumo.experiments.evaluate import evaluate
+    from highway_sumo.evaluation.evaluate import evaluate
 
     _quiet_torchrl()
 
@@ -86,7 +86,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 
 
 def _cmd_replay(args: argparse.Namespace) -> None:
-    from highway_sumo.experiments.replay import replay
+    from highway_sumo.analysis.replay import replay
 
     metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation,
                           progress=True)
@@ -97,7 +97,7 @@ def _cmd_replay(args: argparse.Namespace) -> None:
 
 def _cmd_experiment(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_experiment_config
-    from highway_sumo.experiments.study import run_experiment
+    from highway_sumo.study.study import run_experiment
 
     experiment, methods = load_experiment_config(args.config)
     if args.seeds:

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.experiments.replay import fcd_metrics, replay
+from highway_sumo.analysis.replay import fcd_metrics, replay
 from highway_sumo.sim.fcd import FcdError, read_fcd
 
 

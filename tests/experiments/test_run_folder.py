@@ -12,9 +12,9 @@ import pytest
 
 from highway_sumo.config import load_agent_config
 from highway_sumo.errors import ConfigError, HighwaySumoError
-from highway_sumo.experiments.evaluate import evaluate
-from highway_sumo.experiments.run_files import MetricsFile, RunFolder, RunFolderError
-from highway_sumo.experiments.train import train
+from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.training.run_files import MetricsFile, RunFolder, RunFolderError
+from highway_sumo.training.train import train
 
 
 def test_a_start_that_never_checkpointed_is_redone_and_cannot_be_resumed(agent_yaml, tmp_path):

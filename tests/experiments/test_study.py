@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from highway_sumo.config import load_experiment_config
-from highway_sumo.experiments.study import run_experiment
+from highway_sumo.study.study import run_experiment
 
 REPO = Path(__file__).resolve().parents[2]
 FIGURES = ["fig5_normalised_reward.png", "fig6_speed_distance.png", "fig7_collisions.png", "fig8_actions.png",
@@ -105,7 +105,7 @@ def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
 
 
 def test_stops_colliding_is_the_episode_after_the_last_collision():
-    from highway_sumo.experiments.report import stops_colliding
+    from highway_sumo.analysis.report import stops_colliding
 
     assert stops_colliding(pd.DataFrame({"collision": [True, False, True, False, False]})) == 3
     assert stops_colliding(pd.DataFrame({"collision": [False, False]})) == 0

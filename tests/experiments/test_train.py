@@ -12,9 +12,9 @@ import torch
 
 from highway_sumo.config import TEST_SEED_BASE, load_agent_config
 from highway_sumo.errors import ConfigError
-from highway_sumo.experiments.evaluate import evaluate
-from highway_sumo.experiments.run_files import RunFolder, RunFolderError
-from highway_sumo.experiments.train import METRIC_COLUMNS, train
+from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.training.run_files import RunFolder, RunFolderError
+from highway_sumo.training.train import METRIC_COLUMNS, train
 
 
 def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path):

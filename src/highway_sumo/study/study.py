@@ -30,16 +30,15 @@ import pandas as pd
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
 )
-from highway_sumo.experiments.run_files import RunFolder, atomic_write_text
-
-SCENARIOS = ("paper", "adaptability")
+from highway_sumo.evaluation.evaluate import SCENARIOS
+from highway_sumo.training.run_files import RunFolder, atomic_write_text
 
 
 # ------------------------------------------------------------------------------------- jobs
 # Module-level functions with plain arguments: they run in other processes or on Ray workers.
 
 def train_job(agent_data: dict, env_data: dict, out: str) -> str:
-    from highway_sumo.experiments.train import train
+    from highway_sumo.training.train import train
 
     run = RunFolder(out)
     if run.state == "finished":
@@ -52,7 +51,7 @@ def train_job(agent_data: dict, env_data: dict, out: str) -> str:
 
 def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, overrides: dict,
                  seeds: list[int] | None = None, fcd_dir: str | None = None) -> str:
-    from highway_sumo.experiments.evaluate import evaluate
+    from highway_sumo.evaluation.evaluate import evaluate
 
     if (Path(out) / "evaluation.json").exists():
         return f"{out}: reused"
@@ -67,7 +66,7 @@ def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) 
     from highway_sumo.agents.reference import fixed_policy
     from highway_sumo.agents.torchrl_env import training_seed
     from highway_sumo.env.highway_env import HighwaySumoEnv
-    from highway_sumo.experiments.episode import run_episode
+    from highway_sumo.evaluation.episode import run_episode
 
     if Path(out).exists():
         return f"{out}: reused"
@@ -181,7 +180,7 @@ class StudyPlan:
 def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentConfig, EnvConfig]],
                    out: str | Path, quick: bool = False, ray_address: str | None = None,
                    log: Callable[[str], None] = print) -> Path:
-    from highway_sumo.experiments.report import write_figures_and_report
+    from highway_sumo.analysis.report import write_figures_and_report
 
     plan = StudyPlan(experiment, methods, Path(out), quick)
     plan.out.mkdir(parents=True, exist_ok=True)

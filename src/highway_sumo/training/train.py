@@ -23,10 +23,10 @@ from highway_sumo.agents.dqn import DqnAgent, build_dqn
 from highway_sumo.agents.torchrl_env import env_spaces, make_training_env, training_episode_index
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
-from highway_sumo.experiments.run_files import (
+from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
-from highway_sumo.experiments.train_logs import TrainingLoggers
+from highway_sumo.training.train_logs import TrainingLoggers
 from highway_sumo.machine import machine_description
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]

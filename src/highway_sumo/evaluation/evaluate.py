@@ -29,13 +29,15 @@ from highway_sumo.config import (
 )
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
-from highway_sumo.experiments.episode import fixed_policy, run_episode
-from highway_sumo.experiments.run_files import RunFolder, RunFolderError, atomic_write_text, ensure_writable, write_json
-from highway_sumo.experiments.statistics import summarise
+from highway_sumo.evaluation.episode import fixed_policy, run_episode
+from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.machine import machine_description
+from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text, ensure_writable, write_json
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"
+# The test scenarios of a study: the paper's, on held-out seeds, and the denser, slower one beyond it.
+SCENARIOS = ("paper", "adaptability")
 
 
 def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[int]:

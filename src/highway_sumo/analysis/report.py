@@ -16,13 +16,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from highway_sumo.analysis.replay import replay  # noqa: E402
 from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.reward import Reward  # noqa: E402
-from highway_sumo.experiments.evaluate import SUMMARY_METRICS  # noqa: E402
-from highway_sumo.experiments.replay import replay  # noqa: E402
-from highway_sumo.experiments.run_files import atomic_write_text  # noqa: E402
-from highway_sumo.experiments.statistics import SAFE_SPEED, short_number, summarise  # noqa: E402
-from highway_sumo.experiments.study import SCENARIOS  # noqa: E402
+from highway_sumo.evaluation.evaluate import SCENARIOS, SUMMARY_METRICS  # noqa: E402
+from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise  # noqa: E402
+from highway_sumo.training.run_files import atomic_write_text  # noqa: E402
 from highway_sumo.machine import machine_description  # noqa: E402
 
 ROLLING = 50

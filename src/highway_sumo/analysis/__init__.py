@@ -1,0 +1,1 @@
+"""Analysis: FCD replay metrics, figures and the study report."""

@@ -1,0 +1,1 @@
+"""Evaluation: policies on held-out seeds, episodes, and the statistics of their results."""
