@@ -109,7 +109,7 @@ def _fig7(plan, curves, path: Path) -> tuple[Path, dict]:
 
 
 def _test_tables(plan) -> pd.DataFrame:
-    """Per scenario and method: pooled means with the intervals of experiments/statistics.py and the
+    """Per scenario and method: pooled means with the intervals of evaluation/statistics.py and the
     per-seed means (the reference drives once, on the same test seeds)."""
     rows = []
     for scenario in SCENARIOS:

@@ -6,7 +6,7 @@ every trained policy see the same seeds, hence the very same initial traffic.
 
 Writes into the output folder: ``episodes.csv`` (one row per episode), ``actions.csv`` (every
 step: the paper's Fig. 8), ``summary.csv`` (mean and 95% interval per metric: Wilson for the
-collision rate, bootstrap otherwise; see experiments/statistics.py) and ``evaluation.json`` (the
+collision rate, bootstrap otherwise; see evaluation/statistics.py) and ``evaluation.json`` (the
 test time of Table I), plus FCD per episode on request.
 """
 
