@@ -36,7 +36,7 @@ training:
   workers: 1
   frames_per_batch: 10
   checkpoint_every_episodes: 100
-  checkpoint_every_s: 300.0  # and at least this often: a kill loses at most 5 minutes
+  checkpoint_every_s: 60.0   # and at least this often: a kill loses at most a minute
   torch_threads: 1
   loggers: [csv]            # torchrl loggers in RUN/logs (csv, tensorboard, wandb), beside metrics.csv
 evaluation:

@@ -507,7 +507,7 @@ class TrainingConfig(_Section):
     frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
     checkpoint_every_episodes: Int = Field(100, ge=1)
     checkpoint_every_s: float = Field(
-        300.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "
+        60.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "
         "at most this much training"
     )
     torch_threads: Int = Field(1, ge=1)

@@ -65,3 +65,15 @@ def test_a_bad_actions_file_is_named_before_anything_is_written(make_env, tmp_pa
     with pytest.raises(FcdError, match="not an actions table of evaluate"):
         replay(tmp_path / "fcd.xml", tmp_path / "replay", actions=actions)
     assert not (tmp_path / "replay").exists()
+
+
+def test_the_animation_is_bounded_in_frames(make_env, tmp_path, monkeypatch):
+    import highway_sumo.analysis.figures as figures
+
+    _episode(make_env, tmp_path, [MetaAction.IDLE] * 4, traffic={"vehicles": 4})
+    monkeypatch.setattr(figures, "MAX_FRAMES", 8)
+    _, out = replay(tmp_path / "fcd.xml", tmp_path / "replay")
+    from PIL import Image
+
+    with Image.open(out / "episode.gif") as gif:
+        assert gif.n_frames <= 8 + 1  # the bound, plus the last instant

@@ -112,3 +112,11 @@ def test_binary_other_xml_folders_and_time_gaps_are_named(recorded, tmp_path):
     gap.write_text(text[:cut_at] + text[cut_at:].replace('<timestep time="', '<timestep time="1000'))
     with pytest.raises(FcdError, match=r"time jumps from 1\.95 s to 10002 s"):
         read_fcd(gap)
+
+
+def test_time_that_goes_back_is_named(recorded, tmp_path):
+    lines = recorded["csv"].read_text().splitlines()
+    spliced = tmp_path / "spliced.csv"
+    spliced.write_text("\n".join([*lines, *lines[1:]]) + "\n")  # the episode twice, one after the other
+    with pytest.raises(FcdError, match=r"spliced\.csv: time goes back from 3 s to 0 s"):
+        read_fcd(spliced)

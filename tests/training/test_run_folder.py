@@ -126,3 +126,10 @@ def test_a_model_of_another_network_is_named(agent_yaml, tmp_path):
     torch.save({"something": "else"}, run.model)
     with pytest.raises(RunFolderError, match="does not hold the network"):
         evaluate(str(run.root), episodes=1, out_dir=tmp_path / "eval")
+
+
+def test_resume_of_a_finished_run_says_so(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    with pytest.raises(RunFolderError, match="already finished its 6 episodes: pass a larger --episodes"):
+        train(agent, env, run.root, resume=True, progress=False)

@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -25,6 +26,7 @@ from highway_sumo.sim.network import EGO_ID  # noqa: E402
 from highway_sumo.sim.simulation import VehicleTable  # noqa: E402
 
 EGO_COLOUR = "tab:orange"
+MAX_FRAMES = 600  # an animation holds at most this many frames (~160 MB): 120 s of an episode at 5 frames a second
 LANE_COLOURS = ["tab:green", "tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 
 
@@ -76,6 +78,7 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
     times = np.unique(fcd["time"].to_numpy())
     period = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
     stride = max(1, round(1.0 / (fps * period)))  # real time at `fps` frames a second
+    stride = max(stride, math.ceil(len(times) / MAX_FRAMES))  # bounded memory and time: longer plays faster
     frames = times[::stride]
     if frames[-1] != times[-1]:
         frames = np.append(frames, times[-1])  # always show the last instant (a collision)

@@ -181,6 +181,11 @@ def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
     frame = _read_table(path) if path.suffix in (".csv", ".parquet") else _read_xml(path)
     if frame.empty:
         raise FcdError(f"{path}: holds no vehicle")
+    back = np.flatnonzero(np.diff(frame["time"].to_numpy(dtype=float)) < 0)
+    if back.size:  # SUMO writes time steps in order: two files spliced together, or an edit
+        k = int(back[0])
+        raise FcdError(f"{path}: time goes back from {frame['time'].iloc[k]:g} s to {frame['time'].iloc[k + 1]:g} s "
+                       f"(vehicle row {k + 2}): not one recorded episode")
     frame["lane_index"] = _lane_index(frame["lane"].astype(str))
     if "acceleration" not in frame.columns:
         frame["acceleration"] = np.nan

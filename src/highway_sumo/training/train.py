@@ -150,6 +150,9 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
             raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
                                  "(only training.episodes and the checkpoint period may change)")
         state = run.load(run.checkpoint)
+        if run.summary.exists() and state["episodes"] >= tr.episodes:
+            raise RunFolderError(f"--resume: {run.root} already finished its {state['episodes']} episodes: pass a "
+                                 "larger --episodes to train it further")
     else:
         state = None
     loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
