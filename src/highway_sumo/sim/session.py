@@ -106,11 +106,8 @@ class SumoSession:
         else:
             self._module = _traci_module()
             self.traci = None  # the connection, from the first load on
-        self._errors = (self._module.TraCIException, *self._fatal_errors())
-
-    def _fatal_errors(self) -> tuple[type[BaseException], ...]:
-        fatal = getattr(self._module, "FatalTraCIError", None)
-        return (fatal,) if fatal is not None else ()
+        fatal = getattr(self._module, "FatalTraCIError", None)  # traci's "SUMO is gone"; libsumo has none
+        self._errors = (self._module.TraCIException, *([fatal] if fatal else []))
 
     def _program(self) -> str:
         name = "sumo-gui" if self.gui else "sumo"

@@ -64,12 +64,11 @@ class MetricsFile:
         try:
             size = os.fstat(fd).st_size
             try:
-                written = os.write(fd, line)
+                written, reason = os.write(fd, line), "short write"
             except OSError as err:
-                written, error = -1, err
+                written, reason = -1, err.strerror
             if written != len(line):
                 os.ftruncate(fd, size)
-                reason = error.strerror if written < 0 else "short write"
                 raise RunFolderError(f"cannot append to {self.path} ({reason}); it keeps its last whole row")
         finally:
             os.close(fd)
