@@ -202,6 +202,11 @@ class EgoConfig(_Section):
     )
     speed_time_constant_s: float = Field(0.6, gt=0, description="1 / Kp of eq. (5) (highway-env KP_A = 1/0.6)")
     accel_limit: float = Field(5.0, gt=0, description="|a| bound of eq. (21), m/s2")
+    lane_change_safety: Literal["none", "mobil"] = Field(
+        "none", description="none: the paper's ego starts any lane change it is told to; mobil: the lower level "
+        "refuses (runs as IDLE, and the action mask forbids) a lane change that MOBIL's safety criterion (3) refuses "
+        "the traffic, as the reference model's ego does (beyond the paper)"
+    )
 
     @property
     def speed_gain(self) -> float:

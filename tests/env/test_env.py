@@ -190,6 +190,24 @@ def test_gap_feature_is_the_bumper_distance_and_negative_alongside(make_env):
     assert obs[2, 0] == 1.0 and obs[2, 2] == pytest.approx(-0.03, abs=1e-4)  # left follower, overlapping by 3 m
 
 
+@pytest.mark.parametrize("safety", ["none", "mobil"])
+def test_lane_change_safety_refuses_a_lane_change_into_a_car_alongside(make_env, safety):
+    env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
+                   ego={"start_lane": 1, "lane_change_safety": safety})
+    env.reset(seed=0)
+    v = env.sim.traci.vehicle
+    v.moveTo("car2_0", "highway_2", v.getLanePosition("ego") - 2.0)  # on the left, alongside the ego
+    v.setSpeed("car2_0", v.getSpeed("ego"))
+    _, _, _, _, info = env.step(MetaAction.IDLE)
+    assert info["action_mask"][MetaAction.LANE_RIGHT]  # the right lane's car is 30 m ahead: safe
+    assert info["action_mask"][MetaAction.LANE_LEFT] == (safety == "none")
+    _, _, _, _, info = env.step(MetaAction.LANE_LEFT)
+    if safety == "mobil":
+        assert info["action"] == MetaAction.IDLE and info["lane_changes"] == 0 and not info["collision"]
+    else:
+        assert info["action"] == MetaAction.LANE_LEFT and info["lane_changes"] == 1
+
+
 def test_info_has_the_same_keys_and_types_after_reset_and_step(make_env):
     # Vector envs stack infos key by key: a None at reset and a dict later breaks them.
     env = make_env(config={"traffic": {"vehicles": 6}})  # config as a dict, as highway-env users pass it

@@ -39,6 +39,15 @@ def test_overlapping_gap_is_refused():
     assert mobil().incentive(snap, "c", 1) is None
 
 
+def test_is_safe_is_the_safety_criterion_alone():
+    # Unprofitable (lane 1's leader is as slow as lane 0's) but safe: is_safe says yes, decide says stay.
+    snap = snapshot(("c", 0, 100.0, 25.0, 30.0), ("slow", 0, 115.0, 15.0, 15.0), ("slow1", 1, 115.0, 15.0, 15.0))
+    m = mobil()
+    assert m.is_safe(snap, "c", 1) and m.decide(snap, "c") is None
+    assert not m.is_safe(snapshot(("c", 0, 100.0, 25.0, 30.0), ("n", 1, 92.0, 30.0, 30.0)), "c", 1)
+    assert not m.is_safe(snapshot(("c", 0, 100.0, 25.0, 30.0), ("side", 1, 102.0, 25.0, 25.0)), "c", 1)
+
+
 def test_unprofitable_change_is_refused():
     # Free road everywhere: nothing to gain.
     snap = snapshot(("c", 1, 100.0, 25.0, 30.0))

@@ -2,7 +2,8 @@
 
 Lanes count as SUMO counts them: 0 is the rightmost, so LANE_LEFT raises the index. FASTER and
 SLOWER step along the target-speed grid. An action that cannot do anything (a lane change off the
-road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom) acts as IDLE;
+road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom, and with ``ego.lane_change_safety: mobil`` a lane change MOBIL's safety
+criterion refuses) acts as IDLE;
 ``action_mask`` tells which actions are meaningful.
 """
 
@@ -45,21 +46,24 @@ class UpperLevel:
     def target_speed(self) -> float:
         return self.grid[self.speed_index]
 
-    def action_mask(self, changing_lane: bool, lane: int | None = None) -> np.ndarray:
-        """Meaningful actions with the ego in ``lane`` (default: the target lane held)."""
+    def action_mask(self, changing_lane: bool, lane: int | None = None,
+                    unsafe_lanes: frozenset[int] = frozenset()) -> np.ndarray:
+        """Meaningful actions with the ego in ``lane`` (default: the target lane held); a lane change
+        into one of ``unsafe_lanes`` is refused like one off the road."""
         lane = self.lane if lane is None else lane
         mask = np.ones(N_ACTIONS, dtype=bool)
-        mask[MetaAction.LANE_LEFT] = not changing_lane and lane + 1 < self.lanes
-        mask[MetaAction.LANE_RIGHT] = not changing_lane and lane > 0
+        mask[MetaAction.LANE_LEFT] = not changing_lane and lane + 1 < self.lanes and lane + 1 not in unsafe_lanes
+        mask[MetaAction.LANE_RIGHT] = not changing_lane and lane > 0 and lane - 1 not in unsafe_lanes
         mask[MetaAction.FASTER] = self.speed_index + 1 < len(self.grid)
         mask[MetaAction.SLOWER] = self.speed_index > 0
         return mask
 
-    def apply(self, action: int, current_lane: int, changing_lane: bool) -> MetaAction:
+    def apply(self, action: int, current_lane: int, changing_lane: bool,
+              unsafe_lanes: frozenset[int] = frozenset()) -> MetaAction:
         """Update the targets; returns the action actually executed (IDLE where it was meaningless)."""
         self.lane = current_lane if not changing_lane else self.lane
         action = MetaAction(action)
-        if not self.action_mask(changing_lane)[action]:
+        if not self.action_mask(changing_lane, unsafe_lanes=unsafe_lanes)[action]:
             return MetaAction.IDLE
         if action == MetaAction.LANE_LEFT:
             self.lane += 1

@@ -69,6 +69,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
+        self._unsafe_lanes: frozenset[int] = frozenset()  # with ego.lane_change_safety: read once a policy step
 
     # --------------------------------------------------------------------------------- api
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -81,6 +82,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
+        self._read_unsafe_lanes()
         obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
         return obs, self._info(None, AdvanceResult(), None)
 
@@ -94,7 +96,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         if self.config.ego.driver == "reference":
             executed = None
         else:
-            executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane())
+            executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
             sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         result = sim.advance(self.config.simulation.steps_per_action)
         self._policy_steps += 1
@@ -117,6 +119,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         terminated = result.collision is not None or result.arrived
         truncated = not terminated and remaining <= 0
         self._running = not (terminated or truncated)
+        self._read_unsafe_lanes()
         obs = self.observer.observe(table, sim.ego_start)
         info = self._info(executed, result, terms, arrival_bonus, shaping)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
@@ -150,13 +153,19 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             raise RuntimeError("the environment is closed")
         return self.sim
 
+    def _read_unsafe_lanes(self) -> None:
+        """The lanes the ego may not enter until the next step (ego.lane_change_safety: mobil)."""
+        safety = self.config.ego.lane_change_safety == "mobil" and self.config.ego.driver == "agent"
+        self._unsafe_lanes = self._simulation().unsafe_ego_lanes() if safety and self._running else frozenset()
+
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""
         sim = self._simulation()
         if self.config.ego.driver == "reference":
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()
-        return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane())
+        return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane(),
+                                      unsafe_lanes=self._unsafe_lanes)
 
     def action_masks(self) -> np.ndarray:
         """sb3-contrib's MaskablePPO asks the env for ``action_masks()``: the same as ``action_mask``."""

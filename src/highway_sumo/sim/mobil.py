@@ -27,17 +27,31 @@ class Mobil:
             return self.idm.acceleration(follower.speed, follower.desired_speed)
         return self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, leader), leader.speed)
 
-    def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
-        """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""
-        c = snap.by_id[vid]
-        new_leader = snap.leader(target_lane, c.position, exclude=vid)
-        new_follower = snap.follower(target_lane, c.position, exclude=vid)
+    def _safe_accel(self, snap: TrafficSnapshot, c: VehicleState, new_leader: VehicleState | None,
+                    new_follower: VehicleState | None) -> float | None:
+        """Safety (3): the new follower's IDM acceleration behind ``c``, or None where ``c`` does not
+        fit in the gap or that follower would brake harder than b_safe."""
         if new_leader is not None and snap.gap(c, new_leader) <= 0:
             return None
         if new_follower is not None and snap.gap(new_follower, c) <= 0:
             return None
         a_n_new = self.follow_accel(snap, new_follower, c)
-        if a_n_new < -self.b_safe:
+        return None if a_n_new < -self.b_safe else a_n_new
+
+    def is_safe(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> bool:
+        """Whether safety (3) allows ``vid`` to move to ``target_lane`` now."""
+        c = snap.by_id[vid]
+        new_leader = snap.leader(target_lane, c.position, exclude=vid)
+        new_follower = snap.follower(target_lane, c.position, exclude=vid)
+        return self._safe_accel(snap, c, new_leader, new_follower) is not None
+
+    def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
+        """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""
+        c = snap.by_id[vid]
+        new_leader = snap.leader(target_lane, c.position, exclude=vid)
+        new_follower = snap.follower(target_lane, c.position, exclude=vid)
+        a_n_new = self._safe_accel(snap, c, new_leader, new_follower)
+        if a_n_new is None:
             return None
         old_leader = snap.leader(c.lane, c.position, exclude=vid)
         old_follower = snap.follower(c.lane, c.position, exclude=vid)

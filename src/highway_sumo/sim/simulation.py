@@ -204,6 +204,13 @@ class HighwaySimulation:
     def ego_changing_lane(self) -> bool:
         return EGO_ID in self.maneuvers
 
+    def unsafe_ego_lanes(self) -> frozenset[int]:
+        """The adjacent lanes MOBIL's safety criterion (3) forbids the ego to move into now."""
+        snap = self.snapshot()
+        lane = snap.by_id[EGO_ID].lane
+        return frozenset(t for t in (lane - 1, lane + 1)
+                         if 0 <= t < self.config.road.lanes and not self.mobil.is_safe(snap, EGO_ID, t))
+
     def snapshot(self) -> TrafficSnapshot:
         v = self.traci.vehicle
         states = [
