@@ -16,6 +16,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
 
 from highway_sumo.errors import ConfigError
+from highway_sumo.seeds import MAX_RUN_SEED
 
 
 
@@ -451,8 +452,6 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
 
 
 # ============================================================================ agents and training
-TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here; training seeds stay below (see training.seed)
-TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k
 
 
 class NetworkConfig(_Section):
@@ -507,7 +506,7 @@ class DqnConfig(_Section):
 
 class TrainingConfig(_Section):
     episodes: Int = Field(2000, ge=1)
-    seed: Int = Field(0, ge=0, lt=TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN)
+    seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
     workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
     frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
     checkpoint_every_episodes: Int = Field(100, ge=1)

@@ -10,7 +10,8 @@ import pandas as pd
 import pytest
 import torch
 
-from highway_sumo.config import TEST_SEED_BASE, load_agent_config
+from highway_sumo.config import load_agent_config
+from highway_sumo.seeds import TEST_SEED_BASE
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.training.run_files import RunFolder, RunFolderError

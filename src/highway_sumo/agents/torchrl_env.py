@@ -1,9 +1,8 @@
 """HighwaySumo-v0 as a torchrl environment, for collectors that run it in worker processes.
 
-Each worker process holds one SUMO (libsumo allows no more). Its episodes are seeded explicitly,
-worker w of training run s playing seeds s * 1e6 + w, + workers, + 2 workers, ... so that the
-training seeds of a run are known, reproducible, and disjoint from the evaluation seeds
-(>= TEST_SEED_BASE) by construction.
+Each worker process holds one SUMO (libsumo allows no more). Its episodes are seeded explicitly by
+the rules of seeds.py, so that the training seeds of a run are known, reproducible, and disjoint
+from the evaluation seeds by construction.
 """
 
 from __future__ import annotations
@@ -17,9 +16,10 @@ from torchrl.envs import GymWrapper
 from torchrl.envs.gym_like import default_info_dict_reader
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY
-from highway_sumo.config import TRAIN_SEEDS_PER_RUN, EnvConfig
+from highway_sumo.config import EnvConfig
 from highway_sumo.env.actions import N_ACTIONS
 from highway_sumo.env.observation import Observer
+from highway_sumo.seeds import training_seed
 
 # info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
@@ -61,15 +61,6 @@ class SeededEpisodes(gym.Wrapper):
     def reset(self, *, seed=None, options=None):
         seed, self.next_seed = self.next_seed, self.next_seed + self.stride
         return self.env.reset(seed=seed, options=options)
-
-
-def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
-    return run_seed * TRAIN_SEEDS_PER_RUN + worker + episode_index * workers
-
-
-def training_episode_index(run_seed: int, workers: int, seed: int) -> int:
-    """The inverse of training_seed: which episode of its worker a training seed is."""
-    return (seed - run_seed * TRAIN_SEEDS_PER_RUN) // workers
 
 
 def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0):

@@ -1,8 +1,7 @@
 """Greedy evaluation of a trained run, or of the reference model, on held-out test seeds.
 
-Test seeds start at TEST_SEED_BASE (1e9); training episodes use seeds below it (see
-agents/torchrl_env.py), so the two sets are disjoint by construction. The reference model and
-every trained policy see the same seeds, hence the very same initial traffic.
+Test seeds are the held-out ones of seeds.py (>= 1e9, disjoint from every training seed); the
+reference model and every trained policy see the same seeds, hence the very same initial traffic.
 
 Writes into the output folder: ``episodes.csv`` (one row per episode), ``actions.csv`` (every
 step: the paper's Fig. 8), ``summary.csv`` (mean and 95% interval per metric: Wilson for the
@@ -25,28 +24,20 @@ from tqdm import tqdm
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import (
-    AGENT_VIEW_KEYS, TEST_SEED_BASE, EnvConfig, config_value, load_config, load_yaml, make_config,
+    AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config,
 )
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.episode import fixed_policy, run_episode
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.machine import machine_description
+from highway_sumo.seeds import held_out_seeds
 from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text, ensure_writable, write_json
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"
 # The test scenarios of a study: the paper's, on held-out seeds, and the denser, slower one beyond it.
 SCENARIOS = ("paper", "adaptability")
-
-
-def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[int]:
-    if seeds is None:
-        return [TEST_SEED_BASE + k for k in range(episodes)]
-    bad = [s for s in seeds if s < TEST_SEED_BASE]
-    if bad:
-        raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
-    return list(seeds)
 
 
 def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], EnvConfig, str]:

@@ -64,7 +64,7 @@ def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, ov
 def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) -> str:
     """The reference model on the training seed stream of ``run_seed`` (one row per episode)."""
     from highway_sumo.agents.reference import fixed_policy
-    from highway_sumo.agents.torchrl_env import training_seed
+    from highway_sumo.seeds import training_seed
     from highway_sumo.env.highway_env import HighwaySumoEnv
     from highway_sumo.evaluation.episode import run_episode
 

@@ -20,7 +20,8 @@ import torch
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import DqnAgent, build_dqn
-from highway_sumo.agents.torchrl_env import env_spaces, make_training_env, training_episode_index
+from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
+from highway_sumo.seeds import training_episode_index
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.training.run_files import (

@@ -1,0 +1,37 @@
+"""Every seed rule in one place: which reset seeds training uses, and which evaluation uses.
+
+Training run s, worker w of W, plays the reset seeds s * 1e6 + w, + W, + 2W, ...; evaluation plays
+seeds >= 1e9. Training seeds of every allowed run seed stay below 1e9, so the held-out test
+episodes are disjoint from every training episode by construction, and the reference model and
+every trained policy see the same test seeds, hence the very same initial traffic.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from highway_sumo.errors import ConfigError
+
+TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here
+TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k
+MAX_RUN_SEED = TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN  # training.seed must stay below this
+
+
+def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
+    """The reset seed of ``worker``'s ``episode_index``-th episode (from 0) in training run ``run_seed``."""
+    return run_seed * TRAIN_SEEDS_PER_RUN + worker + episode_index * workers
+
+
+def training_episode_index(run_seed: int, workers: int, seed: int) -> int:
+    """The inverse of training_seed: which episode of its worker a training seed is."""
+    return (seed - run_seed * TRAIN_SEEDS_PER_RUN) // workers
+
+
+def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[int]:
+    """The first ``episodes`` test seeds, or ``seeds`` checked to lie outside the training range."""
+    if seeds is None:
+        return [TEST_SEED_BASE + k for k in range(episodes)]
+    bad = [s for s in seeds if s < TEST_SEED_BASE]
+    if bad:
+        raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
+    return list(seeds)

@@ -1,0 +1,25 @@
+"""The seed rules: training seeds of every allowed run lie below the test seeds, and are invertible."""
+
+import pytest
+
+from highway_sumo.errors import ConfigError
+from highway_sumo.seeds import (
+    MAX_RUN_SEED, TEST_SEED_BASE, held_out_seeds, training_episode_index, training_seed,
+)
+
+
+def test_training_seeds_never_reach_the_test_seeds():
+    last = training_seed(MAX_RUN_SEED - 1, worker=3, workers=4, episode_index=249_999)
+    assert last < TEST_SEED_BASE
+
+
+@pytest.mark.parametrize("run_seed, worker, workers, k", [(0, 0, 1, 0), (2, 1, 2, 17), (999, 3, 4, 1234)])
+def test_training_episode_index_inverts_training_seed(run_seed, worker, workers, k):
+    assert training_episode_index(run_seed, workers, training_seed(run_seed, worker, workers, k)) == k
+
+
+def test_held_out_seeds_refuse_a_training_seed():
+    assert held_out_seeds(3) == [TEST_SEED_BASE, TEST_SEED_BASE + 1, TEST_SEED_BASE + 2]
+    assert held_out_seeds(0, [TEST_SEED_BASE + 7]) == [TEST_SEED_BASE + 7]
+    with pytest.raises(ConfigError, match="lies in the training range"):
+        held_out_seeds(1, [5])
