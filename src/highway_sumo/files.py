@@ -6,9 +6,14 @@ Below every layer: the SUMO network files and the run folders both write this wa
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import tempfile
 from pathlib import Path
+from typing import Iterator
+
+from highway_sumo.errors import HighwaySumoError
 
 FILE_MODE = 0o644  # mkstemp makes 0600 files; results are meant to be read by others too
 
@@ -37,8 +42,6 @@ def atomic_write_text(path: Path, text: str) -> None:
 def ensure_writable(folder: Path) -> Path:
     """Create ``folder`` and prove a file can be written there, before any work is spent: a
     read-only or missing-permission output then fails at once with one line naming it."""
-    from highway_sumo.errors import HighwaySumoError
-
     folder = Path(folder)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -47,6 +50,34 @@ def ensure_writable(folder: Path) -> Path:
     except OSError as err:
         raise HighwaySumoError(f"cannot write to {folder}: {err.strerror or err}") from None
     return folder
+
+
+class FolderInUseError(HighwaySumoError):
+    pass
+
+
+@contextlib.contextmanager
+def exclusive_folder(folder: Path, activity: str) -> Iterator[Path]:
+    """Held while one process writes ``folder`` (``activity``: "training", "evaluating"): a second
+    process fails at once, naming the first. The lock (flock on ``.lock``) dies with its process."""
+    folder = ensure_writable(folder)
+    with open(folder / ".lock", "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            raise FolderInUseError(f"{folder} is in use: {holder}") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"process {os.getpid()} is {activity} into it")
+        handle.flush()
+        try:
+            remove_stale_temp_files(folder)
+            yield folder
+        finally:
+            handle.seek(0)
+            handle.truncate()
 
 
 def remove_stale_temp_files(folder: Path) -> list[Path]:

@@ -49,6 +49,24 @@ def test_stale_temporary_files_are_removed_at_start(agent_yaml, tmp_path):
     assert not stale.exists()
 
 
+def test_a_second_evaluate_into_the_same_folder_is_refused(tmp_path):
+    out = tmp_path / "eval"
+    command = [sys.executable, "-m", "highway_sumo.cli", "evaluate", "--policy", "reference", "--out", str(out),
+               "--no-progress"]
+    first = subprocess.Popen(command + ["--episodes", "40"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 60
+        while not ((out / ".lock").exists() and (out / ".lock").read_text()) and time.time() < deadline:
+            time.sleep(0.1)
+        second = subprocess.run(command + ["--episodes", "1"], capture_output=True, text=True)
+        assert second.returncode == 2
+        assert f"is in use: process {first.pid} is evaluating into it" in second.stderr
+        assert not (out / "episodes.csv").exists()  # the second wrote nothing
+    finally:
+        first.kill()
+        first.wait()
+
+
 def test_a_second_process_training_into_the_same_folder_is_refused(agent_yaml, tmp_path):
     path = agent_yaml(training={"episodes": 400})
     out = tmp_path / "run"

@@ -32,7 +32,8 @@ from highway_sumo.evaluation.episode import fixed_policy, run_episode
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.machine import machine_description
 from highway_sumo.seeds import held_out_seeds
-from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text, ensure_writable, write_json
+from highway_sumo.files import exclusive_folder
+from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text, write_json
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"
@@ -107,9 +108,18 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
     if episodes is not None and episodes < 1:
         raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
     seed_list = held_out_seeds(n_default if episodes is None else episodes, seeds)
-    out = ensure_writable(Path(out_dir) if out_dir else default_out)  # before the episodes, not after
+    out = Path(out_dir) if out_dir else default_out
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
+    # Checked writable and locked before the episodes (not after): a second evaluate into the same
+    # folder fails at once instead of interleaving its tables with ours.
+    with exclusive_folder(out, "evaluating"):
+        summary = _evaluate_into(out, name, act, env_config, overrides, seed_list, fcd, progress)
+    return summary, out
 
+
+def _evaluate_into(out: Path, name: str, act: Callable[[np.ndarray, dict], int], env_config: EnvConfig,
+                   overrides: dict, seed_list: list[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
+    """The episodes of ``seed_list``, then the four tables of the module docstring in ``out``."""
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
     rows, steps = [], []
     t0 = time.perf_counter()
@@ -136,4 +146,4 @@ def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | No
         "test_time_s": test_time, "test_time_per_episode_s": test_time / len(seed_list),
         "machine": machine_description(),
     })
-    return summary, out
+    return summary

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import fcntl
 import io
 import json
 import os
@@ -26,7 +25,8 @@ from pydantic import ValidationError
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.errors import HighwaySumoError
 from highway_sumo.files import (  # noqa: F401 (re-exported for the run folder users)
-    atomic_write_bytes, atomic_write_text, ensure_writable, remove_stale_temp_files,
+    FolderInUseError, atomic_write_bytes, atomic_write_text, ensure_writable, exclusive_folder,
+    remove_stale_temp_files,
 )
 
 
@@ -132,24 +132,11 @@ class RunFolder:
     @contextlib.contextmanager
     def lock(self):
         """Held while a process trains into this folder: a second one fails at once, naming it."""
-        ensure_writable(self.root)
-        with open(self.root / ".lock", "a+") as handle:
-            try:
-                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                handle.seek(0)
-                holder = handle.read().strip() or "another process"
-                raise RunFolderError(f"{self.root} is in use: {holder} is training into it") from None
-            handle.seek(0)
-            handle.truncate()
-            handle.write(f"process {os.getpid()}")
-            handle.flush()
-            try:
-                remove_stale_temp_files(self.root)
+        try:
+            with exclusive_folder(self.root, "training"):
                 yield self
-            finally:
-                handle.seek(0)
-                handle.truncate()
+        except FolderInUseError as err:
+            raise RunFolderError(str(err)) from None
 
     def load(self, path: Path) -> dict:
         try:
