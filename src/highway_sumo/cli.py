@@ -127,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
-    p.add_argument("--policy", required=True, help="a run folder, or 'reference'")
+    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: reference, idle, random")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")

@@ -17,6 +17,7 @@ from highway_sumo.env.actions import MetaAction
 Policy = Callable[[np.ndarray, dict], int]
 
 REFERENCE_OVERRIDES = {"ego.driver": "reference"}
+FIXED_POLICIES = ("reference", "idle", "random")
 
 
 def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
@@ -28,6 +29,6 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     if name == "random":
         rng = np.random.default_rng(seed)
         return (lambda obs, info: int(rng.integers(len(MetaAction)))), {}
-    raise ValueError(f"unknown policy {name!r}")
+    raise ValueError(f"unknown policy {name!r}: one of {', '.join(FIXED_POLICIES)}")
 
 

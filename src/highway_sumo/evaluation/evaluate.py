@@ -13,52 +13,26 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Sequence
 
-import numpy as np
 import pandas as pd
-import torch
-from tensordict import TensorDict
 from tqdm import tqdm
 
-from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
-from highway_sumo.agents.torchrl_env import env_spaces
-from highway_sumo.config import (
-    AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config,
-)
+from highway_sumo.config import AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
-from highway_sumo.evaluation.episode import fixed_policy, run_episode
+from highway_sumo.evaluation.episode import run_episode
+from highway_sumo.evaluation.policy import Act, PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
+from highway_sumo.files import exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.seeds import held_out_seeds
-from highway_sumo.files import exclusive_folder
-from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text, write_json
+from highway_sumo.training.run_files import atomic_write_text, write_json
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
-REFERENCE = "reference"
+REFERENCE = "reference"  # the reference model's name, as a policy and in a study's tables
 # The test scenarios of a study: the paper's, on held-out seeds, and the denser, slower one beyond it.
 SCENARIOS = ("paper", "adaptability")
-
-
-def greedy_policy(run: RunFolder) -> tuple[Callable[[np.ndarray, dict], int], EnvConfig, str]:
-    agent_config, env_config = run.read_config()
-    state = run.load(run.model)
-    try:
-        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
-        actor.load_state_dict(state["actor"])
-    except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
-        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise RunFolderError(f"{run.model} does not hold the network {run.config} describes: {first}") from None
-    actor.eval()
-
-    def act(obs: np.ndarray, info: dict) -> int:
-        with torch.no_grad():
-            td = actor(TensorDict({"observation": torch.as_tensor(obs),
-                                   ACTION_MASK_KEY: torch.as_tensor(info["action_mask"])}, batch_size=[]))
-        return int(td["action"])
-
-    return act, env_config, agent_config.name
 
 
 def _agent_view(config: EnvConfig) -> tuple:
@@ -82,42 +56,40 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
     return make_config(scenario.model_dump(mode="json"), **kept)
 
 
-def evaluate(policy: str, episodes: int | None = None, seeds: Sequence[int] | None = None,
+def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds: Sequence[int] | None = None,
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
              fcd_format: str = "xml", progress: bool = False) -> tuple[pd.DataFrame, Path]:
-    """``policy``: a run folder, or ``reference`` (driving in ``env_config``, default the paper scenario).
-    A run drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
+    """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
+    evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
+    drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
     ``env_overrides`` change the scenario (e.g. the denser test). Returns the summary and the folder."""
-    if policy == REFERENCE:
-        if not isinstance(env_config, EnvConfig):
-            env_config = load_config(env_config)
-        act, overrides = fixed_policy(REFERENCE, 0)
-        name, default_out, n_default = REFERENCE, Path("runs/reference/evaluation"), 50
+    spec = PolicySpec.parse(policy)
+    loaded = load_policy(spec)
+    trained_in = loaded.env_config
+    if trained_in is None:
+        env_config = env_config if isinstance(env_config, EnvConfig) else load_config(env_config)
     else:
-        run = RunFolder(policy)
-        act, trained_in, name = greedy_policy(run)
         env_config = trained_in if env_config is None else _same_agent_view(trained_in, env_config)
-        overrides, default_out = {}, run.root / "evaluation"
-        n_default = run.read_config()[0].evaluation.episodes
     if env_overrides:
         env_config = make_config(env_config.model_dump(mode="json"), **env_overrides)
-        if policy != REFERENCE and _agent_view(env_config) != _agent_view(trained_in):
+        if trained_in is not None and _agent_view(env_config) != _agent_view(trained_in):
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and speed grid it was trained with")
     if episodes is not None and episodes < 1:
         raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
-    seed_list = held_out_seeds(n_default if episodes is None else episodes, seeds)
-    out = Path(out_dir) if out_dir else default_out
+    seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds)
+    out = Path(out_dir) if out_dir else loaded.default_out
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
-        summary = _evaluate_into(out, name, act, env_config, overrides, seed_list, fcd, progress)
+        summary = _evaluate_into(out, loaded.name, loaded.act, env_config, loaded.env_overrides, seed_list, fcd,
+                                 progress)
     return summary, out
 
 
-def _evaluate_into(out: Path, name: str, act: Callable[[np.ndarray, dict], int], env_config: EnvConfig,
+def _evaluate_into(out: Path, name: str, act: Act, env_config: EnvConfig,
                    overrides: dict, seed_list: list[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
     """The episodes of ``seed_list``, then the four tables of the module docstring in ``out``."""
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)

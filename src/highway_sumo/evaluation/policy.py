@@ -1,0 +1,97 @@
+"""What drives the ego in an evaluation, named once: a trained run folder or a named fixed policy.
+
+``PolicySpec.parse`` turns the command line's ``--policy`` into one of the two: the bare names
+``reference``, ``idle`` and ``random`` are the fixed policies of agents/reference.py; anything else
+is a run folder (a folder literally called ``reference`` is reached as ``./reference``).
+``load_policy`` then gives the function that acts, the scenario it drives in by default, and
+where its results go.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import torch
+from tensordict import TensorDict
+
+from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
+from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
+from highway_sumo.agents.torchrl_env import env_spaces
+from highway_sumo.config import EnvConfig
+from highway_sumo.training.run_files import RunFolder, RunFolderError
+
+Act = Callable[[np.ndarray, dict], int]
+FIXED_POLICY_EPISODES = 50  # a fixed policy's default number of test episodes (a run's: evaluation.episodes)
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    fixed: str | None = None  # one of FIXED_POLICIES
+    run: Path | None = None  # a run folder holding config.yaml and model.pt
+
+    def __post_init__(self):
+        if (self.fixed is None) == (self.run is None):
+            raise ValueError("a PolicySpec is either a fixed policy or a run folder")
+        if self.fixed is not None and self.fixed not in FIXED_POLICIES:
+            raise ValueError(f"unknown fixed policy {self.fixed!r}: one of {', '.join(FIXED_POLICIES)}")
+
+    @classmethod
+    def parse(cls, policy: "str | Path | PolicySpec") -> "PolicySpec":
+        if isinstance(policy, PolicySpec):
+            return policy
+        if isinstance(policy, str) and policy in FIXED_POLICIES:
+            return cls(fixed=policy)
+        return cls(run=Path(policy))
+
+    @property
+    def is_reference(self) -> bool:
+        return self.fixed == "reference"
+
+    def __str__(self) -> str:
+        return self.fixed if self.fixed is not None else str(self.run)
+
+
+@dataclass(frozen=True)
+class LoadedPolicy:
+    act: Act
+    name: str  # the fixed policy's name, or the run's agent name
+    env_config: EnvConfig | None  # the run's scenario; None: a fixed policy drives wherever it is put
+    env_overrides: dict  # what the policy needs of the env (the reference drives through ego.driver)
+    default_out: Path
+    default_episodes: int
+
+
+def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
+    """The policy ``spec`` names; ``seed`` seeds the random policy."""
+    if spec.fixed is not None:
+        act, overrides = fixed_policy(spec.fixed, seed)
+        return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
+                            FIXED_POLICY_EPISODES)
+    run = RunFolder(spec.run)
+    agent_config, env_config = run.read_config()
+    return LoadedPolicy(greedy_policy(run), agent_config.name, env_config, {}, run.root / "evaluation",
+                        agent_config.evaluation.episodes)
+
+
+def greedy_policy(run: RunFolder) -> Act:
+    """The run's trained network acting greedily over the allowed actions."""
+    agent_config, env_config = run.read_config()
+    state = run.load(run.model)
+    try:
+        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
+        actor.load_state_dict(state["actor"])
+    except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
+        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+        raise RunFolderError(f"{run.model} does not hold the network {run.config} describes: {first}") from None
+    actor.eval()
+
+    def act(obs: np.ndarray, info: dict) -> int:
+        with torch.no_grad():
+            td = actor(TensorDict({"observation": torch.as_tensor(obs),
+                                   ACTION_MASK_KEY: torch.as_tensor(info["action_mask"])}, batch_size=[]))
+        return int(td["action"])
+
+    return act
