@@ -18,8 +18,9 @@ import numpy as np
 
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
 from highway_sumo.sim.network import EGO_ID
-from highway_sumo.sim.traffic import SpawnedVehicle
+from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 
 
 @dataclass(frozen=True)
@@ -67,11 +68,31 @@ def load_recording(path: str, dt: float) -> Recording:
 
 
 class RecordedTraffic:
-    """Drives the replayed cars of one episode from its :class:`Recording`."""
+    """Drives the replayed cars of one episode from its :class:`Recording` (a traffic source of
+    sim/traffic_source.py)."""
 
     def __init__(self, path: str | Path, dt: float, lane_change_duration: float):
         self.recording = load_recording(str(Path(path).resolve()), dt)
         self.lane_change_duration = lane_change_duration
+
+    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+        """The recorded cars; the ego starts as it did in the recording, where it was recorded."""
+        recorded_ego = self.recording.ego
+        if recorded_ego is not None:
+            ego = EgoStart(recorded_ego.lane, recorded_ego.position, recorded_ego.speed)
+        return self.recording.vehicles, ego
+
+    def added(self, vehicle, car: SpawnedVehicle) -> None:
+        # Told every speed and lane change: never safe by itself.
+        vehicle.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
+        vehicle.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
+
+    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
+        pass
+
+    def steer(self, sim, snap):
+        self.apply(sim.traci, sim.step_index, set(sim.traci.vehicle.getIDList()))
+        return snap
 
     def apply(self, traci, step: int, present: set[str]) -> list[str]:
         """Commands for the step ``step`` -> ``step + 1``; returns the cars whose recording ended."""

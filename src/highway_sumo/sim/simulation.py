@@ -1,8 +1,10 @@
-"""The highway co-simulation: SUMO plus our MOBIL traffic decisions plus the ego controller.
+"""The highway co-simulation: SUMO, a traffic source and an ego driver, stepped together.
 
 This is the whole ``sim`` layer behind one object. The environment resets it, gives the ego a
 target lane and speed (or lets the reference model drive), and advances it a number of
-simulation steps; it reports collisions, arrival and the state of every vehicle.
+simulation steps; it reports collisions, arrival and the state of every vehicle. Its two modes
+are objects chosen at construction: the traffic source (planned or recorded,
+sim/traffic_source.py) and the ego driver (agent or reference, sim/ego_driver.py).
 """
 
 from __future__ import annotations
@@ -16,16 +18,14 @@ import numpy as np
 from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
+from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
-from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
-from highway_sumo.sim.traffic import (
-    LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, EgoStart, SpawnedVehicle, decision_period_steps,
-    plan_traffic,
-)
+from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.traffic_source import make_traffic_source
 
 
 @dataclass(frozen=True)
@@ -85,10 +85,8 @@ class HighwaySimulation:
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
-        self.ego_decision_period = decision_period_steps(config)  # the reference ego's MOBIL
-        self.recorded = None
-        if config.traffic.source == "fcd":
-            self.recorded = RecordedTraffic(config.traffic.replay_fcd, self.dt, config.simulation.lane_change_duration_s)
+        self.traffic = make_traffic_source(config, self.mobil)
+        self.driver = make_ego_driver(config, self.mobil, self.low)
         self.episode = 0
         self._reset_state()
 
@@ -101,7 +99,6 @@ class HighwaySimulation:
         self.step_index = 0
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
-        self.schedule: DecisionSchedule | None = None
         self.traffic_plan: list[SpawnedVehicle] = []
         self.target_lane = 0
         self.target_speed = 0.0
@@ -125,15 +122,9 @@ class HighwaySimulation:
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
-        ego_lane = cfg.ego_start_lane
-        self.ego_start = cfg.ego.start_position_m + cfg.vehicle.length_m
-        if self.recorded is not None:
-            traffic = self.recorded.recording.vehicles
-            recorded_ego = self.recorded.recording.ego
-            if recorded_ego is not None:  # the ego starts as it did in the recording
-                ego_lane, self.ego_start, ego_speed = recorded_ego.lane, recorded_ego.position, recorded_ego.speed
-        else:
-            traffic = plan_traffic(cfg, rng, EgoStart(ego_lane, self.ego_start, ego_speed))
+        ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m, ego_speed)
+        traffic, ego = self.traffic.start(rng, ego)
+        self.ego_start = ego.position
         beyond = [c for c in traffic if c.position > cfg.road.length_m]
         if beyond:
             raise SumoError(
@@ -141,31 +132,21 @@ class HighwaySimulation:
                 f"{max(c.position for c in beyond):.0f} m but road.length_m is {cfg.road.length_m:g}; "
                 "lower traffic.vehicles (or vehicles_per_lane), raise traffic.density, or lengthen the road"
             )
-        lc_mode = LANE_CHANGE_MODE_MOBIL if cfg.mobil.model == "mobil" else LANE_CHANGE_MODE_LC2013
         for car in traffic:
             v.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
                   departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
-            if self.recorded is not None:  # replayed: told every speed and lane change, never safe by itself
-                v.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
-                v.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
-            else:
-                v.setLaneChangeMode(car.id, lc_mode)
+            self.traffic.added(v, car)
             self.desired_speed[car.id] = car.desired_speed
-        v.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(ego_lane),
-              departPos=f"{self.ego_start:.6f}", departSpeed=f"{ego_speed:.6f}")
+        v.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(ego.lane),
+              departPos=f"{ego.position:.6f}", departSpeed=f"{ego.speed:.6f}")
         v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
         v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
         self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
         self.traci.simulationStep()  # inserts everyone at t = 0
         self.traffic_plan = traffic
         self._check_all_inserted(traffic)
-        if self.recorded is None:
-            # IDM's v0. Set after insertion: SUMO refuses to insert a car faster than its maximum speed.
-            for car in traffic:
-                v.setMaxSpeed(car.id, car.desired_speed)
-        reactive_mobil = cfg.mobil.model == "mobil" and self.recorded is None
-        self.schedule = DecisionSchedule(cfg, traffic) if reactive_mobil else None
-        self.target_lane, self.target_speed = ego_lane, ego_speed
+        self.traffic.inserted(v, traffic)
+        self.target_lane, self.target_speed = ego.lane, ego.speed
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
         v = self.traci.vehicle
@@ -238,61 +219,24 @@ class HighwaySimulation:
     def set_ego_targets(self, target_lane: int, target_speed: float) -> None:
         self.target_lane, self.target_speed = target_lane, target_speed
 
-    def _start_lane_change(self, vid: str, from_lane: int, to_lane: int) -> None:
+    def start_lane_change(self, vid: str, from_lane: int, to_lane: int) -> None:
         self.traci.vehicle.changeLane(vid, to_lane, self.config.simulation.lane_change_duration_s)
         self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.lane_change_steps)
-
-    def _traffic_decisions(self, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
-        deciders = self.schedule.deciders(self.step_index) if self.schedule else []
-        deciders = [d for d in deciders if d not in self.maneuvers]
-        if not deciders:
-            return snap
-        snap = snap or self.snapshot()
-        for vid in deciders:
-            if vid not in snap.by_id:
-                continue  # left the road
-            target = self.mobil.decide(snap, vid)
-            if target is not None:
-                self._start_lane_change(vid, snap.by_id[vid].lane, target)
-                snap.move(vid, target)  # later deciders of this step see it in its new lane
-        return snap
-
-    def _reference_ego(self, snap: TrafficSnapshot) -> tuple[int, float]:
-        """The reference model's upper level for the ego: IDM for speed, MOBIL for lanes."""
-        ego = snap.by_id[EGO_ID]
-        lanes = {ego.lane} | ({self.maneuvers[EGO_ID].to_lane} if EGO_ID in self.maneuvers else set())
-        accels = []
-        for lane in lanes:
-            leader = snap.leader(lane, ego.position, exclude=EGO_ID)
-            accels.append(self.mobil.follow_accel(snap, ego, leader))
-        target_lane = ego.lane
-        decision_step = self.step_index % self.ego_decision_period == 0
-        if decision_step and EGO_ID not in self.maneuvers:
-            target_lane = self.mobil.decide(snap, EGO_ID)
-            target_lane = ego.lane if target_lane is None else target_lane
-        return target_lane, min(accels)
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
         v, out = self.traci.vehicle, AdvanceResult()
-        reference = self.config.ego.driver == "reference"
         destination = self.config.road.destination
         for _ in range(steps):
-            snap = self.snapshot() if reference else None
-            snap = self._traffic_decisions(snap)
+            snap = self.snapshot() if self.driver.needs_snapshot else None
+            snap = self.traffic.steer(self, snap)
             speed = v.getSpeed(EGO_ID)
-            if reference:
-                self.target_lane, accel = self._reference_ego(snap)
-                accel = self.low.clip_accel(accel)
-            else:
-                accel = self.low.speed_accel(speed, self.target_speed)
+            self.target_lane, accel = self.driver.control(self, snap, speed)
             lane = v.getLaneIndex(EGO_ID)
             if self.target_lane != lane and EGO_ID not in self.maneuvers:
-                self._start_lane_change(EGO_ID, lane, self.target_lane)
+                self.start_lane_change(EGO_ID, lane, self.target_lane)
                 out.lane_changes.append((lane, self.target_lane))
             v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
-            if self.recorded is not None:
-                self.recorded.apply(self.traci, self.step_index, set(v.getIDList()))
             self.traci.simulationStep()
             self.step_index += 1
             # Forget a finished lane change at once, so that the next meta-action may start another.

@@ -1,0 +1,64 @@
+"""Who chooses the ego's target lane and acceleration at each simulation step, chosen once.
+
+- :class:`AgentDriver`: the targets the meta-actions set (env/actions.py), tracked by the lower
+  level's P control on speed (sim/ego.py);
+- :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
+  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Protocol
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.ego import EgoLowLevel
+from highway_sumo.sim.mobil import Mobil
+from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.traffic import decision_period_steps
+
+if TYPE_CHECKING:
+    from highway_sumo.sim.simulation import HighwaySimulation
+
+
+class EgoDriver(Protocol):
+    needs_snapshot: bool  # whether control() reads the traffic snapshot
+
+    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        """The target lane and the acceleration for the next simulation step."""
+
+
+class AgentDriver:
+    needs_snapshot = False
+
+    def __init__(self, low: EgoLowLevel):
+        self.low = low
+
+    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        return sim.target_lane, self.low.speed_accel(speed, sim.target_speed)
+
+
+class ReferenceDriver:
+    needs_snapshot = True
+
+    def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
+        self.mobil = mobil
+        self.low = low
+        self.decision_period = decision_period_steps(config)
+
+    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        ego = snap.by_id[EGO_ID]
+        changing = sim.maneuvers.get(EGO_ID)
+        lanes = {ego.lane} | ({changing.to_lane} if changing else set())
+        # IDM behind the nearer leader of the lanes it occupies (both while changing lane).
+        accel = min(self.mobil.follow_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID))
+                    for lane in lanes)
+        target_lane = ego.lane
+        if sim.step_index % self.decision_period == 0 and not changing:
+            decided = self.mobil.decide(snap, EGO_ID)
+            target_lane = ego.lane if decided is None else decided
+        return target_lane, self.low.clip_accel(accel)
+
+
+def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel) -> EgoDriver:
+    return ReferenceDriver(config, mobil, low) if config.ego.driver == "reference" else AgentDriver(low)
