@@ -13,6 +13,7 @@ from __future__ import annotations
 import functools
 import time
 from collections import deque
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -21,14 +22,14 @@ from tqdm import tqdm
 
 from highway_sumo.agents.dqn import DqnAgent, build_dqn
 from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
-from highway_sumo.seeds import training_episode_index
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
+from highway_sumo.machine import machine_description
+from highway_sumo.seeds import training_episode_index
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
 from highway_sumo.training.train_logs import TrainingLoggers
-from highway_sumo.machine import machine_description
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 METRIC_COLUMNS = [
@@ -138,118 +139,176 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
         return _train_locked(run, agent_config, env_config, resume, progress)
 
 
+@dataclass
+class TrainingProgress:
+    """Where a run stands: what a checkpoint saves besides the agent, and what resume restores."""
+
+    episodes: int = 0
+    frames: int = 0
+    updates: int = 0
+    wall_before_s: float = 0.0  # training time of the earlier sessions of this run (resumed runs)
+    # Per worker, the seed-stream index after its last *recorded* episode: a resume starts there, so
+    # episodes that finished but were not recorded (past the target, or after a kill) are replayed.
+    next_seed_index: list[int] = field(default_factory=list)
+
+    @classmethod
+    def start(cls, workers: int) -> "TrainingProgress":
+        return cls(next_seed_index=[0] * workers)
+
+    @classmethod
+    def from_checkpoint(cls, state: dict) -> "TrainingProgress":
+        return cls(state["episodes"], state["frames"], state["updates"], state["wall_time_s"],
+                   list(state["next_seed_index"]))
+
+    def checkpoint_entries(self, wall_s: float) -> dict:
+        return {"episodes": self.episodes, "frames": self.frames, "updates": self.updates, "wall_time_s": wall_s,
+                "next_seed_index": self.next_seed_index}
+
+
+class Trainer:
+    """One run's training state in one object: the agent, its progress and its files.
+
+    ``step(batch)`` is the whole loop body: store the frames, take the gradient steps they pay
+    for, then record every episode that ended (a row of ``metrics.csv``, the loggers, the
+    progress bar, a checkpoint when due).
+    """
+
+    def __init__(self, run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, agent: DqnAgent,
+                 progress: TrainingProgress, loggers: TrainingLoggers, show_progress: bool):
+        self.run, self.agent_config, self.env_config, self.agent = run, agent_config, env_config, agent
+        self.training = agent_config.training
+        self.progress = progress
+        self.loggers = loggers
+        self.metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
+        if progress.episodes:  # resumed: the rows past the checkpoint are played again
+            self.metrics.truncate_after(progress.episodes)
+        self.tracker = EpisodeTracker(self.training.workers)
+        self.start_index = list(progress.next_seed_index)  # where each worker's seed stream starts now
+        self.update_debt = 0.0  # gradient steps owed (updates_per_frame may be fractional)
+        self.recent: deque = deque(maxlen=50)
+        self.t0 = self.last_checkpoint = time.perf_counter()
+        self.bar = tqdm(total=self.training.episodes, initial=progress.episodes, disable=not show_progress, unit="ep",
+                        dynamic_ncols=True, mininterval=2.0, desc=agent_config.name)
+
+    @property
+    def finished(self) -> bool:
+        return self.progress.episodes >= self.training.episodes
+
+    def wall_s(self) -> float:
+        return self.progress.wall_before_s + time.perf_counter() - self.t0
+
+    def step(self, batch) -> bool:
+        """One collected batch; returns whether the run has all its episodes."""
+        batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers, time]
+        self.agent.store(batch)
+        n = batch.numel()
+        self.progress.frames += n
+        self.agent.greedy.step(n)
+        mean_td, mean_loss = self._learn(n)
+        for row in self.tracker.consume(batch, mean_td, mean_loss):
+            self._record(row)
+            if self.finished:
+                break
+        return self.finished
+
+    def _learn(self, frames: int) -> tuple[float | None, float | None]:
+        """The gradient steps ``frames`` new frames pay for; their mean loss and |TD error|."""
+        dqn = self.agent_config.dqn
+        td_values, loss_values = [], []
+        if self.progress.frames >= dqn.warmup_frames:
+            self.update_debt += frames * dqn.updates_per_frame
+            while self.update_debt >= 1.0:
+                loss_value, td = self.agent.update()
+                loss_values.append(loss_value)
+                td_values.append(td)
+                self.progress.updates += 1
+                self.update_debt -= 1.0
+        if not td_values:
+            return None, None
+        return float(np.mean(td_values)), float(np.mean(loss_values))
+
+    def _record(self, row: dict) -> None:
+        p, tr = self.progress, self.training
+        p.episodes += 1
+        wall = self.wall_s()
+        row.update(episode=p.episodes, frames=p.frames, epsilon=float(self.agent.greedy.eps), wall_time_s=wall)
+        self.metrics.append(row)
+        self.loggers.log(row, p.episodes)
+        p.next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
+        self.recent.append(row)
+        self.bar.update(1)
+        self.bar.set_postfix(ret=f"{np.mean([r['return'] for r in self.recent]):.1f}",
+                             coll=f"{np.mean([r['collision'] for r in self.recent]):.2f}",
+                             eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
+        if p.episodes % tr.checkpoint_every_episodes == 0 or time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s:
+            self.checkpoint()
+
+    def checkpoint(self) -> None:
+        self.last_checkpoint = time.perf_counter()
+        atomic_torch_save({"agent": self.agent.state_dict(), "torch_rng": torch.get_rng_state(),
+                           **self.progress.checkpoint_entries(self.wall_s())}, self.run.checkpoint)
+        save_model(self.run, self.agent, self.env_config, self.progress.episodes)
+
+    def finish(self) -> None:
+        """The last checkpoint and ``train_summary.json``."""
+        wall = self.wall_s()
+        self.checkpoint()
+        table = read_metrics(self.run.metrics)
+        p = self.progress
+        write_json(self.run.summary, {
+            "name": self.agent_config.name, "episodes": p.episodes, "frames": p.frames, "updates": p.updates,
+            "training_wall_time_s": wall, "frames_per_s": p.frames / wall if wall else None,
+            "final_epsilon": float(self.agent.greedy.eps),
+            "last_100_collision_rate": float(table["collision"].tail(100).mean()),
+            "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
+            "machine": machine_description(),
+        })
+
+
 def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, resume: bool,
                   progress: bool) -> RunFolder:
     tr = agent_config.training
     torch.set_num_threads(tr.torch_threads)
     observation_shape, action_spec = env_spaces(env_config)
-
-    if resume:
-        saved_agent, saved_env = run.read_config()
-        same_seeds = (saved_agent.training.seed, saved_agent.training.workers) == (tr.seed, tr.workers)
-        if saved_env != env_config or saved_agent.model_copy(update={"training": tr}) != agent_config or not same_seeds:
-            raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
-                                 "(only training.episodes and the checkpoint period may change)")
-        state = run.load(run.checkpoint)
-        if run.summary.exists() and state["episodes"] >= tr.episodes:
-            raise RunFolderError(f"--resume: {run.root} already finished its {state['episodes']} episodes: pass a "
-                                 "larger --episodes to train it further")
-    else:
-        state = None
+    state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
     loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
     run.write_config(agent_config, env_config)
 
     torch.manual_seed(tr.seed)
     agent = build_dqn(agent_config, observation_shape, action_spec)
-    episodes_done, frames, updates, wall_before = 0, 0, 0, 0.0
-    start_index = [0] * tr.workers
-    metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
+    where = TrainingProgress.start(tr.workers)
     if state is not None:
         agent.load_state_dict(state["agent"])
         torch.set_rng_state(state["torch_rng"])
-        episodes_done, frames, updates = state["episodes"], state["frames"], state["updates"]
-        wall_before, start_index = state["wall_time_s"], state["next_seed_index"]
-        metrics.truncate_after(episodes_done)
-    tracker = EpisodeTracker(tr.workers)
-    # Per worker, the seed-stream index after its last *recorded* episode: a resume starts there, so
-    # episodes that finished but were not recorded (past the target, or after a kill) are replayed.
-    next_seed_index = list(start_index)
-
-    last_checkpoint = time.perf_counter()
-
-    def checkpoint() -> None:
-        nonlocal last_checkpoint
-        last_checkpoint = time.perf_counter()
-        atomic_torch_save({
-            "agent": agent.state_dict(), "torch_rng": torch.get_rng_state(), "episodes": episodes_done,
-            "frames": frames, "updates": updates, "wall_time_s": wall_before + time.perf_counter() - t0,
-            "next_seed_index": next_seed_index,
-        }, run.checkpoint)
-        save_model(run, agent, env_config, episodes_done)
-
-    t0 = time.perf_counter()
-    recent = deque(maxlen=50)
-    bar = tqdm(total=tr.episodes, initial=episodes_done, disable=not progress, unit="ep", dynamic_ncols=True, mininterval=2.0,
-               desc=agent_config.name)
+        where = TrainingProgress.from_checkpoint(state)
+    trainer = Trainer(run, agent_config, env_config, agent, where, loggers, progress)
     collector, env = (None, None)
-    update_debt = 0.0
     try:
-        if episodes_done < tr.episodes:
-            collector, env = make_collector(agent, env_config, agent_config, start_index)
-        for batch in (collector if collector is not None else ()):
-            batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers, time]
-            agent.store(batch)
-            n = batch.numel()
-            frames += n
-            agent.greedy.step(n)
-            td_values, loss_values = [], []
-            if frames >= agent_config.dqn.warmup_frames:
-                update_debt += n * agent_config.dqn.updates_per_frame
-                while update_debt >= 1.0:
-                    loss_value, td = agent.update()
-                    loss_values.append(loss_value)
-                    td_values.append(td)
-                    updates += 1
-                    update_debt -= 1.0
-            mean_td = float(np.mean(td_values)) if td_values else None
-            mean_loss = float(np.mean(loss_values)) if loss_values else None
-            for row in tracker.consume(batch, mean_td, mean_loss):
-                episodes_done += 1
-                elapsed = time.perf_counter() - t0
-                row.update(episode=episodes_done, frames=frames, epsilon=float(agent.greedy.eps),
-                           wall_time_s=wall_before + elapsed)
-                metrics.append(row)
-                loggers.log(row, episodes_done)
-                next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
-                recent.append(row)
-                bar.update(1)
-                bar.set_postfix(ret=f"{np.mean([r['return'] for r in recent]):.1f}",
-                                coll=f"{np.mean([r['collision'] for r in recent]):.2f}",
-                                eps=f"{row['epsilon']:.2f}", fps=f"{frames / max(wall_before + elapsed, 1e-9):.0f}",
-                                refresh=False)
-                if (episodes_done % tr.checkpoint_every_episodes == 0
-                        or time.perf_counter() - last_checkpoint >= tr.checkpoint_every_s):
-                    checkpoint()
-                if episodes_done >= tr.episodes:
+        if not trainer.finished:
+            collector, env = make_collector(agent, env_config, agent_config, trainer.start_index)
+            for batch in collector:
+                if trainer.step(batch):
                     break
-            if episodes_done >= tr.episodes:
-                break
     finally:
-        bar.close()
+        trainer.bar.close()
         if collector is not None:
             collector.shutdown()
         if env is not None and not env.is_closed:
             env.close()
-
-    wall = wall_before + time.perf_counter() - t0
-    checkpoint()
-    table = read_metrics(run.metrics)
-    write_json(run.summary, {
-        "name": agent_config.name, "episodes": episodes_done, "frames": frames, "updates": updates,
-        "training_wall_time_s": wall, "frames_per_s": frames / wall if wall else None,
-        "final_epsilon": float(agent.greedy.eps),
-        "last_100_collision_rate": float(table["collision"].tail(100).mean()),
-        "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
-        "machine": machine_description(),
-    })
+    trainer.finish()
     return run
+
+
+def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
+    """The run's checkpoint, after checking that the configuration given is the run's."""
+    tr = agent_config.training
+    saved_agent, saved_env = run.read_config()
+    same_seeds = (saved_agent.training.seed, saved_agent.training.workers) == (tr.seed, tr.workers)
+    if saved_env != env_config or saved_agent.model_copy(update={"training": tr}) != agent_config or not same_seeds:
+        raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
+                             "(only training.episodes and the checkpoint period may change)")
+    state = run.load(run.checkpoint)
+    if run.summary.exists() and state["episodes"] >= tr.episodes:
+        raise RunFolderError(f"--resume: {run.root} already finished its {state['episodes']} episodes: pass a "
+                             "larger --episodes to train it further")
+    return state
