@@ -208,6 +208,11 @@ class EgoConfig(_Section):
         "refuses (runs as IDLE, and the action mask forbids) a lane change that MOBIL's safety criterion (3) refuses "
         "the traffic, as the reference model's ego does (beyond the paper)"
     )
+    longitudinal_safety: Literal["none", "idm"] = Field(
+        "none", description="none: the paper's P control of speed alone; idm: the lower level accelerates no harder "
+        "than IDM (v0 = max_speed_mps) would behind the leaders of the lanes the ego occupies, so the meta-action "
+        "sets a speed the ego drives when the road allows (an ACC; beyond the paper)"
+    )
 
     @property
     def speed_gain(self) -> float:

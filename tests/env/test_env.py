@@ -208,6 +208,24 @@ def test_lane_change_safety_refuses_a_lane_change_into_a_car_alongside(make_env,
         assert info["action"] == MetaAction.LANE_LEFT and info["lane_changes"] == 1
 
 
+@pytest.mark.parametrize("safety", ["none", "idm"])
+def test_longitudinal_safety_keeps_the_ego_off_its_leader(make_env, safety):
+    # Own lane's leader 30 m ahead at ~21 m/s; FASTER all the way to 40 m/s, lane changes never asked.
+    env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
+                   ego={"start_lane": 1, "longitudinal_safety": safety}, simulation={"episode_s": 20.0})
+    env.reset(seed=0)
+    done, infos = False, []
+    while not done:
+        _, _, terminated, truncated, info = env.step(MetaAction.FASTER)
+        infos.append(info)
+        done = terminated or truncated
+    if safety == "none":
+        assert infos[-1]["collision"] and infos[-1]["collision_type"] == "collision"  # the paper's ego rear-ends
+    else:
+        assert not any(i["collision"] for i in infos) and len(infos) == 20
+        assert infos[-1]["target_speed"] == 40.0 and infos[-1]["speed"] < 25.0  # it follows, as IDM would
+
+
 def test_info_has_the_same_keys_and_types_after_reset_and_step(make_env):
     # Vector envs stack infos key by key: a None at reset and a dict later breaks them.
     env = make_env(config={"traffic": {"vehicles": 6}})  # config as a dict, as highway-env users pass it

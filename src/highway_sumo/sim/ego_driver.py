@@ -1,7 +1,8 @@
 """Who chooses the ego's target lane and acceleration at each simulation step, chosen once.
 
 - :class:`AgentDriver`: the targets the meta-actions set (env/actions.py), tracked by the lower
-  level's P control on speed (sim/ego.py);
+  level's P control on speed (sim/ego.py); with ``ego.longitudinal_safety: idm`` never harder than
+  IDM would accelerate behind the ego's leaders (beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
   traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes).
 """
@@ -28,14 +29,27 @@ class EgoDriver(Protocol):
         """The target lane and the acceleration for the next simulation step."""
 
 
-class AgentDriver:
-    needs_snapshot = False
+def leaders_accel(mobil: Mobil, snap: TrafficSnapshot, sim: "HighwaySimulation") -> float:
+    """IDM's acceleration for the ego behind the nearer leader of the lanes it occupies (both while
+    it changes lane), with the ego's desired speed (its top speed) as v0."""
+    ego = snap.by_id[EGO_ID]
+    changing = sim.maneuvers.get(EGO_ID)
+    lanes = {ego.lane} | ({changing.to_lane} if changing else set())
+    return min(mobil.follow_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID)) for lane in lanes)
 
-    def __init__(self, low: EgoLowLevel):
+
+class AgentDriver:
+    def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
+        self.mobil = mobil
         self.low = low
+        self.keeps_distance = config.ego.longitudinal_safety == "idm"
+        self.needs_snapshot = self.keeps_distance
 
     def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
-        return sim.target_lane, self.low.speed_accel(speed, sim.target_speed)
+        accel = self.low.speed_accel(speed, sim.target_speed)
+        if self.keeps_distance:
+            accel = self.low.clip_accel(min(accel, leaders_accel(self.mobil, snap, sim)))
+        return sim.target_lane, accel
 
 
 class ReferenceDriver:
@@ -48,17 +62,13 @@ class ReferenceDriver:
 
     def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         ego = snap.by_id[EGO_ID]
-        changing = sim.maneuvers.get(EGO_ID)
-        lanes = {ego.lane} | ({changing.to_lane} if changing else set())
-        # IDM behind the nearer leader of the lanes it occupies (both while changing lane).
-        accel = min(self.mobil.follow_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID))
-                    for lane in lanes)
+        accel = leaders_accel(self.mobil, snap, sim)
         target_lane = ego.lane
-        if sim.step_index % self.decision_period == 0 and not changing:
+        if sim.step_index % self.decision_period == 0 and EGO_ID not in sim.maneuvers:
             decided = self.mobil.decide(snap, EGO_ID)
             target_lane = ego.lane if decided is None else decided
         return target_lane, self.low.clip_accel(accel)
 
 
 def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel) -> EgoDriver:
-    return ReferenceDriver(config, mobil, low) if config.ego.driver == "reference" else AgentDriver(low)
+    return ReferenceDriver(config, mobil, low) if config.ego.driver == "reference" else AgentDriver(config, mobil, low)
