@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 import pandas as pd
+from tqdm import tqdm
 
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
@@ -85,15 +86,26 @@ def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) 
 
 
 # ------------------------------------------------------------------------------------- runners
+def _stage_bar(stage: str, jobs: int) -> tqdm:
+    """One bar per stage of the study, advanced as its jobs finish (a training job takes minutes)."""
+    return tqdm(total=jobs, desc=stage, unit="job", dynamic_ncols=True)
+
+
 class LocalRunner:
     """A pool of spawned processes (each job may start its own environment workers)."""
 
     def __init__(self, jobs: int):
         self.pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"))
 
-    def run(self, calls: list[tuple[Callable, tuple]]) -> list[str]:
+    def run(self, calls: list[tuple[Callable, tuple]], stage: str) -> list[str]:
+        """Every call's result line, in the order they finish."""
         futures = [self.pool.submit(fn, *args) for fn, args in calls]
-        return [f.result() for f in futures]
+        with _stage_bar(stage, len(futures)) as bar:
+            lines = []
+            for future in concurrent.futures.as_completed(futures):
+                lines.append(future.result())
+                bar.update(1)
+        return lines
 
     def close(self) -> None:
         self.pool.shutdown()
@@ -113,12 +125,18 @@ class RayRunner:
                 ray.init(address=address, log_to_driver=False)
         self._remote: dict[Callable, Any] = {}
 
-    def run(self, calls: list[tuple[Callable, tuple]]) -> list[str]:
-        refs = []
+    def run(self, calls: list[tuple[Callable, tuple]], stage: str) -> list[str]:
+        pending = []
         for fn, args in calls:
             remote = self._remote.setdefault(fn, self.ray.remote(num_cpus=1)(fn))
-            refs.append(remote.remote(*args))
-        return self.ray.get(refs)
+            pending.append(remote.remote(*args))
+        lines = []
+        with _stage_bar(stage, len(pending)) as bar:
+            while pending:
+                done, pending = self.ray.wait(pending, num_returns=1)
+                lines += self.ray.get(done)
+                bar.update(len(done))
+        return lines
 
     def close(self) -> None:
         pass  # the cluster belongs to whoever started it; a local one ends with this process
@@ -199,19 +217,19 @@ def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentC
                   for s in plan.seeds]
         calls += [(evaluate_job, ("reference", str(plan.eval_dir("reference", None, sc)), plan.test_episodes, env_data,
                                   plan.overrides(sc))) for sc in SCENARIOS]
-        for line in runner.run(calls):
+        for line in runner.run(calls, "1/3 train and reference"):
             log(line)
         # 2. greedy evaluations of every run, in both scenarios
         calls = [(evaluate_job, (str(plan.run_dir(m, s)), str(plan.eval_dir(m, s, sc)), plan.test_episodes, None,
                                  plan.overrides(sc)))
                  for m in plan.methods for s in plan.seeds for sc in SCENARIOS]
-        for line in runner.run(calls):
+        for line in runner.run(calls, "2/3 evaluate"):
             log(line)
         # 3. FCD of the episodes of Fig. 12 (long car following) and Fig. 13 (a collision)
         calls = [(evaluate_job, (policy, str(plan.out / "fcd" / label), plan.test_episodes, env_data, {}, [seed],
                                  str(plan.out / "fcd" / label)))
                  for label, (policy, seed) in _featured_episodes(plan).items()]
-        for line in runner.run(calls):
+        for line in runner.run(calls, "3/3 featured FCD"):
             log(line)
     finally:
         runner.close()
