@@ -3,7 +3,8 @@
 Runs, in one process and one after the other on the same machine:
   1. environment only: the collector with a random policy (no updates);
   2. updates only: DQNLoss + Adam steps on a filled replay buffer (no environment);
-  3. training: collector + one gradient step per frame (what `highway-sumo train` does);
+  3. training: collector + one gradient step per frame (what `highway-sumo train` does), with
+     ``training.collection`` sync (the default) and async (a collector process beside the learner);
   4. Stable-Baselines3's DQN (`pip install -e '.[sb3]'`) on `gym.make("HighwaySumo-v0")` of the same
      scenario, in this process, with the same network (an MLP of trunk + stream units: SB3 has no
      dueling head), learning rate, buffer, warm-up, batch, gamma, gradient steps per frame and
@@ -44,7 +45,7 @@ def bench_collector(agent, env_config, agent_config, frames: int) -> float:
                 break
     finally:
         collector.shutdown()
-        if not env.is_closed:
+        if env is not None and not env.is_closed:
             env.close()
     return n / (time.perf_counter() - start)
 
@@ -98,10 +99,14 @@ def main() -> None:
     update_rate = bench_updates(agent, args.frames)
 
     short = load_agent_config(args.config, **{"training.episodes": args.episodes})[0]
-    with tempfile.TemporaryDirectory() as tmp:
-        run = train(short, env_config, tmp, progress=False)
-        summary = json.loads(run.summary.read_text())
-    train_fps = summary["frames_per_s"]
+    summaries = {}
+    for collection in ("sync", "async"):
+        config = short.model_copy(update={"training": short.training.model_copy(update={"collection": collection})})
+        with tempfile.TemporaryDirectory() as tmp:
+            run = train(config, env_config, tmp, progress=False)
+            summaries[collection] = json.loads(run.summary.read_text())
+    summary = summaries["sync"]
+    train_fps, async_fps = summary["frames_per_s"], summaries["async"]["frames_per_s"]
     sb3_fps = bench_sb3(agent_config, env_config, summary["frames"])
 
     print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
@@ -110,11 +115,13 @@ def main() -> None:
     print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
     print(f"training, 1 update per frame                {train_fps:8.0f} frames/s  "
           f"(= {train_fps / env_fps:.2f} x env only, {train_fps / update_rate:.2f} x updates only)")
+    print(f"training, collection: async                 {async_fps:8.0f} frames/s  "
+          f"(= {async_fps / train_fps:.2f} x sync)")
     if sb3_fps is None:
         print("Stable-Baselines3 DQN: not installed (pip install -e '.[sb3]')")
     else:
         print(f"Stable-Baselines3 DQN, same settings        {sb3_fps:8.0f} frames/s  "
-              f"(ours = {train_fps / sb3_fps:.2f} x SB3)")
+              f"(ours = {train_fps / sb3_fps:.2f} x SB3 sync, {async_fps / sb3_fps:.2f} x SB3 async; target 2)")
     print("paper protocol (2000 episodes) takes about frames / this rate; the full run's train_summary.json "
           "has the measured wall time")
 

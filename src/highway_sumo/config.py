@@ -514,6 +514,11 @@ class TrainingConfig(_Section):
     seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
     workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
     frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
+    collection: Literal["sync", "async"] = Field(
+        "sync", description="sync: collect, then learn, one after the other (reproducible bit for bit); async: the "
+        "environments run in a collector process while this one learns, the policy's weights sent after each "
+        "batch's updates (faster on two or more cores, not reproducible: which weights act depends on timing)"
+    )
     checkpoint_every_episodes: Int = Field(100, ge=1)
     checkpoint_every_s: float = Field(
         60.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "

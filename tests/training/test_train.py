@@ -36,6 +36,21 @@ def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path
     assert saved_agent == agent and saved_env == env
 
 
+@pytest.mark.parametrize("workers", [1, 2])
+def test_async_collection_trains_the_same_seed_stream(agent_yaml, tmp_path, workers):
+    # A collector process steps the env(s) while this one learns; the episodes and their seeds are
+    # the same as in sync collection (what the policy did in them is not: it depends on timing).
+    agent, env = load_agent_config(agent_yaml(training={"collection": "async", "workers": workers}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    metrics = pd.read_csv(run.metrics)
+    assert list(metrics["episode"]) == [1, 2, 3, 4, 5, 6]
+    seeds = [3_000_000 + k for k in range(6)] if workers == 1 else None
+    assert seeds is None or list(metrics["seed"]) == seeds
+    assert set(metrics["worker"]) <= set(range(workers))
+    assert torch.load(run.checkpoint, weights_only=False)["updates"] > 0
+    assert metrics["epsilon"].is_monotonic_decreasing
+
+
 def test_resume_continues_from_the_last_checkpoint(agent_yaml, tmp_path):
     agent, env = load_agent_config(agent_yaml())
     train(agent, env, tmp_path / "run", progress=False)

@@ -94,19 +94,34 @@ class EpisodeTracker:
         return finished
 
 
-def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentConfig, start_index: list[int]):
-    from torchrl.collectors import Collector
+def make_training_envs(env_data: dict, run_seed: int, workers: int, start_index: list[int]):
+    """The training environments: one in this process, or a ParallelEnv of ``workers`` processes
+    (libsumo allows one simulation per process). Module-level, so that a collector process can
+    build them from a pickled partial."""
     from torchrl.envs import ParallelEnv
 
+    factories = [functools.partial(make_training_env, env_data, run_seed, w, workers, start_index[w])
+                 for w in range(workers)]
+    return factories[0]() if workers == 1 else ParallelEnv(workers, factories)
+
+
+def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentConfig, start_index: list[int]):
+    """torchrl's collector of the exploring policy, and the env it owns here (None when a collector
+    process owns it: ``training.collection: async``)."""
+    from torchrl.collectors import Collector
+
     tr = agent_config.training
-    factories = [
-        functools.partial(make_training_env, env_config.model_dump(mode="json"), tr.seed, w, tr.workers, start_index[w])
-        for w in range(tr.workers)
-    ]
-    # One worker runs in this process (no pipes: about 1.8x the frames/s of a one-worker ParallelEnv);
-    # several run in worker processes, libsumo allowing one simulation per process.
-    env = factories[0]() if tr.workers == 1 else ParallelEnv(tr.workers, factories)
     frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
+    make_envs = functools.partial(make_training_envs, env_config.model_dump(mode="json"), tr.seed, tr.workers,
+                                  list(start_index))
+    if tr.collection == "async":
+        # One collector process steps every environment while this process learns; it receives
+        # the policy's weights (and epsilon, a buffer of the policy) at update_policy_weights_().
+        collector = Collector([make_envs], agent.explore, num_collectors=1, sync=False, frames_per_batch=frames,
+                              total_frames=-1)
+        return collector, None
+    # In this process, one worker needs no pipes: about 1.8x the frames/s of a one-worker ParallelEnv.
+    env = make_envs()
     collector = Collector(env, agent.explore, frames_per_batch=frames, total_frames=-1,
                           auto_register_policy_transforms=False)
     return collector, env
@@ -289,6 +304,8 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
             for batch in collector:
                 if trainer.step(batch):
                     break
+                if tr.collection == "async":
+                    collector.update_policy_weights_()
     finally:
         trainer.bar.close()
         if collector is not None:
