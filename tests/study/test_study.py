@@ -110,3 +110,21 @@ def test_stops_colliding_is_the_episode_after_the_last_collision():
     assert stops_colliding(pd.DataFrame({"collision": [True, False, True, False, False]})) == 3
     assert stops_colliding(pd.DataFrame({"collision": [False, False]})) == 0
     assert stops_colliding(pd.DataFrame({"collision": [False, True]})) is None  # still colliding at the end
+
+
+def test_a_study_reuses_only_a_run_of_its_own_configuration(agent_yaml, tmp_path):
+    from highway_sumo.config import load_agent_config
+    from highway_sumo.study.study import train_job
+    from highway_sumo.training.run_files import RunFolderError
+
+    agent, env = load_agent_config(agent_yaml())
+    out = str(tmp_path / "run")
+    data = lambda a: (a.model_dump(mode="json"), env.model_dump(mode="json"), out)  # noqa: E731
+    assert train_job(*data(agent)).endswith("trained")
+    assert train_job(*data(agent)).endswith("reused")
+    longer = agent.model_copy(update={"training": agent.training.model_copy(update={"episodes": 8})})
+    assert train_job(*data(longer)).endswith("resumed")
+    assert len(pd.read_csv(Path(out) / "metrics.csv")) == 8
+    other = agent.model_copy(update={"dqn": agent.dqn.model_copy(update={"gamma": 0.5})})
+    with pytest.raises(RunFolderError, match="holds a run of another configuration than this experiment's smoke"):
+        train_job(*data(other))

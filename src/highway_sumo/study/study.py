@@ -20,6 +20,7 @@ Folder layout under ``out``::
 from __future__ import annotations
 
 import concurrent.futures
+import json
 import multiprocessing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,7 +33,7 @@ from highway_sumo.config import (
     AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
 )
 from highway_sumo.evaluation.evaluate import SCENARIOS
-from highway_sumo.training.run_files import RunFolder, atomic_write_text
+from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text
 
 
 # ------------------------------------------------------------------------------------- jobs
@@ -41,12 +42,15 @@ from highway_sumo.training.run_files import RunFolder, atomic_write_text
 def train_job(agent_data: dict, env_data: dict, out: str) -> str:
     from highway_sumo.training.train import train
 
+    agent, env = AgentConfig.model_validate(agent_data), EnvConfig.model_validate(env_data)
     run = RunFolder(out)
-    if run.state == "finished":
+    if run.state in ("checkpointed", "finished") and not run.holds_run_of(agent, env):
+        raise RunFolderError(f"{out} holds a run of another configuration than this experiment's {agent.name}: "
+                             "move it away, or give the experiment another --out")
+    if run.state == "finished" and json.loads(run.summary.read_text())["episodes"] >= agent.training.episodes:
         return f"{out}: reused"
-    resume = run.state == "checkpointed"  # a run killed before its first checkpoint starts again
-    train(AgentConfig.model_validate(agent_data), EnvConfig.model_validate(env_data), out, resume=resume,
-          progress=False)
+    resume = run.state in ("checkpointed", "finished")  # a run killed before its first checkpoint starts again
+    train(agent, env, out, resume=resume, progress=False)
     return f"{out}: {'resumed' if resume else 'trained'}"
 
 

@@ -112,6 +112,14 @@ class RunFolder:
             first = str(err).splitlines()[0] if str(err) else type(err).__name__
             raise RunFolderError(f"{self.config} is not a run configuration this version can read: {first}") from None
 
+    def holds_run_of(self, agent: AgentConfig, env: EnvConfig) -> bool:
+        """Whether this folder's run is of ``agent`` in ``env``, up to how long it trains and how often
+        it checkpoints (what a resume may change): the same networks, scenario, seed and workers."""
+        saved_agent, saved_env = self.read_config()
+        tr, saved = agent.training, saved_agent.training
+        same_seeds = (saved.seed, saved.workers) == (tr.seed, tr.workers)
+        return saved_env == env and saved_agent.model_copy(update={"training": tr}) == agent and same_seeds
+
     # ------------------------------------------------------------------ state and lock
     @property
     def state(self) -> str:

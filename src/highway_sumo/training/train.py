@@ -319,9 +319,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
 def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
     """The run's checkpoint, after checking that the configuration given is the run's."""
     tr = agent_config.training
-    saved_agent, saved_env = run.read_config()
-    same_seeds = (saved_agent.training.seed, saved_agent.training.workers) == (tr.seed, tr.workers)
-    if saved_env != env_config or saved_agent.model_copy(update={"training": tr}) != agent_config or not same_seeds:
+    if not run.holds_run_of(agent_config, env_config):
         raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
                              "(only training.episodes and the checkpoint period may change)")
     state = run.load(run.checkpoint)
