@@ -203,10 +203,12 @@ class EgoConfig(_Section):
     )
     speed_time_constant_s: float = Field(0.6, gt=0, description="1 / Kp of eq. (5) (highway-env KP_A = 1/0.6)")
     accel_limit: float = Field(5.0, gt=0, description="|a| bound of eq. (21), m/s2")
-    lane_change_safety: Literal["none", "mobil"] = Field(
+    lane_change_safety: Literal["none", "mobil", "mobil_and_ego"] = Field(
         "none", description="none: the paper's ego starts any lane change it is told to; mobil: the lower level "
         "refuses (runs as IDLE, and the action mask forbids) a lane change that MOBIL's safety criterion (3) refuses "
-        "the traffic, as the reference model's ego does (beyond the paper)"
+        "the traffic, as the reference model's ego does; mobil_and_ego: also one after which the ego itself would "
+        "brake harder than mobil.b_safe behind its new leader (IDM; no cutting in close behind a slower car). "
+        "Beyond the paper"
     )
     longitudinal_safety: Literal["none", "idm"] = Field(
         "none", description="none: the paper's P control of speed alone; idm: the lower level accelerates no harder "
@@ -345,9 +347,10 @@ class EnvConfig(_Section):
         return math.ceil(self.simulation.lane_change_duration_s / self.simulation.step_s - 1e-9)
 
 
-# What belongs to the agent rather than to the scenario: what it sees and how its actions act, and
-# the reward shaping that only its training uses. Everything else of an EnvConfig is the scenario.
-AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps")
+# What belongs to the agent rather than to the scenario: what it sees and how its actions act (the
+# speed grid and the lower level's safety checks), and the reward shaping that only its training
+# uses. Everything else of an EnvConfig is the scenario.
+AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps", "ego.lane_change_safety", "ego.longitudinal_safety")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost")

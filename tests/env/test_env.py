@@ -190,7 +190,7 @@ def test_gap_feature_is_the_bumper_distance_and_negative_alongside(make_env):
     assert obs[2, 0] == 1.0 and obs[2, 2] == pytest.approx(-0.03, abs=1e-4)  # left follower, overlapping by 3 m
 
 
-@pytest.mark.parametrize("safety", ["none", "mobil"])
+@pytest.mark.parametrize("safety", ["none", "mobil", "mobil_and_ego"])
 def test_lane_change_safety_refuses_a_lane_change_into_a_car_alongside(make_env, safety):
     env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
                    ego={"start_lane": 1, "lane_change_safety": safety})
@@ -199,10 +199,12 @@ def test_lane_change_safety_refuses_a_lane_change_into_a_car_alongside(make_env,
     v.moveTo("car2_0", "highway_2", v.getLanePosition("ego") - 2.0)  # on the left, alongside the ego
     v.setSpeed("car2_0", v.getSpeed("ego"))
     _, _, _, _, info = env.step(MetaAction.IDLE)
-    assert info["action_mask"][MetaAction.LANE_RIGHT]  # the right lane's car is 30 m ahead: safe
+    # The right lane's car is ~30 m ahead and slower: safe for whoever follows, not for the ego itself
+    # (it would brake harder than b_safe behind it).
+    assert info["action_mask"][MetaAction.LANE_RIGHT] == (safety != "mobil_and_ego")
     assert info["action_mask"][MetaAction.LANE_LEFT] == (safety == "none")
     _, _, _, _, info = env.step(MetaAction.LANE_LEFT)
-    if safety == "mobil":
+    if safety != "none":
         assert info["action"] == MetaAction.IDLE and info["lane_changes"] == 0 and not info["collision"]
     else:
         assert info["action"] == MetaAction.LANE_LEFT and info["lane_changes"] == 1

@@ -155,8 +155,11 @@ class HighwaySumoEnv(gym.Env, EzPickle):
 
     def _read_unsafe_lanes(self) -> None:
         """The lanes the ego may not enter until the next step (ego.lane_change_safety: mobil)."""
-        safety = self.config.ego.lane_change_safety == "mobil" and self.config.ego.driver == "agent"
-        self._unsafe_lanes = self._simulation().unsafe_ego_lanes() if safety and self._running else frozenset()
+        safety = self.config.ego.lane_change_safety
+        if safety == "none" or self.config.ego.driver == "reference" or not self._running:
+            self._unsafe_lanes = frozenset()
+        else:
+            self._unsafe_lanes = self._simulation().unsafe_ego_lanes(ego_too=safety == "mobil_and_ego")
 
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""

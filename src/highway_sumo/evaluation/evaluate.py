@@ -41,7 +41,7 @@ def _agent_view(config: EnvConfig) -> tuple:
 
 def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> EnvConfig:
     """Another scenario for a trained policy: the scenario of ``other``, with the observation and the
-    target-speed grid of the run (a policy cannot see or act otherwise). ``other`` setting either to
+    controller (speed grid, safety checks) of the run (a policy cannot see or act otherwise). ``other`` setting either to
     something else is an error that names the key."""
     source = str(other) if not isinstance(other, EnvConfig) else "the given env config"
     data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(other)
@@ -51,7 +51,7 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
         given, run_value = config_value(scenario, key), config_value(trained_in, key)
         if given != config_value(default, key) and given != run_value:
             raise ConfigError(f"{source}: {key} differs from the trained policy's ({run_value}); a policy "
-                              "can only be evaluated with the observation and speed grid it was trained with")
+                              "can only be evaluated with the observation and controller it was trained with")
     kept = {key: config_value(trained_in, key) for key in AGENT_VIEW_KEYS}
     return make_config(scenario.model_dump(mode="json"), **kept)
 
@@ -75,7 +75,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
         env_config = make_config(env_config.model_dump(mode="json"), **env_overrides)
         if trained_in is not None and _agent_view(env_config) != _agent_view(trained_in):
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
-                              "with the observation and speed grid it was trained with")
+                              "with the observation and controller it was trained with")
     if episodes is not None and episodes < 1:
         raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds)
