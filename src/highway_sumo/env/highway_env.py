@@ -154,7 +154,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         return self.sim
 
     def _read_unsafe_lanes(self) -> None:
-        """The lanes the ego may not enter until the next step (ego.lane_change_safety: mobil)."""
+        """The lanes the ego may not enter until the next step (``ego.lane_change_safety``)."""
         safety = self.config.ego.lane_change_safety
         if safety == "none" or self.config.ego.driver == "reference" or not self._running:
             self._unsafe_lanes = frozenset()
