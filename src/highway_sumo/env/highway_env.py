@@ -54,6 +54,8 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         else:
             config = load_config(config, **overrides)
         self.config = config
+        # Chosen once: the reference model drives (actions ignored) or the meta-actions do.
+        self.reference_drives = config.ego.driver == "reference"
         self.observer = Observer(config)
         self.observation_space = self.observer.space
         self.action_space = gym.spaces.Discrete(N_ACTIONS)
@@ -93,7 +95,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             raise RuntimeError("no episode is running: call reset() first (after the end of an episode, or a "
                                "failed reset)")
         speed_before = sim.ego_speed()
-        if self.config.ego.driver == "reference":
+        if self.reference_drives:
             executed = None
         else:
             executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
@@ -156,7 +158,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     def _read_unsafe_lanes(self) -> None:
         """The lanes the ego may not enter until the next step (``ego.lane_change_safety``)."""
         safety = self.config.ego.lane_change_safety
-        if safety == "none" or self.config.ego.driver == "reference" or not self._running:
+        if safety == "none" or self.reference_drives or not self._running:
             self._unsafe_lanes = frozenset()
         else:
             self._unsafe_lanes = self._simulation().unsafe_ego_lanes(ego_too=safety == "mobil_and_ego")
@@ -164,7 +166,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""
         sim = self._simulation()
-        if self.config.ego.driver == "reference":
+        if self.reference_drives:
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()
         return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane(),
@@ -195,7 +197,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             "mean_speed": sim.ego_mean_speed(),  # time average since reset
             "lane": sim.ego_lane(),
             "distance": sim.ego_distance(),
-            "target_lane": self.upper.lane if self.config.ego.driver == "agent" else sim.target_lane,
+            "target_lane": sim.target_lane if self.reference_drives else self.upper.lane,
             "target_speed": self.upper.target_speed,
             "action": -1 if executed is None else int(executed),  # -1: no action yet (reset)
             "action_mask": self.action_mask(),
