@@ -285,6 +285,11 @@ class RewardConfig(_Section):
         0.0, ge=0, description="beyond eq. (27), a training lever: subtracted in each step whose action "
         "starts a lane change"
     )
+    unsafe_lane_change_cost: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: subtracted in each step whose action starts "
+        "a lane change that MOBIL's safety criterion (3) would refuse, or after which the ego would brake harder "
+        "than mobil.b_safe behind its new leader (a cost to learn from, not a rule: the lane change still happens)"
+    )
 
 
 class SumoConfig(_Section):
@@ -353,7 +358,7 @@ class EnvConfig(_Section):
 AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps", "ego.lane_change_safety", "ego.longitudinal_safety")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
-                      "reward.lane_change_cost")
+                      "reward.lane_change_cost", "reward.unsafe_lane_change_cost")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

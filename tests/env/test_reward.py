@@ -115,3 +115,20 @@ def test_lane_change_cost_is_taken_when_a_lane_change_starts(make_env):
     assert change_reward == pytest.approx(change["normalised_reward"] - 0.1)
     assert idle_reward == pytest.approx(idle["normalised_reward"])
     env.close()
+
+
+def test_unsafe_lane_change_cost_is_taken_only_for_an_unsafe_start(make_env):
+    # Right lane: a slower car ~30 m ahead (the ego would brake harder than b_safe behind it);
+    # with no traffic at all, every lane change is safe and costs nothing.
+    reward = {"unsafe_lane_change_cost": 0.7}
+    env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},
+                   ego={"start_lane": 1}, reward=reward)
+    env.reset(seed=0)
+    _, _, _, _, idle = env.step(MetaAction.IDLE)
+    _, _, _, _, unsafe = env.step(MetaAction.LANE_RIGHT)
+    assert idle["shaping"] == 0.0
+    assert unsafe["action"] == MetaAction.LANE_RIGHT and unsafe["shaping"] == pytest.approx(0.7)  # not refused
+    empty = make_env(traffic={"vehicles": 0}, reward=reward)
+    empty.reset(seed=0)
+    _, _, _, _, safe = empty.step(MetaAction.LANE_LEFT)
+    assert safe["action"] == MetaAction.LANE_LEFT and safe["shaping"] == 0.0

@@ -71,7 +71,10 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
-        self._unsafe_lanes: frozenset[int] = frozenset()  # with ego.lane_change_safety: read once a policy step
+        # Read once a policy step: the lanes the mask forbids (ego.lane_change_safety) and the lanes a
+        # lane change into would be unsafe for (reward.unsafe_lane_change_cost).
+        self._unsafe_lanes: frozenset[int] = frozenset()
+        self._risky_lanes: frozenset[int] = frozenset()
 
     # --------------------------------------------------------------------------------- api
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -95,6 +98,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             raise RuntimeError("no episode is running: call reset() first (after the end of an episode, or a "
                                "failed reset)")
         speed_before = sim.ego_speed()
+        risky_lanes = self._risky_lanes  # as they were when the action was chosen
         if self.reference_drives:
             executed = None
         else:
@@ -113,8 +117,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         if self.reward_model.shaped:
             length = self.config.vehicle.length_m
             started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
+            unsafe = started and self.upper.lane in risky_lanes  # the lane it set out for
             shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
-                                                        started)
+                                                        started, unsafe)
             reward -= shaping
         remaining = self.config.simulation.max_policy_steps - self._policy_steps
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
@@ -156,12 +161,18 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         return self.sim
 
     def _read_unsafe_lanes(self) -> None:
-        """The lanes the ego may not enter until the next step (``ego.lane_change_safety``)."""
+        """The lanes the ego may not enter until the next step (``ego.lane_change_safety``), and those
+        whose entry would cost ``reward.unsafe_lane_change_cost``."""
         safety = self.config.ego.lane_change_safety
-        if safety == "none" or self.reference_drives or not self._running:
+        masks = safety != "none" and not self.reference_drives and self._running
+        costs = self.config.reward.unsafe_lane_change_cost > 0 and not self.reference_drives and self._running
+        sim = self._simulation()
+        risky = sim.unsafe_ego_lanes(ego_too=True) if costs or safety == "mobil_and_ego" and masks else frozenset()
+        self._risky_lanes = risky if costs else frozenset()
+        if not masks:
             self._unsafe_lanes = frozenset()
         else:
-            self._unsafe_lanes = self._simulation().unsafe_ego_lanes(ego_too=safety == "mobil_and_ego")
+            self._unsafe_lanes = risky if safety == "mobil_and_ego" else sim.unsafe_ego_lanes(ego_too=False)
 
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""

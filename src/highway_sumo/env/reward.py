@@ -21,8 +21,10 @@ only: each step loses up to ``headway_weight`` as the time gap to the leader shr
 ``headway_threshold_s``. ``info["normalised_reward"]``, from which every reported return is
 summed, stays eq. (27) alone, so shaped and unshaped agents compare on the paper's reward.
 ``follower_headway_weight`` does the same for the time gap of the follower behind the ego (a lane
-change that cuts in front of a close, fast car costs), and ``lane_change_cost`` is taken from each
-step whose action starts a lane change. The sum of the three is ``info["shaping"]``.
+change that cuts in front of a close, fast car costs), ``lane_change_cost`` is taken from each
+step whose action starts a lane change, and ``unsafe_lane_change_cost`` from each step whose action
+starts one that is unsafe (MOBIL's criterion 3, or the ego's own braking behind its new leader).
+The sum of the four is ``info["shaping"]``.
 """
 
 from __future__ import annotations
@@ -70,7 +72,8 @@ class Reward:
     @property
     def shaped(self) -> bool:
         w = self.weights
-        return w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
+        return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
+                or w.unsafe_lane_change_cost > 0)
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below
@@ -79,12 +82,14 @@ class Reward:
         weight = w.headway_weight if weight is None else weight
         return weight * max(0.0, 1.0 - time_gap_s / w.headway_threshold_s)
 
-    def shaping_penalty(self, leader_gap_s: float, follower_gap_s: float, lane_change_started: bool) -> float:
+    def shaping_penalty(self, leader_gap_s: float, follower_gap_s: float, lane_change_started: bool,
+                        unsafe_lane_change: bool = False) -> float:
         """The training-only terms beyond eq. (27), to subtract from the step reward."""
         w = self.weights
         return (self.headway_penalty(leader_gap_s)
                 + self.headway_penalty(follower_gap_s, w.follower_headway_weight)
-                + w.lane_change_cost * float(lane_change_started))
+                + w.lane_change_cost * float(lane_change_started)
+                + w.unsafe_lane_change_cost * float(lane_change_started and unsafe_lane_change))
 
     def arrival_bonus(self, step_reward: float, remaining_steps: int) -> float:
         if not self.weights.credit_remaining_on_arrival:
