@@ -1,8 +1,10 @@
 """Headless DQN / dueling DQN training with torchrl.
 
 The environment runs in this process, or with several workers in worker processes (torchrl
-ParallelEnv, one SUMO each); the collector gathers ``frames_per_batch`` frames with the epsilon-greedy policy, they go to the replay buffer,
-and ``updates_per_frame`` gradient steps follow per frame collected. Each finished episode
+ParallelEnv, one SUMO each); the collector gathers ``frames_per_batch`` frames with the
+epsilon-greedy policy, they go to the replay buffer, and ``updates_per_frame`` gradient steps
+follow per frame collected (``training.collection: async``: the collector runs in a process of its
+own meanwhile, and receives the new weights after each batch's updates). Each finished episode
 appends one row to ``metrics.csv``; a checkpoint (networks, optimiser, epsilon, replay buffer,
 seed positions) is written every ``checkpoint_every_episodes`` and at the end, and ``--resume``
 continues from it.
