@@ -14,7 +14,7 @@ import multiprocessing as mp
 
 import numpy as np
 
-from highway_sumo.config import TEST_SEED_BASE
+from highway_sumo.seeds import TEST_SEED_BASE
 
 VARIANTS = {
     "highway_env placement, safe_start (default)": {},
