@@ -2,8 +2,8 @@
 
 Lanes count as SUMO counts them: 0 is the rightmost, so LANE_LEFT raises the index. FASTER and
 SLOWER step along the target-speed grid. An action that cannot do anything (a lane change off the
-road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom, and with ``ego.lane_change_safety: mobil`` a lane change MOBIL's safety
-criterion refuses) acts as IDLE;
+road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom, and with
+``ego.lane_change_safety`` a lane change into an unsafe gap) acts as IDLE;
 ``action_mask`` tells which actions are meaningful.
 """
 

@@ -41,8 +41,8 @@ def _agent_view(config: EnvConfig) -> tuple:
 
 def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> EnvConfig:
     """Another scenario for a trained policy: the scenario of ``other``, with the observation and the
-    controller (speed grid, safety checks) of the run (a policy cannot see or act otherwise). ``other`` setting either to
-    something else is an error that names the key."""
+    controller (speed grid, safety checks) of the run (a policy cannot see or act otherwise).
+    ``other`` setting either to something else is an error that names the key."""
     source = str(other) if not isinstance(other, EnvConfig) else "the given env config"
     data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(other)
     scenario = make_config(data, source=source)

@@ -257,7 +257,8 @@ class Trainer:
         self.bar.set_postfix(ret=f"{np.mean([r['return'] for r in self.recent]):.1f}",
                              coll=f"{np.mean([r['collision'] for r in self.recent]):.2f}",
                              eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
-        if p.episodes % tr.checkpoint_every_episodes == 0 or time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s:
+        overdue = time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s
+        if p.episodes % tr.checkpoint_every_episodes == 0 or overdue:
             self.checkpoint()
 
     def checkpoint(self) -> None:
