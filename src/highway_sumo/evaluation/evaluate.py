@@ -18,11 +18,12 @@ from typing import Sequence
 import pandas as pd
 from tqdm import tqdm
 
+from highway_sumo.agents.reference import Policy
 from highway_sumo.config import AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.episode import run_episode
-from highway_sumo.evaluation.policy import Act, PolicySpec, load_policy
+from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import exclusive_folder
 from highway_sumo.machine import machine_description
@@ -89,7 +90,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     return summary, out
 
 
-def _evaluate_into(out: Path, name: str, act: Act, env_config: EnvConfig,
+def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
                    overrides: dict, seed_list: list[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
     """The episodes of ``seed_list``, then the four tables of the module docstring in ``out``."""
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)

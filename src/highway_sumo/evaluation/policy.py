@@ -11,19 +11,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import torch
 from tensordict import TensorDict
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
-from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
+from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import EnvConfig
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
-Act = Callable[[np.ndarray, dict], int]
 FIXED_POLICY_EPISODES = 50  # a fixed policy's default number of test episodes (a run's: evaluation.episodes)
 
 
@@ -46,17 +44,10 @@ class PolicySpec:
             return cls(fixed=policy)
         return cls(run=Path(policy))
 
-    @property
-    def is_reference(self) -> bool:
-        return self.fixed == "reference"
-
-    def __str__(self) -> str:
-        return self.fixed if self.fixed is not None else str(self.run)
-
 
 @dataclass(frozen=True)
 class LoadedPolicy:
-    act: Act
+    act: Policy
     name: str  # the fixed policy's name, or the run's agent name
     env_config: EnvConfig | None  # the run's scenario; None: a fixed policy drives wherever it is put
     env_overrides: dict  # what the policy needs of the env (the reference drives through ego.driver)
@@ -76,7 +67,7 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
                         agent_config.evaluation.episodes)
 
 
-def greedy_policy(run: RunFolder) -> Act:
+def greedy_policy(run: RunFolder) -> Policy:
     """The run's trained network acting greedily over the allowed actions."""
     agent_config, env_config = run.read_config()
     state = run.load(run.model)
