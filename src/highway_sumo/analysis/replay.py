@@ -90,7 +90,8 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``.
     Every input is read and checked, and the output proved writable, before anything is written."""
     from highway_sumo.analysis.figures import animate_episode, space_time_diagram
-    from highway_sumo.training.run_files import ensure_writable, write_json
+    from highway_sumo.files import ensure_writable
+    from highway_sumo.training.run_files import write_json
 
     fcd_path = Path(fcd_path)
     fcd = read_fcd(fcd_path, require=EGO_ID)

@@ -164,15 +164,13 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         """The lanes the ego may not enter until the next step (``ego.lane_change_safety``), and those
         whose entry would cost ``reward.unsafe_lane_change_cost``."""
         safety = self.config.ego.lane_change_safety
-        masks = safety != "none" and not self.reference_drives and self._running
-        costs = self.config.reward.unsafe_lane_change_cost > 0 and not self.reference_drives and self._running
-        sim = self._simulation()
-        risky = sim.unsafe_ego_lanes(ego_too=True) if costs or safety == "mobil_and_ego" and masks else frozenset()
-        self._risky_lanes = risky if costs else frozenset()
-        if not masks:
-            self._unsafe_lanes = frozenset()
-        else:
-            self._unsafe_lanes = risky if safety == "mobil_and_ego" else sim.unsafe_ego_lanes(ego_too=False)
+        costs = self.config.reward.unsafe_lane_change_cost > 0
+        if self.reference_drives or not self._running or (safety == "none" and not costs):
+            self._unsafe_lanes = self._risky_lanes = frozenset()
+            return
+        refused_by_mobil, unsafe = self._simulation().unsafe_ego_lanes()
+        self._risky_lanes = unsafe if costs else frozenset()
+        self._unsafe_lanes = {"none": frozenset(), "mobil": refused_by_mobil, "mobil_and_ego": unsafe}[safety]
 
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""

@@ -19,10 +19,9 @@ from tensordict import TensorDict
 from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.agents.torchrl_env import env_spaces
-from highway_sumo.config import EnvConfig
+from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
-FIXED_POLICY_EPISODES = 50  # a fixed policy's default number of test episodes (a run's: evaluation.episodes)
 
 
 @dataclass(frozen=True)
@@ -60,7 +59,7 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
     if spec.fixed is not None:
         act, overrides = fixed_policy(spec.fixed, seed)
         return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
-                            FIXED_POLICY_EPISODES)
+                            EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
     return LoadedPolicy(greedy_policy(run), agent_config.name, env_config, {}, run.root / "evaluation",

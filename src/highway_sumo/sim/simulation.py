@@ -185,19 +185,19 @@ class HighwaySimulation:
     def ego_changing_lane(self) -> bool:
         return EGO_ID in self.maneuvers
 
-    def unsafe_ego_lanes(self, ego_too: bool = False) -> frozenset[int]:
-        """The adjacent lanes MOBIL's safety criterion (3) forbids the ego to move into now; with
-        ``ego_too``, also those where the ego would brake harder than b_safe behind its new leader."""
+    def unsafe_ego_lanes(self) -> tuple[frozenset[int], frozenset[int]]:
+        """From one snapshot, the adjacent lanes the ego may not safely move into now: those MOBIL's
+        safety criterion (3) forbids, and those plus the ones where the ego itself would brake
+        harder than b_safe behind its new leader."""
         snap = self.snapshot()
         ego = snap.by_id[EGO_ID]
-
-        def unsafe(target: int) -> bool:
-            if not self.mobil.is_safe(snap, EGO_ID, target):
-                return True
-            leader = snap.leader(target, ego.position, exclude=EGO_ID)
-            return ego_too and self.mobil.follow_accel(snap, ego, leader) < -self.mobil.b_safe
-
-        return frozenset(t for t in (ego.lane - 1, ego.lane + 1) if 0 <= t < self.config.road.lanes and unsafe(t))
+        targets = [t for t in (ego.lane - 1, ego.lane + 1) if 0 <= t < self.config.road.lanes]
+        refused = frozenset(t for t in targets if not self.mobil.is_safe(snap, EGO_ID, t))
+        ego_brakes = frozenset(
+            t for t in targets
+            if self.mobil.follow_accel(snap, ego, snap.leader(t, ego.position, exclude=EGO_ID)) < -self.mobil.b_safe
+        )
+        return refused, refused | ego_brakes
 
     def snapshot(self) -> TrafficSnapshot:
         v = self.traci.vehicle

@@ -24,10 +24,7 @@ from pydantic import ValidationError
 
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.errors import HighwaySumoError
-from highway_sumo.files import (  # noqa: F401 (re-exported for the run folder users)
-    FolderInUseError, atomic_write_bytes, atomic_write_text, ensure_writable, exclusive_folder,
-    remove_stale_temp_files,
-)
+from highway_sumo.files import FolderInUseError, atomic_write_bytes, atomic_write_text, exclusive_folder
 
 
 class RunFolderError(HighwaySumoError):
