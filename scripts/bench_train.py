@@ -4,7 +4,9 @@ Runs, in one process and one after the other on the same machine:
   1. environment only: the collector with a random policy (no updates);
   2. updates only: DQNLoss + Adam steps on a filled replay buffer (no environment);
   3. training: collector + one gradient step per frame (what `highway-sumo train` does), with
-     ``training.collection`` sync (the default) and async (a collector process beside the learner);
+     ``training.collection`` sync (the default) and async (a collector process beside the learner),
+     each eager (the default) and fast (``dqn.compile`` + ``dqn.fused_adam``; the compile's own
+     seconds are included);
   4. Stable-Baselines3's DQN (`pip install -e '.[sb3]'`) on `gym.make("HighwaySumo-v0")` of the same
      scenario, in this process, with the same network (an MLP of trunk + stream units: SB3 has no
      dueling head), learning rate, buffer, warm-up, batch, gamma, gradient steps per frame and
@@ -26,7 +28,7 @@ import torch
 
 from highway_sumo.agents.dqn import build_dqn
 from highway_sumo.config import load_agent_config
-from highway_sumo.agents.torchrl_env import env_spaces
+from highway_sumo.agents.torchrl_env import NOT_REPLAYED, env_spaces
 from highway_sumo.training.train import make_collector, train
 
 
@@ -35,11 +37,10 @@ def bench_collector(agent, env_config, agent_config, frames: int) -> float:
     n, start = 0, None
     try:
         for batch in collector:
+            agent.store(batch.exclude(*NOT_REPLAYED))  # what the trainer stores
             if start is None:  # skip the first batch: worker start-up
                 start = time.perf_counter()
-                agent.store(batch)
                 continue
-            agent.store(batch)
             n += batch.numel()
             if n >= frames:
                 break
@@ -51,7 +52,8 @@ def bench_collector(agent, env_config, agent_config, frames: int) -> float:
 
 
 def bench_updates(agent, updates: int) -> float:
-    agent.update()
+    for _ in range(3):  # the first calls compile (dqn.compile)
+        agent.update()
     start = time.perf_counter()
     for _ in range(updates):
         agent.update()
@@ -94,34 +96,44 @@ def main() -> None:
     torch.manual_seed(0)
     observation_shape, action_spec = env_spaces(env_config)
 
+    fast = {"compile": True, "fused_adam": True}
+    fast_config = agent_config.model_copy(update={"dqn": agent_config.dqn.model_copy(update=fast)})
     agent = build_dqn(agent_config, observation_shape, action_spec)
     env_fps = bench_collector(agent, env_config, agent_config, args.frames)
     update_rate = bench_updates(agent, args.frames)
+    fast_agent = build_dqn(fast_config, observation_shape, action_spec)
+    fast_agent.replay.extend(agent.replay[:len(agent.replay)])
+    fast_update_rate = bench_updates(fast_agent, args.frames)
 
     short = load_agent_config(args.config, **{"training.episodes": args.episodes})[0]
-    summaries = {}
-    for collection in ("sync", "async"):
-        config = short.model_copy(update={"training": short.training.model_copy(update={"collection": collection})})
-        with tempfile.TemporaryDirectory() as tmp:
-            run = train(config, env_config, tmp, progress=False)
-            summaries[collection] = json.loads(run.summary.read_text())
-    summary = summaries["sync"]
-    train_fps, async_fps = summary["frames_per_s"], summaries["async"]["frames_per_s"]
-    sb3_fps = bench_sb3(agent_config, env_config, summary["frames"])
+    fps = {}
+    for speed, dqn_update in (("eager", {}), ("fast", fast)):
+        for collection in ("sync", "async"):
+            config = short.model_copy(update={"training": short.training.model_copy(update={"collection": collection}),
+                                              "dqn": short.dqn.model_copy(update=dqn_update)})
+            with tempfile.TemporaryDirectory() as tmp:
+                run = train(config, env_config, tmp, progress=False)
+                summary = json.loads(run.summary.read_text())
+            fps[speed, collection] = summary["frames_per_s"]
+            if (speed, collection) == ("eager", "sync"):
+                frames = summary["frames"]
+    train_fps = fps["eager", "sync"]
+    sb3_fps = bench_sb3(agent_config, env_config, frames)
 
     print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
           f"batch {agent_config.dqn.batch_size}")
     print(f"environment only (collector, random policy) {env_fps:8.0f} frames/s")
     print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
-    print(f"training, 1 update per frame                {train_fps:8.0f} frames/s  "
-          f"(= {train_fps / env_fps:.2f} x env only, {train_fps / update_rate:.2f} x updates only)")
-    print(f"training, collection: async                 {async_fps:8.0f} frames/s  "
-          f"(= {async_fps / train_fps:.2f} x sync)")
+    print(f"updates only, compiled loss + fused Adam    {fast_update_rate:8.0f} updates/s  "
+          f"(= {fast_update_rate / update_rate:.2f} x eager)")
+    for (speed, collection), value in fps.items():
+        print(f"training, {collection:5s} {speed:5s} ({frames} frames)    {value:8.0f} frames/s  "
+              f"(= {value / train_fps:.2f} x sync eager, {value / env_fps:.2f} x env only)")
     if sb3_fps is None:
         print("Stable-Baselines3 DQN: not installed (pip install -e '.[sb3]')")
     else:
-        print(f"Stable-Baselines3 DQN, same settings        {sb3_fps:8.0f} frames/s  "
-              f"(ours = {train_fps / sb3_fps:.2f} x SB3 sync, {async_fps / sb3_fps:.2f} x SB3 async; target 2)")
+        print(f"Stable-Baselines3 DQN, same settings        {sb3_fps:8.0f} frames/s")
+        print("ours / SB3: " + ", ".join(f"{c} {s} {v / sb3_fps:.2f}x" for (s, c), v in fps.items()) + " (target 2)")
     print("paper protocol (2000 episodes) takes about frames / this rate; the full run's train_summary.json "
           "has the measured wall time")
 

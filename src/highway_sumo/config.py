@@ -509,6 +509,14 @@ class DqnConfig(_Section):
     priority_alpha: float = Field(0.6, ge=0)
     priority_beta: float = Field(0.4, ge=0)
     n_step: Int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
+    compile: Bool = Field(
+        False, description="torch.compile the DQN loss: updates about twice as fast after a compile of ~20-40 s "
+        "(needs a C compiler); the results differ from eager mode in the last floating-point digits"
+    )
+    fused_adam: Bool = Field(
+        False, description="Adam's fused kernel (several times faster a step than the default foreach one, "
+        "whose results equal the single-tensor loop's bit for bit); its results differ in the last digits"
+    )
 
     @model_validator(mode="after")
     def _epsilon_falls(self) -> "DqnConfig":

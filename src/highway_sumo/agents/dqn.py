@@ -4,6 +4,7 @@ network, Hard/SoftUpdate, a TensorDict replay buffer (uniform or prioritized) an
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import torch
 from tensordict import TensorDictBase
@@ -16,6 +17,7 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 
 from highway_sumo.agents.qnets import build_qnet
 from highway_sumo.config import AgentConfig
+from highway_sumo.errors import ConfigError
 
 
 @dataclass
@@ -29,11 +31,14 @@ class DqnAgent:
     optimizer: torch.optim.Optimizer
     replay: TensorDictReplayBuffer
     multistep: MultiStep | None
+    compute_loss: Callable[[TensorDictBase], TensorDictBase]  # ``loss`` itself, or its torch.compile'd form
+    updates: int = 0
 
     def update(self) -> tuple[float, float]:
         """One gradient step on a sampled batch; returns (loss, mean |TD error|)."""
         sample = self.replay.sample()
-        out = self.loss(sample)
+        out = self._first_loss(sample) if self.updates == 0 else self.compute_loss(sample)
+        self.updates += 1
         self.optimizer.zero_grad()
         out["loss"].backward()
         clip = self.config.dqn.grad_clip_norm
@@ -45,6 +50,16 @@ class DqnAgent:
             self.replay.update_tensordict_priority(sample)
         # torchrl's DQNLoss writes the squared TD error (its replay priority) under "td_error".
         return float(out["loss"].detach()), float(sample["td_error"].sqrt().mean())
+
+    def _first_loss(self, sample: TensorDictBase) -> TensorDictBase:
+        """The first call compiles (with ``dqn.compile``): a failure there names the key to turn off."""
+        if self.compute_loss is self.loss:
+            return self.loss(sample)
+        try:
+            return self.compute_loss(sample)
+        except Exception as err:  # inductor raises many kinds (no compiler, unsupported op, ...)
+            raise ConfigError(f"dqn.compile: torch.compile of the DQN loss failed ({type(err).__name__}: "
+                              f"{str(err).splitlines()[0] if str(err) else ''}); set dqn.compile: false") from err
 
     def store(self, batch: TensorDictBase) -> None:
         """Add a collected batch ([workers, time]) to the replay buffer, as n-step transitions if configured."""
@@ -122,6 +137,9 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     else:
         replay = TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=dqn.batch_size)
     multistep = MultiStep(gamma=dqn.gamma, n_steps=dqn.n_step) if dqn.n_step > 1 else None
-    optimizer = torch.optim.Adam(loss.parameters(), lr=dqn.learning_rate)
+    # foreach: the same numbers as torch's CPU default (a loop over tensors), bit for bit, in fewer kernels.
+    optimizer = torch.optim.Adam(loss.parameters(), lr=dqn.learning_rate, foreach=not dqn.fused_adam,
+                                 fused=dqn.fused_adam or None)
+    compute_loss = torch.compile(loss, dynamic=False) if dqn.compile else loss
     return DqnAgent(config, actor, greedy, TensorDictSequential(actor, greedy), loss, updater, optimizer,
-                    replay, multistep)
+                    replay, multistep, compute_loss)
