@@ -51,6 +51,8 @@ def _cmd_train(args: argparse.Namespace) -> None:
         overrides["training.episodes"] = args.episodes
     if args.seed is not None:
         overrides["training.seed"] = args.seed
+    if args.device is not None:
+        overrides["training.device"] = args.device
     agent, env = load_agent_config(args.config, **overrides)
     out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
     run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
@@ -119,6 +121,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "ddqn_best, ... (default: %(default)s)")
     p.add_argument("--episodes", type=int, default=None, help="override training.episodes")
     p.add_argument("--seed", type=int, default=None, help="override training.seed")
+    p.add_argument("--device", default=None, help="override training.device: cpu, cuda, cuda:N, auto (a GPU "
+                   "when present)")
     p.add_argument("--out", default=None, help="run folder (default: runs/NAME_seedS)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its last checkpoint")
     p.add_argument("--overwrite", action="store_true", help="start again in an --out that holds a run (its files "

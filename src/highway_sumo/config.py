@@ -541,6 +541,11 @@ class TrainingConfig(_Section):
         "at most this much training"
     )
     torch_threads: Int = Field(1, ge=1)
+    device: str = Field(
+        "cpu", pattern=r"^(cpu|auto|cuda(:\d+)?)$", description="where the networks, the replay buffer and the "
+        "gradient steps live: cpu, cuda, cuda:N, or auto (cuda when torch finds one, else cpu); the environments "
+        "always run on the CPU"
+    )
     loggers: tuple[Literal["csv", "tensorboard", "wandb"], ...] = Field(
         ("csv",), description="torchrl loggers of each episode's scalars, in RUN/logs, beside metrics.csv"
     )

@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import platform
 
+from highway_sumo.errors import ConfigError
+
 
 def machine_description() -> str:
     import torch
@@ -17,3 +19,19 @@ def machine_description() -> str:
     except (OSError, StopIteration):
         pass
     return f"{cpu}, {os.cpu_count()} cores, torch {torch.__version__}"
+
+
+def torch_device(name: str):
+    """``training.device`` as a torch device; a GPU asked for where torch finds none is a ConfigError."""
+    import torch
+
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    device = torch.device(name)
+    if device.type == "cuda":
+        if not torch.cuda.is_available():
+            raise ConfigError(f"training.device: {name!r}, but torch finds no CUDA device here "
+                              f"(torch {torch.__version__}); use cpu or auto")
+        if device.index is not None and device.index >= torch.cuda.device_count():
+            raise ConfigError(f"training.device: {name!r}, but torch finds {torch.cuda.device_count()} CUDA device(s)")
+    return device

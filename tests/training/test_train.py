@@ -1,5 +1,6 @@
 """Training: a smoke run writes metrics, checkpoint and model; resume; determinism; kills."""
 
+import json
 import os
 import signal
 import subprocess
@@ -49,6 +50,20 @@ def test_async_collection_trains_the_same_seed_stream(agent_yaml, tmp_path, work
     assert set(metrics["worker"]) <= set(range(workers))
     assert torch.load(run.checkpoint, weights_only=False)["updates"] > 0
     assert metrics["epsilon"].is_monotonic_decreasing
+
+
+def test_device_auto_trains_on_what_torch_finds_and_a_missing_gpu_is_named(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml(training={"device": "auto"}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    expected = "cuda" if torch.cuda.is_available() else "cpu"
+    assert json.loads(run.summary.read_text())["device"].startswith(expected)
+    if not torch.cuda.is_available():
+        gpu, _ = load_agent_config(agent_yaml(training={"device": "cuda"}))
+        with pytest.raises(ConfigError, match="training.device: 'cuda', but torch finds no CUDA device"):
+            train(gpu, env, tmp_path / "gpu", progress=False)
+        assert not (tmp_path / "gpu" / "metrics.csv").exists()
+    with pytest.raises(ConfigError, match="training.device"):
+        load_agent_config(agent_yaml(training={"device": "gpu"}))
 
 
 def test_resume_continues_from_the_last_checkpoint(agent_yaml, tmp_path):

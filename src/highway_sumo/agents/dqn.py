@@ -3,6 +3,7 @@ network, Hard/SoftUpdate, a TensorDict replay buffer (uniform or prioritized) an
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from typing import Callable
 
@@ -79,7 +80,24 @@ class DqnAgent:
         self.loss.load_state_dict(state["loss"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.greedy.load_state_dict(state["greedy"])
-        self.replay.load_state_dict(state["replay"])
+        self.replay.load_state_dict(to_device(state["replay"], self.loss_device))
+
+    @property
+    def loss_device(self) -> torch.device:
+        return next(self.loss.parameters()).device
+
+
+def to_device(state, device: torch.device):
+    """``state`` (nested dicts, tensors, tensordicts) on ``device``; a state dict keeps its attributes.
+    Checkpoints are read onto the CPU, and an empty lazy storage keeps the device of what it loads."""
+    if isinstance(state, (torch.Tensor, TensorDictBase)):
+        return state.to(device)
+    if isinstance(state, dict):
+        moved = copy.copy(state)  # keeps a state dict's attributes (tensordict reads its batch size there)
+        for key, value in state.items():
+            moved[key] = to_device(value, device)
+        return moved
+    return state
 
 
 class ExponentialEGreedy(EGreedyModule):
@@ -118,11 +136,13 @@ def build_exploration(config: AgentConfig, action_spec) -> EGreedyModule:
                          annealing_num_steps=dqn.epsilon_anneal_frames, action_mask_key=mask_key)
 
 
-def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> DqnAgent:
-    """``action_spec``: the per-env (unbatched) categorical action spec."""
+def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_spec,
+              device: torch.device | str = "cpu") -> DqnAgent:
+    """``action_spec``: the per-env (unbatched) categorical action spec; ``device`` holds the networks,
+    the replay buffer and the gradient steps."""
     dqn = config.dqn
-    actor = build_actor(config, observation_shape, action_spec)
-    greedy = build_exploration(config, action_spec)
+    actor = build_actor(config, observation_shape, action_spec).to(device)
+    greedy = build_exploration(config, action_spec).to(device)
     loss = DQNLoss(actor, loss_function=dqn.loss, delay_value=True, double_dqn=dqn.double_dqn,
                    action_space=action_spec)
     loss.make_value_estimator(gamma=dqn.gamma)
@@ -130,7 +150,7 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
         updater = HardUpdate(loss, value_network_update_interval=dqn.hard_update_period)
     else:
         updater = SoftUpdate(loss, tau=dqn.soft_update_tau)
-    storage = LazyTensorStorage(dqn.buffer_size)
+    storage = LazyTensorStorage(dqn.buffer_size, device=device)
     if dqn.prioritized_replay:
         replay = TensorDictPrioritizedReplayBuffer(alpha=dqn.priority_alpha, beta=dqn.priority_beta, storage=storage,
                                                    batch_size=dqn.batch_size, priority_key="td_error")

@@ -145,7 +145,7 @@ class RunFolder:
 
     def load(self, path: Path) -> dict:
         try:
-            return torch.load(path, weights_only=False)
+            return torch.load(path, weights_only=False, map_location="cpu")  # a GPU run's files load anywhere
         except FileNotFoundError:
             raise RunFolderError(f"{path} does not exist") from None
         except Exception as err:  # a foreign or damaged file

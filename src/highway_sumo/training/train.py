@@ -22,11 +22,11 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from highway_sumo.agents.dqn import DqnAgent, build_dqn
+from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
 from highway_sumo.agents.torchrl_env import NOT_REPLAYED, env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
-from highway_sumo.machine import machine_description
+from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
@@ -116,21 +116,25 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
     make_envs = functools.partial(make_training_envs, env_config.model_dump(mode="json"), tr.seed, tr.workers,
                                   list(start_index))
+    device = agent.loss_device
+    # The environments run on the CPU; a policy on a GPU gets and returns its data through the collector.
+    devices = {} if device.type == "cpu" else {"policy_device": device, "env_device": "cpu", "storing_device": "cpu"}
     if tr.collection == "async":
         # One collector process steps every environment while this process learns; it receives
         # the policy's weights (and epsilon, a buffer of the policy) at update_policy_weights_().
         collector = Collector([make_envs], agent.explore, num_collectors=1, sync=False, frames_per_batch=frames,
-                              total_frames=-1)
+                              total_frames=-1, **devices)
         return collector, None
     # In this process, one worker needs no pipes: about 1.8x the frames/s of a one-worker ParallelEnv.
     env = make_envs()
     collector = Collector(env, agent.explore, frames_per_batch=frames, total_frames=-1,
-                          auto_register_policy_transforms=False)
+                          auto_register_policy_transforms=False, **devices)
     return collector, env
 
 
 def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
-    atomic_torch_save({"actor": agent.actor.state_dict(), "episodes": episodes,
+    actor = to_device(agent.actor.state_dict(), torch.device("cpu"))  # loadable without a GPU
+    atomic_torch_save({"actor": actor, "episodes": episodes,
                        "observation_shape": list(env_spaces(env_config)[0])}, run.model)
 
 
@@ -276,7 +280,7 @@ class Trainer:
         write_json(self.run.summary, {
             "name": self.agent_config.name, "episodes": p.episodes, "frames": p.frames, "updates": p.updates,
             "training_wall_time_s": wall, "frames_per_s": p.frames / wall if wall else None,
-            "final_epsilon": float(self.agent.greedy.eps),
+            "final_epsilon": float(self.agent.greedy.eps), "device": str(self.agent.loss_device),
             "last_100_collision_rate": float(table["collision"].tail(100).mean()),
             "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
             "machine": machine_description(),
@@ -287,13 +291,14 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
                   progress: bool) -> RunFolder:
     tr = agent_config.training
     torch.set_num_threads(tr.torch_threads)
+    device = torch_device(tr.device)  # a GPU that is not there: before any file
     observation_shape, action_spec = env_spaces(env_config)
     state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
     loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
     run.write_config(agent_config, env_config)
 
     torch.manual_seed(tr.seed)
-    agent = build_dqn(agent_config, observation_shape, action_spec)
+    agent = build_dqn(agent_config, observation_shape, action_spec, device)
     where = TrainingProgress.start(tr.workers)
     if state is not None:
         agent.load_state_dict(state["agent"])
