@@ -233,7 +233,7 @@ class EgoConfig(_Section):
         return self
 
 
-ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap"]
+ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate"]
 
 
 class ObservationConfig(_Section):
@@ -251,6 +251,11 @@ class ObservationConfig(_Section):
     gap_scale_m: float = Field(
         20.0, gt=0, description="feature gap: the bumper-to-bumper distance along the road (negative while the "
         "two overlap, side by side) divided by this, then clipped"
+    )
+    closing_rate_scale_s: float = Field(
+        1.0, gt=0, description="feature closing_rate: the speed at which the bumper gap to the vehicle shrinks "
+        "divided by the gap (1 / time to collision, 0 while it opens) times this, clipped to [0, 1]; 1 while the "
+        "two overlap side by side"
     )
     absolute_differences: Bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
 

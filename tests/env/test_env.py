@@ -190,6 +190,26 @@ def test_gap_feature_is_the_bumper_distance_and_negative_alongside(make_env):
     assert obs[2, 0] == 1.0 and obs[2, 2] == pytest.approx(-0.03, abs=1e-4)  # left follower, overlapping by 3 m
 
 
+def test_closing_rate_feature_is_one_over_time_to_collision(make_env):
+    env = make_env(observation={"layout": "lanes", "features": ["presence", "gap", "closing_rate"], "gap_scale_m": 100.0},
+                   traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]})
+    env.reset(seed=0)
+    v = env.sim.traci.vehicle
+    table = env.sim.vehicle_table()
+    obs = env.observer.observe(table, env.sim.ego_start)
+    leader = env.observer._lane_slots(table)[2]  # own lane's leader, 30 m ahead
+    closing = table.vx[0] - table.vx[leader]
+    assert obs[3, 1] == pytest.approx(0.30, abs=1e-4)
+    assert obs[3, 2] == pytest.approx(np.clip(max(closing, 0.0) / 30.0, 0, 1), abs=1e-4)
+    assert obs[0, 2] == 0.0
+    v.moveTo("car2_0", "highway_2", v.getLanePosition("ego") - 2.0)  # alongside on the left: overlapping
+    obs = env.observer.observe(env.sim.vehicle_table(), env.sim.ego_start)
+    assert obs[2, 0] == 1.0 and obs[2, 2] == 1.0
+    rates = env.observer._closing_rates(np.array([40.0, -25.0]), np.array([35.0, 20.0]), np.array([-7.0, 4.0]))
+    assert rates == pytest.approx([0.2, 0.2])  # a leader 7 m/s slower 35 m ahead; a follower 4 m/s faster 20 m behind
+    assert env.observer._closing_rates(np.array([40.0]), np.array([35.0]), np.array([3.0]))[0] == 0.0  # opening
+
+
 @pytest.mark.parametrize("safety", ["none", "mobil", "mobil_and_ego"])
 def test_lane_change_safety_refuses_a_lane_change_into_a_car_alongside(make_env, safety):
     env = make_env(traffic={"placement": "per_lane", "vehicles_per_lane": 1, "first_gap_m": [30.0, 30.0]},

@@ -12,7 +12,10 @@ a lane off the road or an empty slot is a row of zeros).
 With ``absolute_differences`` the relative x and vx are the paper's |dx| and |dv| (eq. 25-26).
 The optional feature ``gap`` is the bumper-to-bumper distance along the road / ``gap_scale_m``
 (negative while two vehicles overlap side by side; 0 for the ego): x at 100 m scale tells a car
-alongside (|dx| < 5 m) from one 20 m away by 0.15 only.
+alongside (|dx| < 5 m) from one 20 m away by 0.15 only. The optional feature ``closing_rate``
+is 1 / time to collision along the road (the speed at which the bumper gap shrinks over the gap,
+0 while it opens, 1 while the two overlap) times ``closing_rate_scale_s``, clipped to [0, 1]: for
+a follower in the next lane, how hard a cut-in in front of it would be.
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ class Observer:
             "vx": table.vx[0] / v_max,
             "vy": table.vy[0] / v_max,
             "gap": 0.0,
+            "closing_rate": 0.0,
         }
         out[0] = [ego[f] for f in self.features]
         slots = self._lane_slots(table) if obs.layout == "lanes" else self._nearest(table)
@@ -56,13 +60,16 @@ class Observer:
         if not filled:
             return out
         idx = np.asarray([slots[k] for k in filled])
+        dx = table.x[idx] - table.x[0]
+        gaps = self._bumper_gaps(dx)
         rel = {
             "presence": np.ones(len(idx)),
             "x": (table.x[idx] - table.x[0]) / obs.x_scale_m,
             "y": (table.lateral[idx] - table.lateral[0]) / self.width,
             "vx": (table.vx[idx] - table.vx[0]) / obs.v_scale_mps,
             "vy": (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
-            "gap": self._bumper_gaps(table.x[idx] - table.x[0]) / obs.gap_scale_m,
+            "gap": gaps / obs.gap_scale_m,
+            "closing_rate": self._closing_rates(dx, gaps, table.vx[idx] - table.vx[0]) * obs.closing_rate_scale_s,
         }
         if obs.absolute_differences:
             rel["x"], rel["vx"] = np.abs(rel["x"]), np.abs(rel["vx"])
@@ -74,6 +81,15 @@ class Observer:
         """Bumper-to-bumper distance along the road to each vehicle (front positions ``dx`` apart),
         negative while they overlap: what a lane change into its lane must not meet."""
         return np.abs(dx) - self.config.vehicle.length_m
+
+    @staticmethod
+    def _closing_rates(dx: np.ndarray, gaps: np.ndarray, dvx: np.ndarray) -> np.ndarray:
+        """1 / time to collision (s^-1): how fast each gap shrinks relative to its size; inf (clipped
+        to 1) while the two overlap."""
+        closing = np.where(dx >= 0, -dvx, dvx)  # a leader slower than the ego, a follower faster
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = np.where(gaps > 0, np.maximum(closing, 0.0) / gaps, np.inf)
+        return np.minimum(rate, 1e6)
 
     def _nearest(self, table: VehicleTable) -> list[int | None]:
         """Row indices of the N nearest vehicles by |dx| (ties by id), nearest first."""
