@@ -64,7 +64,7 @@ class Observer:
         gaps = self._bumper_gaps(dx)
         rel = {
             "presence": np.ones(len(idx)),
-            "x": (table.x[idx] - table.x[0]) / obs.x_scale_m,
+            "x": dx / obs.x_scale_m,
             "y": (table.lateral[idx] - table.lateral[0]) / self.width,
             "vx": (table.vx[idx] - table.vx[0]) / obs.v_scale_mps,
             "vy": (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
