@@ -515,7 +515,7 @@ class DqnConfig(_Section):
     priority_beta: float = Field(0.4, ge=0)
     n_step: Int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
     compile: Bool = Field(
-        False, description="torch.compile the DQN loss: about 1.7x the updates per second after a compile of ~20-40 s "
+        False, description="torch.compile the DQN loss: 1.2-1.7x the updates per second after a compile of ~20-40 s "
         "(needs a C compiler); the results differ from eager mode in the last floating-point digits"
     )
     fused_adam: Bool = Field(
