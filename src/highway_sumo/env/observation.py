@@ -84,12 +84,11 @@ class Observer:
 
     @staticmethod
     def _closing_rates(dx: np.ndarray, gaps: np.ndarray, dvx: np.ndarray) -> np.ndarray:
-        """1 / time to collision (s^-1): how fast each gap shrinks relative to its size; inf (clipped
-        to 1) while the two overlap."""
+        """1 / time to collision (s^-1): how fast each gap shrinks relative to its size; inf while the
+        two overlap (the observation clips it to 1 with every feature)."""
         closing = np.where(dx >= 0, -dvx, dvx)  # a leader slower than the ego, a follower faster
         with np.errstate(divide="ignore", invalid="ignore"):
-            rate = np.where(gaps > 0, np.maximum(closing, 0.0) / gaps, np.inf)
-        return np.minimum(rate, 1e6)
+            return np.where(gaps > 0, np.maximum(closing, 0.0) / gaps, np.inf)
 
     def _nearest(self, table: VehicleTable) -> list[int | None]:
         """Row indices of the N nearest vehicles by |dx| (ties by id), nearest first."""
