@@ -33,13 +33,11 @@ class DqnAgent:
     replay: TensorDictReplayBuffer
     multistep: MultiStep | None
     compute_loss: Callable[[TensorDictBase], TensorDictBase]  # ``loss`` itself, or its torch.compile'd form
-    updates: int = 0
 
     def update(self) -> tuple[float, float]:
         """One gradient step on a sampled batch; returns (loss, mean |TD error|)."""
         sample = self.replay.sample()
-        out = self._first_loss(sample) if self.updates == 0 else self.compute_loss(sample)
-        self.updates += 1
+        out = self._loss(sample)
         self.optimizer.zero_grad()
         out["loss"].backward()
         clip = self.config.dqn.grad_clip_norm
@@ -52,13 +50,13 @@ class DqnAgent:
         # torchrl's DQNLoss writes the squared TD error (its replay priority) under "td_error".
         return float(out["loss"].detach()), float(sample["td_error"].sqrt().mean())
 
-    def _first_loss(self, sample: TensorDictBase) -> TensorDictBase:
-        """The first call compiles (with ``dqn.compile``): a failure there names the key to turn off."""
-        if self.compute_loss is self.loss:
-            return self.loss(sample)
+    def _loss(self, sample: TensorDictBase) -> TensorDictBase:
+        """With ``dqn.compile`` a call may compile: a failure there names the key to turn off."""
         try:
             return self.compute_loss(sample)
         except Exception as err:  # inductor raises many kinds (no compiler, unsupported op, ...)
+            if self.compute_loss is self.loss:
+                raise
             raise ConfigError(f"dqn.compile: torch.compile of the DQN loss failed ({type(err).__name__}: "
                               f"{str(err).splitlines()[0] if str(err) else ''}); set dqn.compile: false") from err
 
