@@ -530,6 +530,19 @@ class DqnConfig(_Section):
         return self
 
 
+class ValidationConfig(_Section):
+    """Model selection on validation seeds (disjoint from training and test seeds, see seeds.py), as
+    Stable-Baselines3's EvalCallback keeps a best model: every ``every_episodes`` the greedy network is
+    kept as a candidate; after training each candidate drives ``episodes`` validation episodes and
+    ``model.pt`` becomes the one with the fewest collisions, then the highest mean normalised return
+    (eq. 27); the last network stays in ``model_last.pt``."""
+
+    episodes: Int = Field(0, ge=0, description="validation episodes per candidate; 0 = off (model.pt is the last "
+                          "network)")
+    every_episodes: Int = Field(100, ge=1, description="training episodes between candidates (the last network is "
+                                "one too)")
+
+
 class TrainingConfig(_Section):
     episodes: Int = Field(2000, ge=1)
     seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
@@ -551,6 +564,7 @@ class TrainingConfig(_Section):
         "gradient steps live: cpu, cuda, cuda:N, or auto (cuda when torch finds one, else cpu); the environments "
         "always run on the CPU"
     )
+    validation: ValidationConfig = ValidationConfig()
     loggers: tuple[Literal["csv", "tensorboard", "wandb"], ...] = Field(
         ("csv",), description="torchrl loggers of each episode's scalars, in RUN/logs, beside metrics.csv"
     )

@@ -3,7 +3,8 @@
 Training run s, worker w of W, plays the reset seeds s * 1e6 + w, + W, + 2W, ...; evaluation plays
 seeds >= 1e9. Training seeds of every allowed run seed stay below 1e9, so the held-out test
 episodes are disjoint from every training episode by construction, and the reference model and
-every trained policy see the same test seeds, hence the very same initial traffic.
+every trained policy see the same test seeds, hence the very same initial traffic. Model selection
+(training.validation) plays the validation seeds 1.5e9 + k, which no test may use.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ from highway_sumo.errors import ConfigError
 TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here
 TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k
 MAX_RUN_SEED = TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN  # training.seed must stay below this
+VALIDATION_SEED_BASE = 1_500_000_000  # model selection's seeds: [base, base + VALIDATION_SEEDS)
+VALIDATION_SEEDS = 1_000_000
 
 
 def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
@@ -34,4 +37,14 @@ def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[in
     bad = [s for s in seeds if s < TEST_SEED_BASE]
     if bad:
         raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
+    bad = [s for s in seeds if VALIDATION_SEED_BASE <= s < VALIDATION_SEED_BASE + VALIDATION_SEEDS]
+    if bad:
+        raise ConfigError(f"--seeds {bad[0]} lies in the validation range [{VALIDATION_SEED_BASE}, "
+                          f"{VALIDATION_SEED_BASE + VALIDATION_SEEDS}) that model selection uses: a test seed must "
+                          "not have chosen the model")
     return list(seeds)
+
+
+def validation_seeds(episodes: int) -> list[int]:
+    """The first ``episodes`` validation seeds (training.validation), the same for every run."""
+    return [VALIDATION_SEED_BASE + k for k in range(episodes)]

@@ -94,6 +94,12 @@ class RunFolder:
     checkpoint = property(lambda self: self.root / "checkpoint.pt")
     model = property(lambda self: self.root / "model.pt")
     summary = property(lambda self: self.root / "train_summary.json")
+    candidates = property(lambda self: self.root / "candidates")  # training.validation: networks to choose from
+    validation = property(lambda self: self.root / "validation.csv")  # each candidate's validation scores
+    last_model = property(lambda self: self.root / "model_last.pt")  # the last network, where model.pt was chosen
+
+    def candidate(self, episodes: int) -> Path:
+        return self.candidates / f"episode_{episodes:06d}.pt"
 
     def write_config(self, agent: AgentConfig, env: EnvConfig) -> None:
         data = {"agent": agent.model_dump(mode="json"), "env": env.model_dump(mode="json")}
@@ -129,10 +135,12 @@ class RunFolder:
         return "created" if self.config.exists() or self.metrics.exists() else "new"
 
     def clear(self) -> None:
-        """Forget a run: its config, metrics, logs, checkpoint, model and summary (evaluations stay)."""
-        for path in (self.summary, self.checkpoint, self.model, self.metrics, self.config):
+        """Forget a run: its config, metrics, logs, checkpoint, models, candidates and summary (evaluations stay)."""
+        for path in (self.summary, self.checkpoint, self.model, self.last_model, self.validation, self.metrics,
+                     self.config):
             path.unlink(missing_ok=True)
-        shutil.rmtree(self.root / "logs", ignore_errors=True)
+        for folder in (self.root / "logs", self.candidates):
+            shutil.rmtree(folder, ignore_errors=True)
 
     @contextlib.contextmanager
     def lock(self):

@@ -132,10 +132,10 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     return collector, env
 
 
-def save_model(run: RunFolder, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
+def save_model(path: Path, agent: DqnAgent, env_config: EnvConfig, episodes: int) -> None:
     actor = to_device(agent.actor.state_dict(), torch.device("cpu"))  # loadable without a GPU
     atomic_torch_save({"actor": actor, "episodes": episodes,
-                       "observation_shape": list(env_spaces(env_config)[0])}, run.model)
+                       "observation_shape": list(env_spaces(env_config)[0])}, path)
 
 
 def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path, resume: bool = False,
@@ -261,6 +261,8 @@ class Trainer:
         self.bar.set_postfix(ret=f"{np.mean([r['return'] for r in self.recent]):.1f}",
                              coll=f"{np.mean([r['collision'] for r in self.recent]):.2f}",
                              eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
+        if tr.validation.episodes and (p.episodes % tr.validation.every_episodes == 0 or self.finished):
+            save_model(self.run.candidate(p.episodes), self.agent, self.env_config, p.episodes)
         overdue = time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s
         if p.episodes % tr.checkpoint_every_episodes == 0 or overdue:
             self.checkpoint()
@@ -269,7 +271,7 @@ class Trainer:
         self.last_checkpoint = time.perf_counter()
         atomic_torch_save({"agent": self.agent.state_dict(), "torch_rng": torch.get_rng_state(),
                            **self.progress.checkpoint_entries(self.wall_s())}, self.run.checkpoint)
-        save_model(self.run, self.agent, self.env_config, self.progress.episodes)
+        save_model(self.run.model, self.agent, self.env_config, self.progress.episodes)
 
     def finish(self) -> None:
         """The last checkpoint and ``train_summary.json``."""
