@@ -89,3 +89,16 @@ def test_the_shipped_best_model_drives_a_test_episode(tmp_path, capsys):
     assert main(["evaluate", "--policy", str(best), "--episodes", "1", "--out", str(tmp_path), "--no-progress"]) == 0
     assert (tmp_path / "episodes.csv").exists()
     assert "ddqn_best" in (best / "config.yaml").read_text()
+
+
+def test_select_and_model_errors_are_one_line(capsys):
+    """select on a run that kept no candidates, --model of a file the run lacks or of a fixed policy."""
+    from pathlib import Path
+
+    best = str(Path(__file__).resolve().parents[1] / "models" / "best")
+    for command, message in [(["select", best, "--episodes", "2"], "holds no candidate networks"),
+                             (["evaluate", "--policy", best, "--model", "missing.pt"], "missing.pt does not exist"),
+                             (["evaluate", "--policy", "reference", "--model", "model.pt"], "not of the reference")]:
+        assert main(command) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -4,7 +4,8 @@ import pytest
 
 from highway_sumo.errors import ConfigError
 from highway_sumo.seeds import (
-    MAX_RUN_SEED, TEST_SEED_BASE, held_out_seeds, training_episode_index, training_seed,
+    MAX_RUN_SEED, TEST_SEED_BASE, VALIDATION_SEED_BASE, held_out_seeds, training_episode_index, training_seed,
+    validation_seeds,
 )
 
 
@@ -23,3 +24,11 @@ def test_held_out_seeds_refuse_a_training_seed():
     assert held_out_seeds(0, [TEST_SEED_BASE + 7]) == [TEST_SEED_BASE + 7]
     with pytest.raises(ConfigError, match="lies in the training range"):
         held_out_seeds(1, [5])
+
+
+def test_validation_seeds_are_neither_training_nor_test_seeds():
+    seeds = validation_seeds(100)
+    assert seeds[0] == VALIDATION_SEED_BASE and seeds[0] > held_out_seeds(1000)[-1]
+    assert seeds[0] > training_seed(MAX_RUN_SEED - 1, worker=3, workers=4, episode_index=249_999)
+    with pytest.raises(ConfigError, match="lies in the validation range"):
+        held_out_seeds(1, [seeds[7]])

@@ -82,9 +82,21 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
-                            progress=not args.no_progress)
+                            progress=not args.no_progress, model=args.model)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"tables in {out}")
+
+
+def _cmd_select(args: argparse.Namespace) -> None:
+    from highway_sumo.training.run_files import RunFolder
+    from highway_sumo.training.selection import select_model
+
+    _quiet_torchrl()
+    run = RunFolder(args.run)
+    scores = select_model(run, episodes=args.episodes, progress=not args.no_progress)
+    print(scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    print(f"model.pt: the network of episode {int(scores.loc[scores['selected'], 'episode'].iloc[0])}; "
+          f"the last one in {run.last_model.name}; scores in {run.validation}")
 
 
 def _cmd_replay(args: argparse.Namespace) -> None:
@@ -141,7 +153,16 @@ def build_parser() -> argparse.ArgumentParser:
                    "for the reference); a run keeps its observation and speed grid")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override an env key of the scenario, e.g. --set traffic.density=1.5 (repeatable)")
+    p.add_argument("--model", default=None, help="the run's network file (default model.pt; model_last.pt: the "
+                   "last network of a run whose model.pt was selected on validation seeds)")
     p.set_defaults(func=_cmd_evaluate)
+
+    p = sub.add_parser("select", help="choose a run's model.pt among its candidate networks on validation seeds")
+    p.add_argument("run", help="a run folder trained with training.validation.episodes > 0")
+    p.add_argument("--episodes", type=int, default=None, help="validation episodes per candidate "
+                   "(default: training.validation.episodes of the run)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_select)
 
     p = sub.add_parser("replay", help="metrics, a space-time picture and an animation from an FCD file")
     p.add_argument("fcd", help="SUMO FCD output (.xml, .csv or .parquet)")

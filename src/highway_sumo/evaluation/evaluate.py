@@ -60,12 +60,13 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
 def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds: Sequence[int] | None = None,
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
-             fcd_format: str = "xml", progress: bool = False) -> tuple[pd.DataFrame, Path]:
+             fcd_format: str = "xml", progress: bool = False, model: str | None = None) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
     evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
     drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
-    ``env_overrides`` change the scenario (e.g. the denser test). Returns the summary and the folder."""
-    spec = PolicySpec.parse(policy)
+    ``env_overrides`` change the scenario (e.g. the denser test); ``model`` names the run's network
+    file (default model.pt). Returns the summary and the folder."""
+    spec = PolicySpec.parse(policy, model)
     loaded = load_policy(spec)
     trained_in = loaded.env_config
     if trained_in is None:

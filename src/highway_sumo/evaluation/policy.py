@@ -20,6 +20,7 @@ from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import EnvConfig, EvaluationConfig
+from highway_sumo.errors import ConfigError
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
 
@@ -28,6 +29,7 @@ from highway_sumo.training.run_files import RunFolder, RunFolderError
 class PolicySpec:
     fixed: str | None = None  # one of FIXED_POLICIES
     run: Path | None = None  # a run folder holding config.yaml and model.pt
+    model: str = "model.pt"  # the run's network file (model_last.pt: the last one where model.pt was selected)
 
     def __post_init__(self):
         if (self.fixed is None) == (self.run is None):
@@ -36,12 +38,14 @@ class PolicySpec:
             raise ValueError(f"unknown fixed policy {self.fixed!r}: one of {', '.join(FIXED_POLICIES)}")
 
     @classmethod
-    def parse(cls, policy: "str | Path | PolicySpec") -> "PolicySpec":
+    def parse(cls, policy: "str | Path | PolicySpec", model: str | None = None) -> "PolicySpec":
         if isinstance(policy, PolicySpec):
             return policy
         if isinstance(policy, str) and policy in FIXED_POLICIES:
+            if model is not None:
+                raise ConfigError(f"--model names a network file of a run folder, not of the {policy} policy")
             return cls(fixed=policy)
-        return cls(run=Path(policy))
+        return cls(run=Path(policy), model=model or "model.pt")
 
 
 @dataclass(frozen=True)
@@ -62,20 +66,21 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
-    return LoadedPolicy(greedy_policy(run), agent_config.name, env_config, {}, run.root / "evaluation",
-                        agent_config.evaluation.episodes)
+    return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},
+                        run.root / "evaluation", agent_config.evaluation.episodes)
 
 
-def greedy_policy(run: RunFolder) -> Policy:
-    """The run's trained network acting greedily over the allowed actions."""
+def greedy_policy(run: RunFolder, model: Path | None = None) -> Policy:
+    """The run's trained network (``model``, default its model.pt) acting greedily over the allowed actions."""
     agent_config, env_config = run.read_config()
-    state = run.load(run.model)
+    model = run.model if model is None else model
+    state = run.load(model)
     try:
         actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
         actor.load_state_dict(state["actor"])
     except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
         first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise RunFolderError(f"{run.model} does not hold the network {run.config} describes: {first}") from None
+        raise RunFolderError(f"{model} does not hold the network {run.config} describes: {first}") from None
     actor.eval()
 
     def act(obs: np.ndarray, info: dict) -> int:

@@ -7,7 +7,8 @@ follow per frame collected (``training.collection: async``: the collector runs i
 own meanwhile, and receives the new weights after each batch's updates). Each finished episode
 appends one row to ``metrics.csv``; a checkpoint (networks, optimiser, epsilon, replay buffer,
 seed positions) is written every ``checkpoint_every_episodes`` and at the end, and ``--resume``
-continues from it.
+continues from it. With ``training.validation``, candidate networks are kept on the way and the
+best on validation seeds becomes ``model.pt`` at the end (training/selection.py).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
+from highway_sumo.training.selection import select_model
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
@@ -208,6 +210,7 @@ class Trainer:
         self.update_debt = 0.0  # gradient steps owed (updates_per_frame may be fractional)
         self.recent: deque = deque(maxlen=50)
         self.t0 = self.last_checkpoint = time.perf_counter()
+        self.show_progress = show_progress
         self.bar = tqdm(total=self.training.episodes, initial=progress.episodes, disable=not show_progress, unit="ep",
                         dynamic_ncols=True, mininterval=2.0, desc=agent_config.name)
 
@@ -274,9 +277,14 @@ class Trainer:
         save_model(self.run.model, self.agent, self.env_config, self.progress.episodes)
 
     def finish(self) -> None:
-        """The last checkpoint and ``train_summary.json``."""
+        """The last checkpoint, the model selection (training.validation) and ``train_summary.json``
+        (written last: a kill before it leaves a run that ``--resume`` finishes)."""
         wall = self.wall_s()
         self.checkpoint()
+        selected = {}
+        if self.training.validation.episodes:
+            scores = select_model(self.run, progress=self.show_progress)
+            selected = {"model_episodes": int(scores.loc[scores["selected"], "episode"].iloc[0])}
         table = read_metrics(self.run.metrics)
         p = self.progress
         write_json(self.run.summary, {
@@ -285,7 +293,7 @@ class Trainer:
             "final_epsilon": float(self.agent.greedy.eps), "device": str(self.agent.loss_device),
             "last_100_collision_rate": float(table["collision"].tail(100).mean()),
             "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
-            "machine": machine_description(),
+            **selected, "machine": machine_description(),
         })
 
 

@@ -1,0 +1,63 @@
+"""Model selection on validation seeds (``training.validation``).
+
+During training the greedy network is kept every ``every_episodes`` episodes as a candidate
+(``RUN/candidates/episode_NNNNNN.pt``, the last network among them). Here each candidate drives
+the same validation episodes (seeds 1.5e9 + k: neither training nor test seeds, see seeds.py);
+``model.pt`` becomes the one with the fewest collisions, then the highest mean normalised return
+(eq. 27, the paper's reward without the training-only shaping), and the last network is kept as
+``model_last.pt``. ``validation.csv`` holds every candidate's scores. The test seeds never take
+part, so a held-out evaluation of the chosen model stays held out.
+"""
+
+from __future__ import annotations
+
+
+import pandas as pd
+from tqdm import tqdm
+
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.evaluation.episode import run_episode
+from highway_sumo.evaluation.policy import greedy_policy
+from highway_sumo.files import atomic_write_bytes, atomic_write_text
+from highway_sumo.seeds import validation_seeds
+from highway_sumo.training.run_files import RunFolder, RunFolderError
+
+
+def select_model(run: RunFolder, episodes: int | None = None, progress: bool = False) -> pd.DataFrame:
+    """Score every candidate of ``run`` on ``episodes`` validation seeds (default the run's
+    ``training.validation.episodes``), make the best one ``model.pt``; returns the scores."""
+    agent_config, env_config = run.read_config()
+    episodes = agent_config.training.validation.episodes if episodes is None else episodes
+    if episodes < 1:
+        raise RunFolderError(f"model selection needs at least one validation episode (training.validation.episodes "
+                             f"of {run.config} is {episodes}; pass --episodes)")
+    candidates = sorted(run.candidates.glob("episode_*.pt"))
+    if not candidates:
+        raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
+                             "above 0 to keep them")
+    seeds = validation_seeds(episodes)
+    rows = []
+    env = HighwaySumoEnv(env_config)
+    try:
+        bar = tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
+                   dynamic_ncols=True)
+        for path in candidates:
+            act = greedy_policy(run, path)
+            table = pd.DataFrame([run_episode(env, act, seed)[0] for seed in seeds])
+            bar.update(episodes)
+            rows.append({"episode": int(path.stem.split("_")[1]), "validation_episodes": episodes,
+                         "collisions": int(table["collision"].sum()),
+                         "normalised_return": float(table["normalised_return"].mean()),
+                         "distance": float(table["distance"].mean()),
+                         "lane_changes": float(table["lane_changes"].mean())})
+        bar.close()
+    finally:
+        env.close()
+    scores = pd.DataFrame(rows)
+    best = scores.sort_values(["collisions", "normalised_return"], ascending=[True, False], kind="stable").index[0]
+    scores["selected"] = scores.index == best
+    # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
+    atomic_write_bytes(run.last_model, candidates[-1].read_bytes())
+    atomic_write_bytes(run.model, candidates[best].read_bytes())
+    atomic_write_text(run.validation, scores.to_csv(index=False))
+    return scores

@@ -1,0 +1,58 @@
+"""Model selection on validation seeds: candidates are kept without changing training, each is
+scored on the validation seeds, the best becomes model.pt and the last stays in model_last.pt."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from highway_sumo.config import load_agent_config
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.evaluation.episode import run_episode
+from highway_sumo.evaluation.policy import greedy_policy
+from highway_sumo.seeds import validation_seeds
+from highway_sumo.training.run_files import RunFolderError
+from highway_sumo.training.selection import select_model
+from highway_sumo.training.train import train
+
+
+def test_selection_keeps_training_as_it_was_and_picks_the_best_candidate(agent_yaml, tmp_path):
+    plain_agent, env = load_agent_config(agent_yaml())
+    plain = train(plain_agent, env, tmp_path / "plain", progress=False)
+    agent, env = load_agent_config(agent_yaml(training={"validation": {"episodes": 3, "every_episodes": 4}}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+
+    # training is unchanged: the same episodes, and the last network is the plain run's model.pt
+    assert pd.read_csv(run.metrics).drop(columns="wall_time_s").equals(
+        pd.read_csv(plain.metrics).drop(columns="wall_time_s"))
+    assert run.last_model.read_bytes() == plain.model.read_bytes()
+    assert sorted(p.name for p in run.candidates.iterdir()) == ["episode_000004.pt", "episode_000006.pt"]
+
+    scores = pd.read_csv(run.validation)
+    assert list(scores["episode"]) == [4, 6] and scores["selected"].sum() == 1
+    best = scores.sort_values(["collisions", "normalised_return"], ascending=[True, False]).iloc[0]
+    assert bool(best["selected"])
+    assert run.model.read_bytes() == run.candidate(int(best["episode"])).read_bytes()
+    assert json.loads(run.summary.read_text())["model_episodes"] == best["episode"]
+
+    # the scores are the candidates' own greedy episodes on the validation seeds
+    act = greedy_policy(run, run.candidate(6))
+    with HighwaySumoEnv(env) as check:
+        episodes = [run_episode(check, act, seed)[0] for seed in validation_seeds(3)]
+    last = scores.set_index("episode").loc[6]
+    assert last["collisions"] == sum(e["collision"] for e in episodes)
+    assert last["normalised_return"] == pytest.approx(sum(e["normalised_return"] for e in episodes) / 3)
+
+    # selected again with other episodes: model_last.pt still holds the last network
+    select_model(run, episodes=2)
+    assert run.last_model.read_bytes() == plain.model.read_bytes()
+    assert pd.read_csv(run.validation)["validation_episodes"].eq(2).all()
+
+
+def test_selection_without_candidates_or_episodes_is_named(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml())
+    run = train(agent, env, tmp_path / "run", progress=False)
+    with pytest.raises(RunFolderError, match="training.validation.episodes of .* is 0"):
+        select_model(run)
+    with pytest.raises(RunFolderError, match="holds no candidate networks"):
+        select_model(run, episodes=2)
