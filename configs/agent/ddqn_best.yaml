@@ -1,15 +1,19 @@
 # The best DQN-family configuration found (issue 8): dueling DQN plus the levers of the ablation in
 # docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; the README says why.
+# Until the closing-rate feature it was ablation/ddqn_best_v2.yaml (the last three blocks are new).
 base: ddqn.yaml
 name: ddqn_best
 env:
   overrides:
     observation:
       layout: lanes            # leader and follower in the left, own and right lanes
-      features: [presence, x, y, vx, vy, gap]  # gap: bumper distance, negative alongside (20 m scale)
+      # gap: bumper distance, negative alongside (20 m scale); closing_rate: 1 / time to collision
+      # with each observed car (1 while alongside), so a cut-in's severity is seen before it is made
+      features: [presence, x, y, vx, vy, gap, closing_rate]
     reward:
       headway_weight: 0.5      # training only: a time gap under 1.5 s costs up to 0.5 a step
       lane_change_cost: 0.1    # training only: each lane change started costs 0.1 (v1 changed lane ~35 times an episode)
+      unsafe_lane_change_cost: 0.2  # training only: a lane change MOBIL's safety criterion refuses costs 0.2 more
 dqn:
   gamma: 0.95                  # the paper's 0.8 sees ~5 s ahead: too short to value not crashing
   double_dqn: true
@@ -19,4 +23,7 @@ dqn:
   updates_per_frame: 0.25      # one gradient step every 4 frames (Stable-Baselines3's default train_freq)
   hard_update_period: 100
 training:
-  episodes: 1000               # the paper's 2000, cut to fit the compute: 3 seeds on 2 cores (~20 min each, 2 at once)
+  episodes: 1000               # the paper's 2000, cut to fit the compute: 3 seeds on 2 cores (~25 min each, 3 at once)
+  validation:                  # model.pt: of the networks at every 100 episodes, the best on 30 validation seeds
+    episodes: 30
+    every_episodes: 100

@@ -1,5 +1,5 @@
 # Ablation: ddqn_best with twice its lane-change cost (0.2 per lane change started).
-base: ../ddqn_best.yaml
+base: ddqn_best_v2.yaml
 name: ddqn_best_lane_change_cost_0.2
 env:
   overrides:

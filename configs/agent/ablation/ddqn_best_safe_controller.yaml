@@ -3,7 +3,7 @@
 # controller accelerates no harder than IDM would behind the ego's leaders (ego.longitudinal_safety:
 # idm, an ACC). The agent keeps choosing lanes and target speeds; no lane-change cost (the checks
 # do its job).
-base: ../ddqn_best.yaml
+base: ddqn_best_v2.yaml
 name: ddqn_best_safe_controller
 env:
   overrides:
