@@ -7,6 +7,10 @@ over seeds and episodes otherwise) and the training wall time per seed.
 
     python scripts/ablation.py --row "paper ddqn=runs/ddqn_seed0" \\
         --row "ddqn_best=runs/ddqn_best_seed0,runs/ddqn_best_seed1" --out docs/results/ablation
+
+``--append`` keeps the rows already in OUT (whose run folders may be gone) and adds the new ones.
+A row's runs may name a network file other than model.pt: ``RUN:model_last.pt`` (evaluated into
+RUN/eval_paper_model_last).
 """
 
 from __future__ import annotations
@@ -26,15 +30,16 @@ COLUMNS = {"distance": "progress (m)", "collision": "collision rate", "normalise
 
 
 def episodes_of(run: str, test_episodes: int, reference_dir: Path) -> pd.DataFrame:
-    out = reference_dir if run == REFERENCE else Path(run) / "eval_paper"
+    folder, _, model = run.partition(":")
+    out = reference_dir if run == REFERENCE else Path(folder) / ("eval_paper" + (f"_{Path(model).stem}" if model else ""))
     if not (out / "evaluation.json").exists():
-        evaluate(run, episodes=test_episodes, out_dir=out)
+        evaluate(folder, episodes=test_episodes, out_dir=out, model=model or None)
     return pd.read_csv(out / "episodes.csv")
 
 
 def training_wall_time(run: str) -> float:
     """From train_summary.json; a run stopped early has only its checkpoint (which model.pt matches)."""
-    folder = RunFolder(run)
+    folder = RunFolder(run.partition(":")[0])
     if folder.summary.exists():
         return json.loads(folder.summary.read_text())["training_wall_time_s"]
     return float(folder.load(folder.checkpoint)["wall_time_s"])
@@ -50,22 +55,26 @@ def main() -> None:
     parser.add_argument("--row", action="append", required=True, metavar="LABEL=RUN[,RUN...]")
     parser.add_argument("--test-episodes", type=int, default=50)
     parser.add_argument("--out", default="docs/results/ablation")
+    parser.add_argument("--append", action="store_true", help="keep the rows already in OUT, add these")
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    rows, records = [("reference", [REFERENCE])], []
+    rows, records = ([] if args.append else [("reference", [REFERENCE])]), []
     for spec in args.row:
         label, _, runs = spec.partition("=")
         rows.append((label, runs.split(",")))
     lines = ["| configuration | seeds | " + " | ".join(COLUMNS.values()) + " | progress per seed (m) | "
              "training wall time per seed (s) |", "| --- " * (len(COLUMNS) + 4) + "|"]
+    if args.append:
+        lines = (out / "ablation_table.md").read_text().splitlines()
+        records = pd.read_csv(out / "ablation.csv").to_dict("records")
     for label, runs in rows:
         per_seed = [episodes_of(r, args.test_episodes, out / "reference_eval") for r in runs]
         table = summarise(per_seed, SUMMARY_METRICS).set_index("metric")
         walls = [] if runs == [REFERENCE] else [training_wall_time(r) for r in runs]
         seeds = "-" if runs == [REFERENCE] else ", ".join(
-            str(RunFolder(r).read_config()[0].training.seed) for r in runs)
+            str(RunFolder(r.partition(":")[0]).read_config()[0].training.seed) for r in runs)
         cells = [cell(table.loc[m].to_dict(), m) for m in COLUMNS]
         per_seed_progress = "-" if runs == [REFERENCE] else ", ".join(
             f"{float(x):.0f}" for x in str(table.loc["distance", "per_seed"]).split(";"))
