@@ -385,8 +385,10 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
     for name in sorted(p.name for p in (plan.out / "figures").glob("*.png")):
         lines.append(f"- `figures/{name}`")
     if "car_following" not in replays:
-        lines.append("- Fig. 12: no collision-free test episode to show")
+        lines.append(f"- Fig. 12: no collision-free test episode of training seed {plan.seeds[0]} or of the "
+                     "reference to show")
     if "collision" not in replays:
-        lines.append("- Fig. 13: no test episode ended in a collision")
+        lines.append(f"- Fig. 13: no test episode of training seed {plan.seeds[0]} (the seed the figures show) "
+                     "or of the reference ended in a collision")
     lines += ["", "No claim here goes beyond these tables; `test_results.csv` and `table1.csv` hold every number.", ""]
     return "\n".join(lines)

@@ -283,8 +283,10 @@ class Trainer:
         self.checkpoint()
         selected = {}
         if self.training.validation.episodes:
+            t0 = time.perf_counter()
             scores = select_model(self.run, progress=self.show_progress)
-            selected = {"model_episodes": int(scores.loc[scores["selected"], "episode"].iloc[0])}
+            selected = {"model_episodes": int(scores.loc[scores["selected"], "episode"].iloc[0]),
+                        "validation_time_s": time.perf_counter() - t0}
         table = read_metrics(self.run.metrics)
         p = self.progress
         write_json(self.run.summary, {
