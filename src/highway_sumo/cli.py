@@ -93,7 +93,8 @@ def _cmd_select(args: argparse.Namespace) -> None:
 
     _quiet_torchrl()
     run = RunFolder(args.run)
-    scores = select_model(run, episodes=args.episodes, progress=not args.no_progress)
+    scores = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
+                          progress=not args.no_progress)
     print(scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"model.pt: the network of episode {int(scores.loc[scores['selected'], 'episode'].iloc[0])}; "
           f"the last one in {run.last_model.name}; scores in {run.validation}")
@@ -161,6 +162,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run", help="a run folder trained with training.validation.episodes > 0")
     p.add_argument("--episodes", type=int, default=None, help="validation episodes per candidate "
                    "(default: training.validation.episodes of the run)")
+    p.add_argument("--collision-rate-limit", type=float, default=None, help="candidates colliding in at most this "
+                   "share of the episodes compete on return (default: training.validation.collision_rate_limit)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_select)
 

@@ -534,13 +534,17 @@ class ValidationConfig(_Section):
     """Model selection on validation seeds (disjoint from training and test seeds, see seeds.py), as
     Stable-Baselines3's EvalCallback keeps a best model: every ``every_episodes`` the greedy network is
     kept as a candidate; after training each candidate drives ``episodes`` validation episodes and
-    ``model.pt`` becomes the one with the fewest collisions, then the highest mean normalised return
-    (eq. 27); the last network stays in ``model_last.pt``."""
+    ``model.pt`` becomes, of the candidates that collide in at most ``collision_rate_limit`` of them,
+    the one with the highest mean normalised return (eq. 27); where none is that safe, the one with
+    the fewest collisions (then the highest return). The last network stays in ``model_last.pt``."""
 
     episodes: Int = Field(0, ge=0, description="validation episodes per candidate; 0 = off (model.pt is the last "
                           "network)")
     every_episodes: Int = Field(100, ge=1, description="training episodes between candidates (the last network is "
                                 "one too)")
+    collision_rate_limit: float = Field(
+        0.0, ge=0, le=1, description="candidates colliding in at most this share of the validation episodes compete "
+        "on return; 0: only collision-free ones (with none, the fewest collisions win)")
 
 
 class TrainingConfig(_Section):
