@@ -1,6 +1,7 @@
 # The best DQN-family configuration found (issue 8): dueling DQN plus the levers of the ablation in
 # docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; the README says why.
-# Until the closing-rate feature it was ablation/ddqn_best_v2.yaml (the last three blocks are new).
+# Until the closing-rate feature it was ablation/ddqn_best_v2.yaml; new since: closing_rate,
+# unsafe_lane_change_cost, 2000 episodes instead of 1000, and the model selection (training.validation).
 base: ddqn.yaml
 name: ddqn_best
 env:
@@ -23,7 +24,8 @@ dqn:
   updates_per_frame: 0.25      # one gradient step every 4 frames (Stable-Baselines3's default train_freq)
   hard_update_period: 100
 training:
-  episodes: 1000               # the paper's 2000, cut to fit the compute: 3 seeds on 2 cores (~25 min each, 3 at once)
-  validation:                  # model.pt: of the networks at every 100 episodes, the best on 30 validation seeds
-    episodes: 30
+  episodes: 2000               # the paper's budget (~21 min a seed here, 3 at once on 2 cores)
+  validation:                  # model.pt: of the networks at every 100 episodes, the best on 100 validation seeds
+    episodes: 100              # (~17 min a seed): the highest return among those colliding in at most 1 of 100
     every_episodes: 100
+    collision_rate_limit: 0.01
