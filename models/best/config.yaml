@@ -12,9 +12,11 @@ agent:
         - vx
         - vy
         - gap
+        - closing_rate
       reward:
         headway_weight: 0.5
         lane_change_cost: 0.1
+        unsafe_lane_change_cost: 0.2
   network:
     kind: dueling
     trunk:
@@ -44,14 +46,22 @@ agent:
     priority_alpha: 0.6
     priority_beta: 0.4
     n_step: 1
+    compile: false
+    fused_adam: false
   training:
-    episodes: 1000
+    episodes: 2000
     seed: 0
     workers: 1
     frames_per_batch: 10
+    collection: sync
     checkpoint_every_episodes: 100
-    checkpoint_every_s: 300.0
+    checkpoint_every_s: 60.0
     torch_threads: 1
+    device: cpu
+    validation:
+      episodes: 100
+      every_episodes: 100
+      collision_rate_limit: 0.01
     loggers:
     - csv
   evaluation:
@@ -130,6 +140,8 @@ env:
     - 40.0
     speed_time_constant_s: 0.6
     accel_limit: 5.0
+    lane_change_safety: none
+    longitudinal_safety: none
   observation:
     layout: lanes
     vehicles: 5
@@ -140,10 +152,12 @@ env:
     - vx
     - vy
     - gap
+    - closing_rate
     perception_m: 200.0
     x_scale_m: 100.0
     v_scale_mps: 20.0
     gap_scale_m: 20.0
+    closing_rate_scale_s: 1.0
     absolute_differences: false
   reward:
     collision_weight: 1.0
@@ -155,3 +169,4 @@ env:
     headway_threshold_s: 1.5
     follower_headway_weight: 0.0
     lane_change_cost: 0.1
+    unsafe_lane_change_cost: 0.2

@@ -14,7 +14,7 @@ experiment:
       initial_speed_mps:
       - 17.0
       - 21.0
-  parallel_jobs: 2
+  parallel_jobs: 3
   reference_curve_episodes: 200
   quick:
     episodes: 20
@@ -28,7 +28,7 @@ seeds:
 - 1
 - 2
 test_episodes: 50
-episodes: 1000
+episodes: 2000
 env:
   sumo:
     backend: libsumo
@@ -103,6 +103,8 @@ env:
     - 40.0
     speed_time_constant_s: 0.6
     accel_limit: 5.0
+    lane_change_safety: none
+    longitudinal_safety: none
   observation:
     layout: lanes
     vehicles: 5
@@ -113,10 +115,12 @@ env:
     - vx
     - vy
     - gap
+    - closing_rate
     perception_m: 200.0
     x_scale_m: 100.0
     v_scale_mps: 20.0
     gap_scale_m: 20.0
+    closing_rate_scale_s: 1.0
     absolute_differences: false
   reward:
     collision_weight: 1.0
@@ -128,3 +132,4 @@ env:
     headway_threshold_s: 1.5
     follower_headway_weight: 0.0
     lane_change_cost: 0.1
+    unsafe_lane_change_cost: 0.2

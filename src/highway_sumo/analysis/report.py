@@ -207,13 +207,15 @@ def _fig11(results: pd.DataFrame, path: Path) -> Path:
 def _table_i(plan) -> pd.DataFrame:
     rows = []
     for method in plan.methods:
-        train_s = [json.loads((plan.run_dir(method, s) / "train_summary.json").read_text())["training_wall_time_s"]
-                   for s in plan.seeds]
+        summaries = [json.loads((plan.run_dir(method, s) / "train_summary.json").read_text()) for s in plan.seeds]
+        train_s = [t["training_wall_time_s"] for t in summaries]
+        selection_s = [t.get("validation_time_s", 0.0) for t in summaries]  # training.validation, if on
         test = [json.loads((plan.eval_dir(method, s, "paper") / "evaluation.json").read_text()) for s in plan.seeds]
         per_episode = float(np.mean([t["test_time_per_episode_s"] for t in test]))
         paper_h, paper_test = PAPER_TABLE_I.get(method, (float("nan"), float("nan")))
         rows.append({"method": method, "training_time_s": float(np.mean(train_s)),
                      "training_time_h": float(np.mean(train_s)) / 3600, "paper_training_time_h": paper_h,
+                     "model_selection_time_s": float(np.mean(selection_s)),
                      "test_time_10_episodes_s": 10 * per_episode, "paper_testing_time_s": paper_test})
     return pd.DataFrame(rows)
 
@@ -326,7 +328,8 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
         return "-" if np.isnan(value) else f"{value:g} {unit}"  # the paper has no such method
 
     for r in table_i.to_dict("records"):
-        lines.append(f"| {r['method']} | {r['training_time_s']:.0f} s ({r['training_time_h']:.3f} h) | "
+        selection = f" + {r['model_selection_time_s']:.0f} s model selection" if r["model_selection_time_s"] else ""
+        lines.append(f"| {r['method']} | {r['training_time_s']:.0f} s ({r['training_time_h']:.3f} h){selection} | "
                      f"{paper(r['paper_training_time_h'], 'h')} | {r['test_time_10_episodes_s']:.2f} s | "
                      f"{paper(r['paper_testing_time_s'], 's')} |")
     lines += ["", "## The paper's claims, against these numbers", ""]
