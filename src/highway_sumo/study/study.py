@@ -180,8 +180,12 @@ class StudyPlan:
         agent = self.methods[method][0]
         training = agent.training.model_copy(update={"seed": seed})
         if self.quick:
+            validation = training.validation  # a model selection, if on, scaled down alike
+            if validation.episodes:
+                validation = validation.model_copy(update={"episodes": self.experiment.quick.test_episodes,
+                                                           "every_episodes": 5})
             training = training.model_copy(update={"episodes": self.experiment.quick.episodes,
-                                                   "checkpoint_every_episodes": 5})
+                                                   "checkpoint_every_episodes": 5, "validation": validation})
         return agent.model_copy(update={"name": method, "training": training})
 
     def run_dir(self, method: str, seed: int) -> Path:
