@@ -8,8 +8,8 @@ import pytest
 
 from highway_sumo.config import load_agent_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.evaluation.episode import run_episode
-from highway_sumo.evaluation.policy import greedy_policy
+from highway_sumo.env.episode import run_episode
+from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.seeds import validation_seeds
 from highway_sumo.training.run_files import RunFolderError
 from highway_sumo.training.selection import select_model

@@ -22,7 +22,7 @@ from highway_sumo.agents.reference import Policy
 from highway_sumo.config import AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
-from highway_sumo.evaluation.episode import run_episode
+from highway_sumo.env.episode import run_episode
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import exclusive_folder

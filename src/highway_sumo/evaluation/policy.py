@@ -12,17 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-import torch
-from tensordict import TensorDict
-
-from highway_sumo.agents.dqn import ACTION_MASK_KEY, build_actor
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
-from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ConfigError
-from highway_sumo.training.run_files import RunFolder, RunFolderError
-
+from highway_sumo.training.greedy import greedy_policy
+from highway_sumo.training.run_files import RunFolder
 
 
 @dataclass(frozen=True)
@@ -68,25 +62,3 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
     agent_config, env_config = run.read_config()
     return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},
                         run.root / "evaluation", agent_config.evaluation.episodes)
-
-
-def greedy_policy(run: RunFolder, model: Path | None = None) -> Policy:
-    """The run's trained network (``model``, default its model.pt) acting greedily over the allowed actions."""
-    agent_config, env_config = run.read_config()
-    model = run.model if model is None else model
-    state = run.load(model)
-    try:
-        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
-        actor.load_state_dict(state["actor"])
-    except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
-        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise RunFolderError(f"{model} does not hold the network {run.config} describes: {first}") from None
-    actor.eval()
-
-    def act(obs: np.ndarray, info: dict) -> int:
-        with torch.no_grad():
-            td = actor(TensorDict({"observation": torch.as_tensor(obs),
-                                   ACTION_MASK_KEY: torch.as_tensor(info["action_mask"])}, batch_size=[]))
-        return int(td["action"])
-
-    return act

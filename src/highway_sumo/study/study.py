@@ -71,7 +71,7 @@ def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) 
     from highway_sumo.agents.reference import fixed_policy
     from highway_sumo.seeds import training_seed
     from highway_sumo.env.highway_env import HighwaySumoEnv
-    from highway_sumo.evaluation.episode import run_episode
+    from highway_sumo.env.episode import run_episode
 
     if Path(out).exists():
         return f"{out}: reused"

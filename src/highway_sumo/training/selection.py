@@ -17,8 +17,8 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.evaluation.episode import run_episode
-from highway_sumo.evaluation.policy import greedy_policy
+from highway_sumo.env.episode import run_episode
+from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
 from highway_sumo.seeds import validation_seeds
 from highway_sumo.training.run_files import RunFolder, RunFolderError
