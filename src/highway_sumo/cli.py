@@ -89,14 +89,14 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 
 def _cmd_select(args: argparse.Namespace) -> None:
     from highway_sumo.training.run_files import RunFolder
-    from highway_sumo.training.selection import select_model
+    from highway_sumo.training.selection import chosen_episode, select_model
 
     _quiet_torchrl()
     run = RunFolder(args.run)
     scores = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
                           progress=not args.no_progress)
     print(scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
-    print(f"model.pt: the network of episode {int(scores.loc[scores['selected'], 'episode'].iloc[0])}; "
+    print(f"model.pt: the network of episode {chosen_episode(scores)}; "
           f"the last one in {run.last_model.name}; scores in {run.validation}")
 
 

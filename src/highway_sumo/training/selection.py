@@ -6,21 +6,21 @@ the same validation episodes (seeds 1.5e9 + k: neither training nor test seeds, 
 ``model.pt`` becomes, of the candidates colliding in at most ``collision_rate_limit`` of the
 episodes, the one with the highest mean normalised return (eq. 27, the paper's reward without the
 training-only shaping); where none is that safe, the one with the fewest collisions, then the
-highest return. The last network is kept as ``model_last.pt``. ``validation.csv`` holds every candidate's scores. The test seeds never take
-part, so a held-out evaluation of the chosen model stays held out.
+highest return. The last network is kept as ``model_last.pt``, every candidate's scores in
+``validation.csv``. The test seeds never take part, so a held-out evaluation of the chosen model
+stays held out.
 """
 
 from __future__ import annotations
 
-
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.episode import run_episode
-from highway_sumo.training.greedy import greedy_policy
+from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
 from highway_sumo.seeds import validation_seeds
+from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
 
@@ -77,3 +77,8 @@ def best_candidate(scores: pd.DataFrame, collision_rate_limit: float) -> int:
     if len(safe):
         return int(safe["normalised_return"].idxmax())
     return int(scores.sort_values(["collisions", "normalised_return"], ascending=[True, False], kind="stable").index[0])
+
+
+def chosen_episode(scores: pd.DataFrame) -> int:
+    """The training episode whose network ``select_model`` made ``model.pt``."""
+    return int(scores.loc[scores["selected"], "episode"].iloc[0])

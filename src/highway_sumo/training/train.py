@@ -29,10 +29,10 @@ from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
-from highway_sumo.training.selection import select_model
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
+from highway_sumo.training.selection import chosen_episode, select_model
 from highway_sumo.training.train_logs import TrainingLoggers
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
@@ -285,7 +285,7 @@ class Trainer:
         if self.training.validation.episodes:
             t0 = time.perf_counter()
             scores = select_model(self.run, progress=self.show_progress)
-            selected = {"model_episodes": int(scores.loc[scores["selected"], "episode"].iloc[0]),
+            selected = {"model_episodes": chosen_episode(scores),
                         "validation_time_s": time.perf_counter() - t0}
         table = read_metrics(self.run.metrics)
         p = self.progress
