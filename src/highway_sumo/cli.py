@@ -89,15 +89,22 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 
 def _cmd_select(args: argparse.Namespace) -> None:
     from highway_sumo.training.run_files import RunFolder
-    from highway_sumo.training.selection import chosen_episode, select_model
+    from highway_sumo.training.selection import select_model
 
     _quiet_torchrl()
     run = RunFolder(args.run)
-    scores = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
-                          progress=not args.no_progress)
-    print(scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
-    print(f"model.pt: the network of episode {chosen_episode(scores)}; "
-          f"the last one in {run.last_model.name}; scores in {run.validation}")
+    selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
+                             ensemble=args.ensemble, check_episodes=args.check_episodes,
+                             progress=not args.no_progress)
+    print(selection.scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    networks = ", ".join(str(e) for e in selection.episodes)
+    what = f"the network of episode {networks}" if len(selection.episodes) == 1 else \
+        f"the mean Q-values of the networks of episodes {networks}"
+    print(f"model.pt: {what}; the last one in {run.last_model.name}; scores in {run.validation}")
+    if selection.check:
+        c = selection.check
+        print(f"model.pt on {c['validation_episodes']} further validation episodes: {c['collisions']} collisions, "
+              f"{c['distance']:.0f} m, normalised return {c['normalised_return']:.2f} ({run.model_validation})")
 
 
 def _cmd_replay(args: argparse.Namespace) -> None:
@@ -164,6 +171,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default: training.validation.episodes of the run)")
     p.add_argument("--collision-rate-limit", type=float, default=None, help="candidates colliding in at most this "
                    "share of the episodes compete on return (default: training.validation.collision_rate_limit)")
+    p.add_argument("--ensemble", type=int, default=None, help="model.pt averages the Q-values of this many of the "
+                   "best candidates (default: training.validation.ensemble)")
+    p.add_argument("--check-episodes", type=int, default=None, help="then drive model.pt on this many further "
+                   "validation seeds (default: training.validation.check_episodes)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_select)
 

@@ -536,7 +536,8 @@ class ValidationConfig(_Section):
     kept as a candidate; after training each candidate drives ``episodes`` validation episodes and
     ``model.pt`` becomes, of the candidates that collide in at most ``collision_rate_limit`` of them,
     the one with the highest mean normalised return (eq. 27); where none is that safe, the one with
-    the fewest collisions (then the highest return). The last network stays in ``model_last.pt``."""
+    the fewest collisions (then the highest return); with ``ensemble`` > 1, the mean of the best few.
+    The last network stays in ``model_last.pt``."""
 
     episodes: Int = Field(0, ge=0, description="validation episodes per candidate; 0 = off (model.pt is the last "
                           "network)")
@@ -545,6 +546,11 @@ class ValidationConfig(_Section):
     collision_rate_limit: float = Field(
         0.0, ge=0, le=1, description="candidates colliding in at most this share of the validation episodes compete "
         "on return; 0: only collision-free ones (with none, the fewest collisions win)")
+    ensemble: Int = Field(1, ge=1, description="model.pt averages the Q-values of this many of the best candidates "
+                          "(ranked as above: within the limit by return, then by fewest collisions); 1: the best one")
+    check_episodes: Int = Field(0, ge=0, description="the chosen model then drives this many further validation "
+                                "episodes, not those it was chosen on: an estimate free of the selection's optimism "
+                                "(train_summary.json, model_validation.json); 0 = none")
 
 
 class TrainingConfig(_Section):

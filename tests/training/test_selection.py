@@ -5,7 +5,10 @@ import json
 
 import pandas as pd
 import pytest
+import torch
 
+from highway_sumo.agents.dqn import build_actor
+from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import load_agent_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.episode import run_episode
@@ -33,7 +36,7 @@ def test_selection_keeps_training_as_it_was_and_picks_the_best_candidate(agent_y
     best = scores.sort_values(["collisions", "normalised_return"], ascending=[True, False]).iloc[0]
     assert bool(best["selected"])
     assert run.model.read_bytes() == run.candidate(int(best["episode"])).read_bytes()
-    assert json.loads(run.summary.read_text())["model_episodes"] == best["episode"]
+    assert json.loads(run.summary.read_text())["model_episodes"] == [best["episode"]]
 
     # the scores are the candidates' own greedy episodes on the validation seeds
     act = greedy_policy(run, run.candidate(6))
@@ -49,6 +52,48 @@ def test_selection_keeps_training_as_it_was_and_picks_the_best_candidate(agent_y
     assert pd.read_csv(run.validation)["validation_episodes"].eq(2).all()
 
 
+def test_an_ensemble_acts_on_the_mean_q_values_and_is_checked_on_further_seeds(agent_yaml, tmp_path):
+    agent, env = load_agent_config(agent_yaml(training={"validation": {"episodes": 2, "every_episodes": 3}}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    scores = pd.read_csv(run.validation)
+    assert list(scores["episode"]) == [3, 6]
+
+    selection = select_model(run, ensemble=2, check_episodes=2)
+    # the scores are reused (same candidates, same episodes), both networks are model.pt's
+    assert selection.scores.drop(columns="selected").equals(scores.drop(columns="selected"))
+    assert sorted(selection.episodes) == [3, 6] and pd.read_csv(run.validation)["selected"].all()
+
+    # the ensemble's Q-values are the mean of its members' Q-values
+    state = torch.load(run.model, weights_only=False)
+    assert state["members"] == 2 and sorted(state["episodes"]) == [3, 6]
+    with HighwaySumoEnv(env) as check:
+        obs, info = check.reset(seed=validation_seeds(1)[0])
+    observation = torch.as_tensor(obs)
+
+    def q_values(path):
+        state = torch.load(path, weights_only=False)
+        actor = build_actor(agent, tuple(state["observation_shape"]), env_spaces(env)[1], state.get("members", 1))
+        actor.load_state_dict(state["actor"])
+        return actor.module[0].module(observation)
+
+    mean = (q_values(run.candidate(3)) + q_values(run.candidate(6))) / 2
+    assert torch.allclose(q_values(run.model), mean)
+
+    # the check drives model.pt on the two validation seeds after the two it was chosen on
+    act = greedy_policy(run)
+    with HighwaySumoEnv(env) as check:
+        episodes = [run_episode(check, act, seed)[0] for seed in validation_seeds(4)[2:]]
+    saved = json.loads(run.model_validation.read_text())
+    assert saved == selection.check and saved["validation_episodes"] == 2
+    assert saved["collisions"] == sum(e["collision"] for e in episodes)
+    assert saved["normalised_return"] == pytest.approx(sum(e["normalised_return"] for e in episodes) / 2)
+
+    # chosen again as one network: model.pt is the best candidate's file, the old check is gone
+    single = select_model(run)
+    assert run.model.read_bytes() == run.candidate(single.episodes[0]).read_bytes()
+    assert single.check is None and not run.model_validation.exists()
+
+
 def test_selection_without_candidates_or_episodes_is_named(agent_yaml, tmp_path):
     agent, env = load_agent_config(agent_yaml())
     run = train(agent, env, tmp_path / "run", progress=False)
@@ -59,7 +104,7 @@ def test_selection_without_candidates_or_episodes_is_named(agent_yaml, tmp_path)
 
 
 def test_the_collision_limit_lets_a_candidate_with_a_few_collisions_win_on_return():
-    from highway_sumo.training.selection import best_candidate
+    from highway_sumo.training.selection import best_candidate, ranked_candidates
 
     scores = pd.DataFrame({"episode": [100, 200, 300, 400], "validation_episodes": 100,
                            "collisions": [0, 1, 2, 0], "normalised_return": [70.0, 80.0, 90.0, 75.0]})
@@ -68,3 +113,6 @@ def test_the_collision_limit_lets_a_candidate_with_a_few_collisions_win_on_retur
     assert scores.loc[best_candidate(scores, 0.02), "episode"] == 300
     unsafe = scores.assign(collisions=[5, 3, 3, 9])
     assert unsafe.loc[best_candidate(unsafe, 0.01), "episode"] == 300  # none within: fewest, then return
+    # an ensemble's members: those within the limit by return, then the others by fewest collisions
+    assert list(scores.loc[ranked_candidates(scores, 0.01), "episode"]) == [200, 400, 100, 300]
+    assert list(unsafe.loc[ranked_candidates(unsafe, 0.03), "episode"]) == [300, 200, 100, 400]

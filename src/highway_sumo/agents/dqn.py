@@ -115,13 +115,30 @@ class ExponentialEGreedy(EGreedyModule):
 ACTION_MASK_KEY = "action_mask"
 
 
-def build_actor(config: AgentConfig, observation_shape: tuple[int, ...], action_spec) -> QValueActor:
+def build_actor(config: AgentConfig, observation_shape: tuple[int, ...], action_spec,
+                members: int = 1) -> QValueActor:
     """The greedy Q-value actor: argmax over the Q-network's outputs (over the meaningful actions
-    only, read from ``action_mask``, with ``dqn.mask_actions``)."""
-    qnet = build_qnet(config.network, observation_shape, int(action_spec.n))
+    only, read from ``action_mask``, with ``dqn.mask_actions``); with ``members`` > 1, over the mean
+    of that many networks' outputs (a selected ensemble, see training/selection.py)."""
+    qnet = build_qnet(config.network, observation_shape, int(action_spec.n), members)
     mask_key = ACTION_MASK_KEY if config.dqn.mask_actions else None
     return QValueActor(qnet, in_keys=["observation"], spec=action_spec, action_space="categorical",
                        action_mask_key=mask_key)
+
+
+def ensemble_actor_state(config: AgentConfig, observation_shape: tuple[int, ...], action_spec,
+                         member_states: list[dict]) -> dict:
+    """The state of ``build_actor(..., members=len(member_states))`` whose networks are those of the
+    single actors ``member_states`` (state dicts of ``build_actor(...)``)."""
+    def qnet(actor: QValueActor) -> torch.nn.Module:
+        return actor.module[0].module  # QValueActor: [TensorDictModule(qnet), QValueModule]
+
+    ensemble = build_actor(config, observation_shape, action_spec, members=len(member_states))
+    for target, state in zip(qnet(ensemble).members, member_states):
+        single = build_actor(config, observation_shape, action_spec)
+        single.load_state_dict(state)
+        target.load_state_dict(qnet(single).state_dict())
+    return ensemble.state_dict()
 
 
 def build_exploration(config: AgentConfig, action_spec) -> EGreedyModule:

@@ -56,6 +56,21 @@ class DuelingQNet(nn.Module):
         return dueling_aggregate(self.value(h), self.advantage(h), self.aggregation)
 
 
-def build_qnet(cfg: NetworkConfig, observation_shape: tuple[int, ...], n_actions: int) -> nn.Module:
+class MeanQNet(nn.Module):
+    """The mean of several networks' Q-values: an ensemble of a run's snapshots (training.validation.ensemble)
+    acts greedily on the average, which smooths the errors any one snapshot makes."""
+
+    def __init__(self, members: list[nn.Module]):
+        super().__init__()
+        self.members = nn.ModuleList(members)
+
+    def forward(self, observation: torch.Tensor) -> torch.Tensor:
+        return torch.stack([member(observation) for member in self.members]).mean(0)
+
+
+def build_qnet(cfg: NetworkConfig, observation_shape: tuple[int, ...], n_actions: int, members: int = 1) -> nn.Module:
+    """The Q-network ``cfg`` describes; with ``members`` > 1, that many of them averaged (MeanQNet)."""
+    if members > 1:
+        return MeanQNet([build_qnet(cfg, observation_shape, n_actions) for _ in range(members)])
     in_features = int(torch.tensor(observation_shape[-2:]).prod())
     return (DuelingQNet if cfg.kind == "dueling" else MlpQNet)(in_features, n_actions, cfg)

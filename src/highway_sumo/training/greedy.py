@@ -20,7 +20,8 @@ def greedy_policy(run: RunFolder, model: Path | None = None) -> Policy:
     model = run.model if model is None else model
     state = run.load(model)
     try:
-        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1])
+        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1],
+                            members=state.get("members", 1))  # several: a selected ensemble
         actor.load_state_dict(state["actor"])
     except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
         first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__

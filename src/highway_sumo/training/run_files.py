@@ -97,6 +97,7 @@ class RunFolder:
     candidates = property(lambda self: self.root / "candidates")  # training.validation: networks to choose from
     validation = property(lambda self: self.root / "validation.csv")  # each candidate's validation scores
     last_model = property(lambda self: self.root / "model_last.pt")  # the last network, where model.pt was chosen
+    model_validation = property(lambda self: self.root / "model_validation.json")  # model.pt on further seeds
 
     def candidate(self, episodes: int) -> Path:
         return self.candidates / f"episode_{episodes:06d}.pt"
@@ -136,8 +137,8 @@ class RunFolder:
 
     def clear(self) -> None:
         """Forget a run: its config, metrics, logs, checkpoint, models, candidates and summary (evaluations stay)."""
-        for path in (self.summary, self.checkpoint, self.model, self.last_model, self.validation, self.metrics,
-                     self.config):
+        for path in (self.summary, self.checkpoint, self.model, self.last_model, self.validation,
+                     self.model_validation, self.metrics, self.config):
             path.unlink(missing_ok=True)
         for folder in (self.root / "logs", self.candidates):
             shutil.rmtree(folder, ignore_errors=True)

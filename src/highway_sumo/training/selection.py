@@ -3,82 +3,134 @@
 During training the greedy network is kept every ``every_episodes`` episodes as a candidate
 (``RUN/candidates/episode_NNNNNN.pt``, the last network among them). Here each candidate drives
 the same validation episodes (seeds 1.5e9 + k: neither training nor test seeds, see seeds.py);
-``model.pt`` becomes, of the candidates colliding in at most ``collision_rate_limit`` of the
-episodes, the one with the highest mean normalised return (eq. 27, the paper's reward without the
-training-only shaping); where none is that safe, the one with the fewest collisions, then the
-highest return. The last network is kept as ``model_last.pt``, every candidate's scores in
-``validation.csv``. The test seeds never take part, so a held-out evaluation of the chosen model
-stays held out.
+candidates colliding in at most ``collision_rate_limit`` of the episodes rank first, by mean
+normalised return (eq. 27, the paper's reward without the training-only shaping), then the others
+by fewest collisions and return. ``model.pt`` becomes the first of that ranking, or with
+``ensemble`` > 1 the mean of the first few's Q-values. With ``check_episodes``, the chosen model
+then drives further validation seeds, not those it was chosen on, for an estimate free of the
+choice's optimism (``model_validation.json``). The last network is kept as ``model_last.pt``,
+every candidate's scores in ``validation.csv`` (reused by a later selection on as many episodes).
+The test seeds never take part, so a held-out evaluation of the chosen model stays held out.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
+
 import pandas as pd
 from tqdm import tqdm
 
+from highway_sumo.agents.dqn import ensemble_actor_state
+from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
 from highway_sumo.seeds import validation_seeds
 from highway_sumo.training.greedy import greedy_policy
-from highway_sumo.training.run_files import RunFolder, RunFolderError
+from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_torch_save, write_json
+
+
+@dataclass(frozen=True)
+class Selection:
+    scores: pd.DataFrame  # one row per candidate (validation.csv); ``selected`` marks model.pt's networks
+    episodes: list[int]  # the training episodes of model.pt's networks, best first
+    check: dict | None  # model.pt on the further validation seeds (check_episodes), or None
 
 
 def select_model(run: RunFolder, episodes: int | None = None, collision_rate_limit: float | None = None,
-                 progress: bool = False) -> pd.DataFrame:
-    """Score every candidate of ``run`` on ``episodes`` validation seeds, make the best one within
-    ``collision_rate_limit`` ``model.pt`` (both default to the run's ``training.validation``);
-    returns the scores."""
+                 ensemble: int | None = None, check_episodes: int | None = None,
+                 progress: bool = False) -> Selection:
+    """Score every candidate of ``run`` on ``episodes`` validation seeds and make the best one within
+    ``collision_rate_limit`` (the mean of the best ``ensemble``) ``model.pt``; every argument left
+    None is the run's ``training.validation``."""
     agent_config, env_config = run.read_config()
     validation = agent_config.training.validation
     episodes = validation.episodes if episodes is None else episodes
     limit = validation.collision_rate_limit if collision_rate_limit is None else collision_rate_limit
+    ensemble = validation.ensemble if ensemble is None else ensemble
+    check_episodes = validation.check_episodes if check_episodes is None else check_episodes
     if not 0 <= limit <= 1:
         raise RunFolderError(f"--collision-rate-limit {limit}: a share of the validation episodes, from 0 to 1")
     if episodes < 1:
         raise RunFolderError(f"model selection needs at least one validation episode (training.validation.episodes "
                              f"of {run.config} is {episodes}; pass --episodes)")
+    if ensemble < 1 or check_episodes < 0:
+        raise RunFolderError(f"--ensemble {ensemble} / --check-episodes {check_episodes}: an ensemble has at least "
+                             "one network, a check at least zero episodes")
     candidates = sorted(run.candidates.glob("episode_*.pt"))
     if not candidates:
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
                              "above 0 to keep them")
+    with HighwaySumoEnv(env_config) as env:
+        scores = _candidate_scores(run, env, candidates, episodes, progress)
+        chosen = ranked_candidates(scores, limit)[:ensemble]
+        scores["selected"] = scores.index.isin(chosen)
+        # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
+        atomic_write_bytes(run.last_model, candidates[-1].read_bytes())
+        if len(chosen) == 1:
+            atomic_write_bytes(run.model, candidates[chosen[0]].read_bytes())
+        else:
+            _write_ensemble(run, [candidates[i] for i in chosen])
+        atomic_write_text(run.validation, scores.to_csv(index=False))
+        check = None
+        run.model_validation.unlink(missing_ok=True)  # a former model.pt's check
+        if check_episodes:
+            seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
+            check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}",
+                     **_score(pd.DataFrame([run_episode(env, greedy_policy(run), s)[0] for s in seeds]))}
+            write_json(run.model_validation, check)
+    return Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
+
+
+def _score(table: pd.DataFrame) -> dict:
+    return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
+            "normalised_return": float(table["normalised_return"].mean()),
+            "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean())}
+
+
+def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path], episodes: int,
+                      progress: bool) -> pd.DataFrame:
+    """Each candidate's scores on the first ``episodes`` validation seeds; those of ``validation.csv``
+    where it scored the same candidates on as many (a candidate's file never changes, SUMO is
+    deterministic: driving them again gives the same numbers)."""
+    numbers = [int(path.stem.split("_")[1]) for path in candidates]
+    if run.validation.exists():
+        saved = pd.read_csv(run.validation)
+        if list(saved["episode"]) == numbers and saved["validation_episodes"].eq(episodes).all():
+            return saved.drop(columns="selected")
     seeds = validation_seeds(episodes)
     rows = []
-    env = HighwaySumoEnv(env_config)
-    try:
-        bar = tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
-                   dynamic_ncols=True)
-        for path in candidates:
+    with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
+              dynamic_ncols=True) as bar:
+        for number, path in zip(numbers, candidates):
             act = greedy_policy(run, path)
-            table = pd.DataFrame([run_episode(env, act, seed)[0] for seed in seeds])
+            rows.append({"episode": number, **_score(pd.DataFrame([run_episode(env, act, s)[0] for s in seeds]))})
             bar.update(episodes)
-            rows.append({"episode": int(path.stem.split("_")[1]), "validation_episodes": episodes,
-                         "collisions": int(table["collision"].sum()),
-                         "normalised_return": float(table["normalised_return"].mean()),
-                         "distance": float(table["distance"].mean()),
-                         "lane_changes": float(table["lane_changes"].mean())})
-        bar.close()
-    finally:
-        env.close()
-    scores = pd.DataFrame(rows)
-    best = best_candidate(scores, limit)
-    scores["selected"] = scores.index == best
-    # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
-    atomic_write_bytes(run.last_model, candidates[-1].read_bytes())
-    atomic_write_bytes(run.model, candidates[best].read_bytes())
-    atomic_write_text(run.validation, scores.to_csv(index=False))
-    return scores
+    return pd.DataFrame(rows)
+
+
+def _write_ensemble(run: RunFolder, members: list[Path]) -> None:
+    """model.pt as one network file whose actor averages the members' Q-values (greedy_policy reads it)."""
+    agent_config, env_config = run.read_config()
+    states = [run.load(path) for path in members]
+    shape = tuple(states[0]["observation_shape"])
+    actor = ensemble_actor_state(agent_config, shape, env_spaces(env_config)[1], [s["actor"] for s in states])
+    atomic_torch_save({"actor": actor, "members": len(states), "episodes": [s["episodes"] for s in states],
+                       "observation_shape": list(shape)}, run.model)
+
+
+def ranked_candidates(scores: pd.DataFrame, collision_rate_limit: float) -> list[int]:
+    """The index of ``scores`` (columns collisions, validation_episodes, normalised_return) best first:
+    the candidates within the collision limit by return, then the others by fewest collisions and return."""
+    safe = scores["collisions"] <= collision_rate_limit * scores["validation_episodes"] + 1e-9
+    ranked = scores.assign(unsafe=~safe, rank_collisions=scores["collisions"].where(~safe, 0))
+    ranked = ranked.sort_values(["unsafe", "rank_collisions", "normalised_return"], ascending=[True, True, False],
+                                kind="stable")
+    return [int(i) for i in ranked.index]
 
 
 def best_candidate(scores: pd.DataFrame, collision_rate_limit: float) -> int:
-    """The index of the chosen row of ``scores`` (columns collisions, validation_episodes,
-    normalised_return): the highest return within the collision limit, else the fewest collisions."""
-    safe = scores[scores["collisions"] <= collision_rate_limit * scores["validation_episodes"] + 1e-9]
-    if len(safe):
-        return int(safe["normalised_return"].idxmax())
-    return int(scores.sort_values(["collisions", "normalised_return"], ascending=[True, False], kind="stable").index[0])
-
-
-def chosen_episode(scores: pd.DataFrame) -> int:
-    """The training episode whose network ``select_model`` made ``model.pt``."""
-    return int(scores.loc[scores["selected"], "episode"].iloc[0])
+    """The index of the chosen row of ``scores``: the highest return within the collision limit, else
+    the fewest collisions."""
+    return ranked_candidates(scores, collision_rate_limit)[0]

@@ -32,7 +32,7 @@ from highway_sumo.seeds import training_episode_index
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
-from highway_sumo.training.selection import chosen_episode, select_model
+from highway_sumo.training.selection import select_model
 from highway_sumo.training.train_logs import TrainingLoggers
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
@@ -284,8 +284,8 @@ class Trainer:
         selected = {}
         if self.training.validation.episodes:
             t0 = time.perf_counter()
-            scores = select_model(self.run, progress=self.show_progress)
-            selected = {"model_episodes": chosen_episode(scores),
+            selection = select_model(self.run, progress=self.show_progress)
+            selected = {"model_episodes": selection.episodes, "model_validation": selection.check,
                         "validation_time_s": time.perf_counter() - t0}
         table = read_metrics(self.run.metrics)
         p = self.progress
