@@ -88,10 +88,17 @@ def test_an_ensemble_acts_on_the_mean_q_values_and_is_checked_on_further_seeds(a
     assert saved["collisions"] == sum(e["collision"] for e in episodes)
     assert saved["normalised_return"] == pytest.approx(sum(e["normalised_return"] for e in episodes) / 2)
 
+    # the run folder describes its model.pt: the settings in config.yaml, the choice in the summary
+    validation = run.read_config()[0].training.validation
+    assert (validation.ensemble, validation.check_episodes) == (2, 2)
+    summary = json.loads(run.summary.read_text())
+    assert sorted(summary["model_episodes"]) == [3, 6] and summary["model_validation"] == saved
+
     # chosen again as one network: model.pt is the best candidate's file, the old check is gone
-    single = select_model(run)
+    single = select_model(run, ensemble=1, check_episodes=0)
     assert run.model.read_bytes() == run.candidate(single.episodes[0]).read_bytes()
     assert single.check is None and not run.model_validation.exists()
+    assert json.loads(run.summary.read_text())["model_episodes"] == single.episodes
 
 
 def test_selection_without_candidates_or_episodes_is_named(agent_yaml, tmp_path):

@@ -9,12 +9,15 @@ by fewest collisions and return. ``model.pt`` becomes the first of that ranking,
 ``ensemble`` > 1 the mean of the first few's Q-values. With ``check_episodes``, the chosen model
 then drives further validation seeds, not those it was chosen on, for an estimate free of the
 choice's optimism (``model_validation.json``). The last network is kept as ``model_last.pt``,
-every candidate's scores in ``validation.csv`` (reused by a later selection on as many episodes).
+every candidate's scores in ``validation.csv`` (reused by a later selection on as many episodes); a
+selection with other settings than the run's writes them into its ``config.yaml``.
 The test seeds never take part, so a held-out evaluation of the chosen model stays held out.
 """
 
 from __future__ import annotations
 
+import json
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +26,7 @@ from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ensemble_actor_state
 from highway_sumo.agents.torchrl_env import env_spaces
+from highway_sumo.config import ValidationConfig
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
@@ -62,6 +66,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     if not candidates:
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
                              "above 0 to keep them")
+    t0 = time.perf_counter()
     with HighwaySumoEnv(env_config) as env:
         scores = _candidate_scores(run, env, candidates, episodes, progress)
         chosen = ranked_candidates(scores, limit)[:ensemble]
@@ -80,7 +85,26 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
             check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}",
                      **_score(pd.DataFrame([run_episode(env, greedy_policy(run), s)[0] for s in seeds]))}
             write_json(run.model_validation, check)
-    return Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
+    selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
+    _record(run, selection, validation.model_copy(update={
+        "episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble, "check_episodes": check_episodes}),
+        time.perf_counter() - t0)
+    return selection
+
+
+def _record(run: RunFolder, selection: Selection, used: ValidationConfig, seconds: float) -> None:
+    """A selection with other settings than the run's (``highway-sumo select ... --ensemble 3``) writes
+    them into its config.yaml, so that the folder describes its model.pt; a finished run's
+    train_summary.json gets the new choice and the time spent (every selection of the run added up)."""
+    agent_config, env_config = run.read_config()
+    if agent_config.training.validation != used:
+        training = agent_config.training.model_copy(update={"validation": used})
+        run.write_config(agent_config.model_copy(update={"training": training}), env_config)
+    if run.summary.exists():  # in training, select_model runs before the summary is written
+        summary = json.loads(run.summary.read_text())
+        summary.update(model_episodes=selection.episodes, model_validation=selection.check,
+                       validation_time_s=summary.get("validation_time_s", 0.0) + seconds)
+        write_json(run.summary, summary)
 
 
 def _score(table: pd.DataFrame) -> dict:
