@@ -1,7 +1,8 @@
 # The best DQN-family configuration found (issue 8): dueling DQN plus the levers of the ablation in
 # docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; the README says why.
 # Until the closing-rate feature it was ablation/ddqn_best_v2.yaml; new since: closing_rate,
-# unsafe_lane_change_cost, 2000 episodes instead of 1000, and the model selection (training.validation).
+# unsafe_lane_change_cost, 2000 episodes instead of 1000, and the model selection (training.validation);
+# until the ensemble it was ablation/ddqn_best_v3.yaml (model.pt the single best network).
 base: ddqn.yaml
 name: ddqn_best
 env:
@@ -26,6 +27,8 @@ dqn:
 training:
   episodes: 2000               # the paper's budget (~21 min a seed here, 3 at once on 2 cores)
   validation:                  # model.pt: of the networks at every 100 episodes, the best on 100 validation seeds
-    episodes: 100              # (~17 min a seed): the highest return among those colliding in at most 1 of 100
+    episodes: 100              # (~17 min a seed): the highest return among those colliding in at most 1 of 100,
     every_episodes: 100
     collision_rate_limit: 0.01
+    ensemble: 5                # averaged with the next four of that ranking (their mean Q-values act)
+    check_episodes: 100        # then model.pt drives 100 further validation seeds (model_validation.json)

@@ -62,6 +62,8 @@ agent:
       episodes: 100
       every_episodes: 100
       collision_rate_limit: 0.01
+      ensemble: 5
+      check_episodes: 100
     loggers:
     - csv
   evaluation:

@@ -128,3 +128,16 @@ def test_a_study_reuses_only_a_run_of_its_own_configuration(agent_yaml, tmp_path
     other = agent.model_copy(update={"dqn": agent.dqn.model_copy(update={"gamma": 0.5})})
     with pytest.raises(RunFolderError, match="holds a run of another configuration than this experiment's smoke"):
         train_job(*data(other))
+
+
+def test_quick_scales_the_model_selection_down(tmp_path):
+    """--quick: the best experiment's selection drives a few validation (and check) episodes, not 100."""
+    from highway_sumo.study.study import StudyPlan
+
+    experiment, methods = load_experiment_config("best")
+    full = StudyPlan(experiment, methods, tmp_path, quick=False).agent("ddqn_best", 0).training.validation
+    quick = StudyPlan(experiment, methods, tmp_path, quick=True).agent("ddqn_best", 0).training
+    assert (full.episodes, full.check_episodes, full.ensemble) == (100, 100, 5)
+    assert quick.validation.episodes == quick.validation.check_episodes == experiment.quick.test_episodes
+    assert quick.validation.every_episodes == 5 and quick.validation.ensemble == 5
+    assert quick.episodes == experiment.quick.episodes

@@ -9,3 +9,5 @@ training:
     episodes: 30
     every_episodes: 100
     collision_rate_limit: 0.0
+    ensemble: 1              # the single best candidate (as in that round), no further check
+    check_episodes: 0

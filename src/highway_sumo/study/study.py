@@ -182,8 +182,10 @@ class StudyPlan:
         if self.quick:
             validation = training.validation  # a model selection, if on, scaled down alike
             if validation.episodes:
-                validation = validation.model_copy(update={"episodes": self.experiment.quick.test_episodes,
-                                                           "every_episodes": 5})
+                quick_episodes = self.experiment.quick.test_episodes
+                validation = validation.model_copy(update={
+                    "episodes": quick_episodes, "every_episodes": 5,
+                    "check_episodes": min(validation.check_episodes, quick_episodes)})
             training = training.model_copy(update={"episodes": self.experiment.quick.episodes,
                                                    "checkpoint_every_episodes": 5, "validation": validation})
         return agent.model_copy(update={"name": method, "training": training})
