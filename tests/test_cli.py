@@ -92,7 +92,8 @@ def test_the_shipped_best_model_drives_a_test_episode(tmp_path, capsys):
 
 
 def test_select_and_model_errors_are_one_line(capsys):
-    """select on a run that kept no candidates or with no network to average, --model of a file the run lacks or of a fixed policy."""
+    """select on a run that kept no candidates or with no network to average, --model of a file the
+    run lacks or of a fixed policy."""
     from pathlib import Path
 
     best = str(Path(__file__).resolve().parents[1] / "models" / "best")
