@@ -26,7 +26,7 @@ from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ensemble_actor_state
 from highway_sumo.agents.torchrl_env import env_spaces
-from highway_sumo.config import ValidationConfig
+from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
@@ -76,7 +76,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         if len(chosen) == 1:
             atomic_write_bytes(run.model, candidates[chosen[0]].read_bytes())
         else:
-            _write_ensemble(run, [candidates[i] for i in chosen])
+            _write_ensemble(run, agent_config, env_config, [candidates[i] for i in chosen])
         atomic_write_text(run.validation, scores.to_csv(index=False))
         check = None
         run.model_validation.unlink(missing_ok=True)  # a former model.pt's check
@@ -86,17 +86,17 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
                      **_score(pd.DataFrame([run_episode(env, greedy_policy(run), s)[0] for s in seeds]))}
             write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
-    _record(run, selection, validation.model_copy(update={
-        "episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble, "check_episodes": check_episodes}),
-        time.perf_counter() - t0)
+    used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
+                                         "check_episodes": check_episodes})
+    _record(run, agent_config, env_config, selection, used, time.perf_counter() - t0)
     return selection
 
 
-def _record(run: RunFolder, selection: Selection, used: ValidationConfig, seconds: float) -> None:
+def _record(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, selection: Selection,
+            used: ValidationConfig, seconds: float) -> None:
     """A selection with other settings than the run's (``highway-sumo select ... --ensemble 3``) writes
     them into its config.yaml, so that the folder describes its model.pt; a finished run's
     train_summary.json gets the new choice and the time spent (every selection of the run added up)."""
-    agent_config, env_config = run.read_config()
     if agent_config.training.validation != used:
         training = agent_config.training.model_copy(update={"validation": used})
         run.write_config(agent_config.model_copy(update={"training": training}), env_config)
@@ -134,9 +134,8 @@ def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path
     return pd.DataFrame(rows)
 
 
-def _write_ensemble(run: RunFolder, members: list[Path]) -> None:
+def _write_ensemble(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, members: list[Path]) -> None:
     """model.pt as one network file whose actor averages the members' Q-values (greedy_policy reads it)."""
-    agent_config, env_config = run.read_config()
     states = [run.load(path) for path in members]
     shape = tuple(states[0]["observation_shape"])
     actor = ensemble_actor_state(agent_config, shape, env_spaces(env_config)[1], [s["actor"] for s in states])
