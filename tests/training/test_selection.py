@@ -111,15 +111,15 @@ def test_selection_without_candidates_or_episodes_is_named(agent_yaml, tmp_path)
 
 
 def test_the_collision_limit_lets_a_candidate_with_a_few_collisions_win_on_return():
-    from highway_sumo.training.selection import best_candidate, ranked_candidates
+    from highway_sumo.training.selection import ranked_candidates
 
     scores = pd.DataFrame({"episode": [100, 200, 300, 400], "validation_episodes": 100,
                            "collisions": [0, 1, 2, 0], "normalised_return": [70.0, 80.0, 90.0, 75.0]})
-    assert scores.loc[best_candidate(scores, 0.0), "episode"] == 400  # collision-free only: the best of 100, 400
-    assert scores.loc[best_candidate(scores, 0.01), "episode"] == 200  # 1 in 100 allowed
-    assert scores.loc[best_candidate(scores, 0.02), "episode"] == 300
+    assert scores.loc[ranked_candidates(scores, 0.0)[0], "episode"] == 400  # collision-free only: the best of 100, 400
+    assert scores.loc[ranked_candidates(scores, 0.01)[0], "episode"] == 200  # 1 in 100 allowed
+    assert scores.loc[ranked_candidates(scores, 0.02)[0], "episode"] == 300
     unsafe = scores.assign(collisions=[5, 3, 3, 9])
-    assert unsafe.loc[best_candidate(unsafe, 0.01), "episode"] == 300  # none within: fewest, then return
+    assert unsafe.loc[ranked_candidates(unsafe, 0.01)[0], "episode"] == 300  # none within: fewest, then return
     # an ensemble's members: those within the limit by return, then the others by fewest collisions
     assert list(scores.loc[ranked_candidates(scores, 0.01), "episode"]) == [200, 400, 100, 300]
     assert list(unsafe.loc[ranked_candidates(unsafe, 0.03), "episode"]) == [300, 200, 100, 400]

@@ -25,6 +25,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ensemble_actor_state
+from highway_sumo.agents.reference import Policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo.env.episode import run_episode
@@ -83,7 +84,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         if check_episodes:
             seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
             check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}",
-                     **_score(pd.DataFrame([run_episode(env, greedy_policy(run), s)[0] for s in seeds]))}
+                     **_score(env, greedy_policy(run), seeds)}
             write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
     used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
@@ -107,7 +108,9 @@ def _record(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, se
         write_json(run.summary, summary)
 
 
-def _score(table: pd.DataFrame) -> dict:
+def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int]) -> dict:
+    """A policy's scores over the greedy episodes of ``seeds``."""
+    table = pd.DataFrame([run_episode(env, act, seed)[0] for seed in seeds])
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
             "normalised_return": float(table["normalised_return"].mean()),
             "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean())}
@@ -129,7 +132,7 @@ def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path
               dynamic_ncols=True) as bar:
         for number, path in zip(numbers, candidates):
             act = greedy_policy(run, path)
-            rows.append({"episode": number, **_score(pd.DataFrame([run_episode(env, act, s)[0] for s in seeds]))})
+            rows.append({"episode": number, **_score(env, act, seeds)})
             bar.update(episodes)
     return pd.DataFrame(rows)
 
@@ -151,9 +154,3 @@ def ranked_candidates(scores: pd.DataFrame, collision_rate_limit: float) -> list
     ranked = ranked.sort_values(["unsafe", "rank_collisions", "normalised_return"], ascending=[True, True, False],
                                 kind="stable")
     return [int(i) for i in ranked.index]
-
-
-def best_candidate(scores: pd.DataFrame, collision_rate_limit: float) -> int:
-    """The index of the chosen row of ``scores``: the highest return within the collision limit, else
-    the fewest collisions."""
-    return ranked_candidates(scores, collision_rate_limit)[0]
