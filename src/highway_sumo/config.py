@@ -126,6 +126,53 @@ class MobilConfig(_Section):
     )
 
 
+class SpeedChange(_Section):
+    """A scripted actor's speed change: from ``at_s`` it moves toward ``speed_mps`` at ``rate_mps2``."""
+
+    at_s: float = Field(ge=0, description="seconds after the start of the episode")
+    speed_mps: float = Field(ge=0, description="the speed it moves to and then holds")
+    rate_mps2: float = Field(gt=0, description="how fast it gets there (braking or accelerating), m/s2")
+
+
+class LaneChangeEvent(_Section):
+    """A scripted actor's lane change: at ``at_s`` it moves to ``lane`` over ``duration_s``, checking
+    nobody (as the ego's own lane changes: lane-change mode 0)."""
+
+    at_s: float = Field(ge=0, description="seconds after the start of the episode")
+    lane: Int = Field(ge=0, description="SUMO lane index it moves to (an adjacent lane)")
+    duration_s: float = Field(1.0, gt=0, le=10, description="the lateral movement takes this long")
+
+
+class ActorConfig(_Section):
+    """One vehicle of a scripted scenario (``traffic.source: scripted``), placed relative to the ego.
+
+    ``driver: scripted`` drives its speed profile and lane changes and reacts to nobody (SUMO's
+    safety off, as a test target on a track); ``driver: idm`` is SUMO's IDM with ``desired_speed_mps``
+    as v0, which brakes for whoever is ahead of it (a vehicle the ego may cut in front of)."""
+
+    id: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$", description="its SUMO id (not 'ego')")
+    lane: Int = Field(ge=0, description="SUMO lane index at the start")
+    position_m: float = Field(description="its front bumper's distance ahead of the ego's front bumper at "
+                              "the start (negative: behind)")
+    speed_mps: float = Field(ge=0, description="speed at the start")
+    driver: Literal["scripted", "idm"] = "scripted"
+    desired_speed_mps: float | None = Field(None, gt=0, description="driver idm: IDM's v0 (null: its start speed)")
+    speed_changes: tuple[SpeedChange, ...] = Field((), description="driver scripted: speed changes, in time order")
+    lane_changes: tuple[LaneChangeEvent, ...] = Field((), description="lane changes, in time order")
+
+    @model_validator(mode="after")
+    def _script(self) -> "ActorConfig":
+        if self.id == "ego":
+            raise ValueError("an actor cannot be called 'ego'")
+        for name in ("speed_changes", "lane_changes"):
+            times = [e.at_s for e in getattr(self, name)]
+            if times != sorted(times):
+                raise ValueError(f"{self.id}: {name} must be in time order")
+        if self.driver == "idm" and self.speed_changes:
+            raise ValueError(f"{self.id}: speed_changes script a scripted actor; an idm actor drives by IDM")
+        return self
+
+
 class TrafficConfig(_Section):
     """Where the surrounding cars start (see sim/traffic.py) and how they drive.
 
@@ -136,10 +183,12 @@ class TrafficConfig(_Section):
     the ego's front with ``vehicles_per_lane`` cars at random bumper gaps (``first_gap_m``, ``gap_m``).
     """
 
-    source: Literal["idm_mobil", "fcd"] = Field(
+    source: Literal["idm_mobil", "fcd", "scripted"] = Field(
         "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
-        "exactly (non-reactive log replay)"
+        "exactly (non-reactive log replay); scripted: the vehicles of actors, placed around the ego and "
+        "driven by their scripts (a critical scenario, see highway_sumo.env.scenarios)"
     )
+    actors: tuple[ActorConfig, ...] = Field((), description="source scripted: the vehicles and their scripts")
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     placement: Literal["highway_env", "per_lane"] = Field(
         "highway_env", description="highway_env: one car after another in random lanes (the paper's simulator); "
@@ -164,6 +213,11 @@ class TrafficConfig(_Section):
     desired_speed_mps: tuple[float, float] | None = Field(
         None, description="IDM v0 drawn per vehicle; null = each keeps its initial speed (as highway-env)"
     )
+    start_at_desired_speed: Bool = Field(
+        False, description="with desired_speed_mps: each car starts at its own desired speed (its offset still "
+        "from the initial_speed_mps draw), instead of braking from a faster start (IDM's free-road term brakes "
+        "hard above v0)"
+    )
     first_gap_m: tuple[float, float] = Field(
         (20.0, 50.0), description="placement per_lane: bumper gap from the ego's front to the first car of each lane"
     )
@@ -175,6 +229,11 @@ class TrafficConfig(_Section):
     def _ranges(self) -> "TrafficConfig":
         if self.source == "fcd" and not self.replay_fcd:
             raise ValueError("replay_fcd must name an FCD file when source is fcd")
+        if self.actors and self.source != "scripted":
+            raise ValueError("actors belong to source scripted")
+        ids = [a.id for a in self.actors]
+        if len(set(ids)) != len(ids):
+            raise ValueError("actors: two actors have the same id")
         if self.placement == "per_lane" and self.vehicles_per_lane is None:
             raise ValueError("placement per_lane needs vehicles_per_lane")
         if self.placement == "highway_env" and self.vehicles_per_lane is not None:
@@ -190,8 +249,9 @@ class TrafficConfig(_Section):
 
 
 class EgoConfig(_Section):
-    driver: Literal["agent", "reference"] = Field(
-        "agent", description="agent: meta-actions drive the ego; reference: IDM + MOBIL drive it (actions ignored)"
+    driver: Literal["agent", "reference", "competent"] = Field(
+        "agent", description="agent: meta-actions drive the ego; reference: IDM + MOBIL drive it (actions ignored); "
+        "competent: a careful and competent human driver in the spirit of UN R157 (competent_driver; actions ignored)"
     )
     initial_speed_mps: tuple[float, float] = (23.0, 25.0)
     max_speed_mps: float = Field(40.0, gt=0)
@@ -231,6 +291,36 @@ class EgoConfig(_Section):
         if self.initial_speed_mps[1] > self.max_speed_mps:
             raise ValueError("initial_speed_mps exceeds max_speed_mps")
         return self
+
+
+class CompetentDriverConfig(_Section):
+    """The careful and competent driver of UN Regulation 157 (Annex 4), as the ego (``ego.driver:
+    competent``): it keeps its lane and its start speed until it perceives a hazard ahead (the leader
+    in its lane, or a car moving into it, closes with a time to collision under ``hazard_ttc_s``, or
+    brakes harder than ``hazard_decel_mps2``), then after ``perception_time_s + reaction_time_s``
+    brakes at up to ``max_decel_mps2`` until it no longer closes in, and follows the leader's speed.
+    It never changes lanes: where it collides, braking alone could not avoid the collision."""
+
+    perception_time_s: float = Field(0.4, ge=0, description="R157: risk perception time")
+    reaction_time_s: float = Field(0.75, ge=0, description="R157: time from perception to braking")
+    max_decel_mps2: float = Field(5.0, gt=0, description="its hardest braking (R157: 0.774 g = 7.6 m/s2; here the "
+                                  "ego's own control range, ego.accel_limit, so that it can do what the ego can)")
+    hazard_ttc_s: float = Field(4.0, gt=0, description="a leader closing faster than this time to collision is a "
+                                "hazard")
+    hazard_decel_mps2: float = Field(2.0, gt=0, description="a leader braking harder than this is a hazard")
+
+    @property
+    def delay_s(self) -> float:
+        return self.perception_time_s + self.reaction_time_s
+
+
+class SafetyMetricsConfig(_Section):
+    """How the safety measures of a critical scenario are taken (sim/safety.py; with measure_safety)."""
+
+    forced_braking_window_s: float = Field(3.0, gt=0, description="after an ego lane change starts, the braking "
+                                           "of its new follower counts as forced by the ego for this long")
+    fault_window_s: float = Field(3.0, gt=0, description="a lane change started this long before a collision "
+                                  "makes the one who changed lane the one at fault")
 
 
 ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate"]
@@ -316,6 +406,8 @@ class EnvConfig(_Section):
     mobil: MobilConfig = MobilConfig()
     traffic: TrafficConfig = TrafficConfig()
     ego: EgoConfig = EgoConfig()
+    competent_driver: CompetentDriverConfig = CompetentDriverConfig()
+    safety_metrics: SafetyMetricsConfig = SafetyMetricsConfig()
     observation: ObservationConfig = ObservationConfig()
     reward: RewardConfig = RewardConfig()
 
@@ -330,7 +422,32 @@ class EnvConfig(_Section):
             raise ValueError("idm.d0_m measured centre to centre must be at least vehicle.length_m")
         if self.ego.max_speed_mps > self.road.speed_limit_mps:
             raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
+        self._check_actors()
         return self
+
+    def _check_actors(self) -> None:
+        """Scripted actors must start on the road, apart from each other and the ego, and change
+        lanes to adjacent lanes only."""
+        lanes, length = self.road.lanes, self.vehicle.length_m
+        ego_front = self.ego.start_position_m + length
+        placed = [("the ego", self.ego_start_lane, 0.0)]
+        for a in self.traffic.actors:
+            front = ego_front + a.position_m
+            if not length <= front <= self.road.length_m:
+                raise ValueError(f"traffic.actors {a.id}: position_m {a.position_m:g} puts it off the road (its "
+                                 f"front at {front:g} m of {self.road.length_m:g}; raise ego.start_position_m)")
+            lane = a.lane
+            if lane >= lanes:
+                raise ValueError(f"traffic.actors {a.id}: lane {lane} does not exist on a {lanes}-lane road")
+            for other, other_lane, other_pos in placed:
+                if other_lane == lane and abs(other_pos - a.position_m) < length:
+                    raise ValueError(f"traffic.actors {a.id} overlaps {other} at the start (lane {lane})")
+            placed.append((a.id, lane, a.position_m))
+            for change in a.lane_changes:
+                if change.lane >= lanes or abs(change.lane - lane) != 1:
+                    raise ValueError(f"traffic.actors {a.id}: a lane change from lane {lane} to {change.lane} is "
+                                     "not to an adjacent lane of the road")
+                lane = change.lane
 
     def to_yaml(self) -> str:
         """Every key as YAML, readable back by ``load_config`` (or ``config=`` of the env)."""
@@ -402,7 +519,7 @@ def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]
     return out
 
 
-def _format_error(err: ValidationError, source: str) -> str:
+def format_validation_error(err: ValidationError, source: str) -> str:
     lines = []
     for e in err.errors():
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
@@ -419,7 +536,7 @@ def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides"
     try:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:
-        raise ConfigError(_format_error(err, source)) from None
+        raise ConfigError(format_validation_error(err, source)) from None
 
 
 # The configs shipped with the package (in the source tree, a link to the repository's configs/).
@@ -553,6 +670,23 @@ class ValidationConfig(_Section):
                                 "(train_summary.json, model_validation.json); 0 = none")
 
 
+class ScenarioMixConfig(_Section):
+    """Training on random traffic mixed with sampled critical scenarios (configs/scenarios/): each
+    training episode is, with probability ``share`` (drawn from its seed), a sample of one of
+    ``scenarios`` (chosen from the seed too), the sample index being the episode's seed, so no
+    training sample is one that ``highway-sumo scenarios`` tests (those start at index 0)."""
+
+    share: float = Field(0.0, ge=0, le=1, description="the share of training episodes that are critical "
+                         "scenarios; 0 = random traffic only")
+    scenarios: tuple[str, ...] = Field((), description="shipped scenario names (or YAML paths) to draw from")
+
+    @model_validator(mode="after")
+    def _named(self) -> "ScenarioMixConfig":
+        if self.share > 0 and not self.scenarios:
+            raise ValueError("share > 0 needs at least one scenario in scenarios")
+        return self
+
+
 class TrainingConfig(_Section):
     episodes: Int = Field(2000, ge=1)
     seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
@@ -575,6 +709,7 @@ class TrainingConfig(_Section):
         "always run on the CPU"
     )
     validation: ValidationConfig = ValidationConfig()
+    scenario_mix: ScenarioMixConfig = ScenarioMixConfig()
     loggers: tuple[Literal["csv", "tensorboard", "wandb"], ...] = Field(
         ("csv",), description="torchrl loggers of each episode's scalars, in RUN/logs, beside metrics.csv"
     )
@@ -622,7 +757,7 @@ def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, 
     try:
         agent = AgentConfig.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(_format_error(err, str(path))) from None
+        raise ConfigError(format_validation_error(err, str(path))) from None
     env_path = None if agent.env.config is None else (path.parent / agent.env.config)
     env = load_config(env_path, **agent.env.overrides)
     return agent, env
@@ -672,6 +807,6 @@ def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str
     try:
         experiment = ExperimentConfig.model_validate(load_yaml(path))
     except ValidationError as err:
-        raise ConfigError(_format_error(err, str(path))) from None
+        raise ConfigError(format_validation_error(err, str(path))) from None
     methods = {name: load_agent_config(path.parent / agent) for name, agent in experiment.methods.items()}
     return experiment, methods

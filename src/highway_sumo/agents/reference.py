@@ -1,4 +1,5 @@
-"""Fixed policies: the paper's reference model, and two baselines (always IDLE, uniformly random).
+"""Fixed policies: the paper's reference model, R157's competent driver, and two baselines (always
+IDLE, uniformly random).
 
 The reference model is the ego driven by IDM + MOBIL with the traffic's parameters (paper Fig. 3).
 Its upper level lives in the simulation (sim/simulation.py, ``ego.driver: reference``) because IDM
@@ -17,13 +18,16 @@ from highway_sumo.env.actions import MetaAction
 Policy = Callable[[np.ndarray, dict], int]
 
 REFERENCE_OVERRIDES = {"ego.driver": "reference"}
-FIXED_POLICIES = ("reference", "idle", "random")
+COMPETENT_OVERRIDES = {"ego.driver": "competent"}  # UN R157's careful and competent driver (sim/ego_driver.py)
+FIXED_POLICIES = ("reference", "competent", "idle", "random")
 
 
 def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
     if name == "reference":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(REFERENCE_OVERRIDES)
+    if name == "competent":
+        return (lambda obs, info: int(MetaAction.IDLE)), dict(COMPETENT_OVERRIDES)
     if name == "idle":
         return (lambda obs, info: int(MetaAction.IDLE)), {}
     if name == "random":

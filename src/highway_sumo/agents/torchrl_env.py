@@ -16,7 +16,7 @@ from torchrl.envs import GymWrapper
 from torchrl.envs.gym_like import default_info_dict_reader
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY
-from highway_sumo.config import EnvConfig
+from highway_sumo.config import EnvConfig, ScenarioMixConfig
 from highway_sumo.env.actions import N_ACTIONS
 from highway_sumo.env.observation import Observer
 from highway_sumo.seeds import training_seed
@@ -68,12 +68,17 @@ class SeededEpisodes(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
-def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0):
-    """One worker's env (module-level, so that spawned worker processes can pickle it)."""
+def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0,
+                      scenario_mix: dict | None = None):
+    """One worker's env (module-level, so that spawned worker processes can pickle it); with a
+    ``scenario_mix`` share, some of its episodes are critical scenarios (env/scenario_mix.py)."""
     from highway_sumo.env.highway_env import HighwaySumoEnv
+    from highway_sumo.env.scenario_mix import ScenarioMix
 
     config = EnvConfig.model_validate(env_config)
-    env = SeededEpisodes(HighwaySumoEnv(config), training_seed(run_seed, worker, workers, start_episode), workers)
+    mix = ScenarioMixConfig.model_validate(scenario_mix or {})
+    inner = ScenarioMix(config, mix) if mix.share > 0 else HighwaySumoEnv(config)
+    env = SeededEpisodes(inner, training_seed(run_seed, worker, workers, start_episode), workers)
     wrapped = GymWrapper(env, categorical_action_encoding=True)
     wrapped.set_info_dict_reader(InfoReader())
     return wrapped

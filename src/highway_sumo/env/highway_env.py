@@ -6,7 +6,8 @@ terminates on an ego collision or arrival, and is truncated after ``episode_s`` 
 
 With ``ego.driver: reference`` the paper's reference model (IDM + MOBIL, same parameters as the
 traffic) drives the ego and the action passed to ``step`` is ignored; ``info["action"]`` then
-records the meta-action that matches what the reference did, so both compare one to one.
+records the meta-action that matches what the reference did, so both compare one to one. The same
+holds for ``ego.driver: competent`` (UN R157's careful and competent driver, sim/ego_driver.py).
 """
 
 from __future__ import annotations
@@ -41,8 +42,10 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
 
     def __init__(self, config: EnvConfig | dict | str | Path | None = None, fcd_output: str | Path | None = None,
-                 render_mode: str | None = None, **overrides: Any):
-        EzPickle.__init__(self, config, fcd_output, render_mode, **overrides)
+                 render_mode: str | None = None, measure_safety: bool = False, **overrides: Any):
+        """``measure_safety``: measure a critical scenario's criteria at every simulation step
+        (sim/safety.py) into ``info["safety"]``; off by default, since it reads every vehicle each step."""
+        EzPickle.__init__(self, config, fcd_output, render_mode, measure_safety, **overrides)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame), "
                               "'human' (sumo-gui, through TraCI) or None")
@@ -54,8 +57,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         else:
             config = load_config(config, **overrides)
         self.config = config
-        # Chosen once: the reference model drives (actions ignored) or the meta-actions do.
-        self.reference_drives = config.ego.driver == "reference"
+        # Chosen once: a built-in driver (the reference model, the competent driver) drives and the
+        # actions are ignored, or the meta-actions drive.
+        self.built_in_driver = config.ego.driver != "agent"
         self.observer = Observer(config)
         self.observation_space = self.observer.space
         self.action_space = gym.spaces.Discrete(N_ACTIONS)
@@ -67,7 +71,8 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
         # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
         self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output,
-                                                               gui=render_mode == "human")
+                                                               gui=render_mode == "human",
+                                                               measure_safety=measure_safety)
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
@@ -99,7 +104,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                                "failed reset)")
         speed_before = sim.ego_speed()
         risky_lanes = self._risky_lanes  # as they were when the action was chosen
-        if self.reference_drives:
+        if self.built_in_driver:
             executed = None
         else:
             executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
@@ -165,7 +170,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         whose entry would cost ``reward.unsafe_lane_change_cost``."""
         safety = self.config.ego.lane_change_safety
         costs = self.config.reward.unsafe_lane_change_cost > 0
-        if self.reference_drives or not self._running or (safety == "none" and not costs):
+        if self.built_in_driver or not self._running or (safety == "none" and not costs):
             self._unsafe_lanes = self._risky_lanes = frozenset()
             return
         refused_by_mobil, unsafe = self._simulation().unsafe_ego_lanes()
@@ -175,7 +180,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""
         sim = self._simulation()
-        if self.reference_drives:
+        if self.built_in_driver:
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()
         return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane(),
@@ -199,14 +204,14 @@ class HighwaySumoEnv(gym.Env, EzPickle):
               arrival_bonus: float = 0.0, shaping: float = 0.0) -> dict:
         sim = self._simulation()
         c = result.collision
-        return {
+        info = {
             "seed": self._episode_seed,  # the reset seed of this episode (-1: reset without one)
             "time": sim.time,
             "speed": sim.ego_speed(),
             "mean_speed": sim.ego_mean_speed(),  # time average since reset
             "lane": sim.ego_lane(),
             "distance": sim.ego_distance(),
-            "target_lane": sim.target_lane if self.reference_drives else self.upper.lane,
+            "target_lane": sim.target_lane if self.built_in_driver else self.upper.lane,
             "target_speed": self.upper.target_speed,
             "action": -1 if executed is None else int(executed),  # -1: no action yet (reset)
             "action_mask": self.action_mask(),
@@ -224,6 +229,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                 "lane": 0.0 if terms is None else terms.lane,
             },
         }
+        if sim.safety is not None:
+            info["safety"] = sim.safety.record.as_dict()  # since reset
+        return info
 
 
 def make_registered(**kwargs: Any) -> gym.Wrapper:

@@ -4,7 +4,9 @@
   level's P control on speed (sim/ego.py); with ``ego.longitudinal_safety: idm`` never harder than
   IDM would accelerate behind the ego's leaders (beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
-  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes).
+  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes);
+- :class:`CompetentDriver`: UN R157's careful and competent human driver (``competent_driver``):
+  its lane and start speed until a hazard ahead, then after a reaction time braking up to a limit.
 """
 
 from __future__ import annotations
@@ -70,5 +72,49 @@ class ReferenceDriver:
         return target_lane, self.low.clip_accel(accel)
 
 
+class CompetentDriver:
+    """Keeps its lane and its start speed; a leader in its lane (or a car moving into it) that closes
+    with a time to collision under ``hazard_ttc_s``, or brakes harder than ``hazard_decel_mps2``, is a
+    hazard; ``perception_time_s + reaction_time_s`` later it brakes at ``max_decel_mps2`` while it still
+    closes in (or is nearer than the minimum gap), then follows the leader's speed, never above its own."""
+
+    needs_snapshot = True
+
+    def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
+        self.params = config.competent_driver
+        self.low = low
+        self.accel_limit = config.ego.accel_limit
+        self.min_gap = config.min_gap_m
+        self.delay_steps = round(self.params.delay_s / config.simulation.step_s)
+        self.cruise_speed = 0.0
+        self.hazard_step: int | None = None
+
+    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        if sim.step_index == 0:  # a new episode
+            self.cruise_speed, self.hazard_step = speed, None
+        ego = snap.by_id[EGO_ID]
+        leader = snap.leader(ego.lane, ego.position, exclude=EGO_ID)
+        target = self.cruise_speed
+        accel = None
+        if leader is not None:
+            gap = snap.gap(ego, leader)
+            closing = speed - leader.speed
+            ttc = gap / closing if closing > 0 else float("inf")
+            if self.hazard_step is None and (ttc < self.params.hazard_ttc_s or
+                                             sim.traci.vehicle.getAcceleration(leader.id) < -self.params.hazard_decel_mps2):
+                self.hazard_step = sim.step_index
+            if self.hazard_step is not None and sim.step_index - self.hazard_step >= self.delay_steps:
+                if closing > 0 or gap < self.min_gap:
+                    accel = -self.params.max_decel_mps2
+                target = min(target, leader.speed)
+        if accel is None:
+            accel = self.low.speed_accel(speed, target)
+        return ego.lane, min(self.accel_limit, max(-self.params.max_decel_mps2, accel))
+
+
 def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel) -> EgoDriver:
-    return ReferenceDriver(config, mobil, low) if config.ego.driver == "reference" else AgentDriver(config, mobil, low)
+    if config.ego.driver == "reference":
+        return ReferenceDriver(config, mobil, low)
+    if config.ego.driver == "competent":
+        return CompetentDriver(config, mobil, low)
+    return AgentDriver(config, mobil, low)

@@ -22,6 +22,7 @@ from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
@@ -76,8 +77,11 @@ class VehicleTable:
 
 
 class HighwaySimulation:
-    def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False):
+    def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False,
+                 measure_safety: bool = False):
         self.config = config
+        # Off by default: it reads every vehicle at every step (a critical scenario's measures).
+        self.safety = SafetyMonitor(config) if measure_safety else None
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
         self.session = SumoSession(config.sumo.backend, gui=gui)
@@ -99,11 +103,14 @@ class HighwaySimulation:
         self.step_index = 0
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
+        self.lane_change_starts: dict[str, list[int]] = {}  # per vehicle, the steps its lane changes began
         self.traffic_plan: list[SpawnedVehicle] = []
         self.target_lane = 0
         self.target_speed = 0.0
         self.ego_start = 0.0
         self.ego_speed_sum = 0.0  # over simulation steps since reset, for the time-averaged speed
+        if self.safety is not None:
+            self.safety.reset()
 
     # ----------------------------------------------------------------------------- reset
     def fcd_path(self, seed: int | None) -> Path | None:
@@ -226,9 +233,18 @@ class HighwaySimulation:
     def set_ego_targets(self, target_lane: int, target_speed: float) -> None:
         self.target_lane, self.target_speed = target_lane, target_speed
 
-    def start_lane_change(self, vid: str, from_lane: int, to_lane: int) -> None:
-        self.traci.vehicle.changeLane(vid, to_lane, self.config.simulation.lane_change_duration_s)
-        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.lane_change_steps)
+    def start_lane_change(self, vid: str, from_lane: int, to_lane: int, duration_s: float | None = None) -> None:
+        """A lane change of ``duration_s`` (default ``simulation.lane_change_duration_s``; another needs the
+        vehicle's lateral speed limit set to match, as scripted actors do)."""
+        sim = self.config.simulation
+        duration_s = sim.lane_change_duration_s if duration_s is None else duration_s
+        self.traci.vehicle.changeLane(vid, to_lane, duration_s)
+        steps = self.config.lane_change_steps if duration_s == sim.lane_change_duration_s else \
+            math.ceil(duration_s / sim.step_s - 1e-9)
+        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + steps)
+        self.lane_change_starts.setdefault(vid, []).append(self.step_index)
+        if vid == EGO_ID and self.safety is not None:
+            self.safety.lane_change_started(self.step_index, to_lane)
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
@@ -253,12 +269,22 @@ class HighwaySimulation:
             out.steps += 1
             out.accelerations.append(accel)
             out.collision = self._ego_collision()
+            if self.safety is not None:
+                self._measure_safety(out.collision)
             if out.collision is not None:
                 break
             if v.getLanePosition(EGO_ID) >= destination:
                 out.arrived = True
                 break
         return out
+
+    def _measure_safety(self, collision: Collision | None) -> None:
+        changing = self.maneuvers.get(EGO_ID)
+        self.safety.observe(self.snapshot(), self.step_index, self.traci.vehicle,
+                            changing.to_lane if changing else None)
+        if collision is not None:
+            self.safety.collided(collision.kind, collision.ego_is_collider, self.step_index,
+                                 self.lane_change_starts.get(collision.partner, []))
 
     def _ego_collision(self) -> Collision | None:
         sim = self.traci.simulation

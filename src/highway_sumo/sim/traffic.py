@@ -56,7 +56,8 @@ def _place_like_highway_env(config: EnvConfig, rng: np.random.Generator, ego: Eg
     length the offsets between consecutive cars are the same. About one car in three lands in the
     lane of the car placed just before it, about 18 m bumper to bumper, where IDM brakes
     at its limit; with ``safe_start`` such a car moves forward to the gap at which its follower's IDM
-    deceleration is exactly b (ours, not highway-env's: its starts brake at ACC_MAX).
+    deceleration is exactly b, or b more than the follower's free-road braking where it drives faster
+    than it wants (ours, not highway-env's: its starts brake at ACC_MAX).
     """
     traffic, lanes, length = config.traffic, config.road.lanes, config.vehicle.length_m
     idm = Idm(config)
@@ -71,10 +72,16 @@ def _place_like_highway_env(config: EnvConfig, rng: np.random.Generator, ego: Eg
         front = front + offset * rng.uniform(*traffic.spacing_jitter)
         desired = speed if traffic.desired_speed_mps is None else rng.uniform(*traffic.desired_speed_mps)
         slot = int(rng.integers(config.mobil.decision_slots))
+        if traffic.start_at_desired_speed:
+            speed = desired
         follower = last_in_lane.get(lane)
         if traffic.safe_start and follower is not None:
             f_front, f_speed, f_desired = follower
-            gap = idm.gap_for_acceleration(f_speed, f_desired, speed, -config.idm.b)
+            # A follower faster than its own desired speed brakes on a free road already (IDM's free
+            # term); the leader may then add b to that braking, where asking for b in all would need an
+            # endless gap (traffic.desired_speed_mps below the initial speeds).
+            target = min(-config.idm.b, idm.acceleration(f_speed, f_desired) - config.idm.b)
+            gap = idm.gap_for_acceleration(f_speed, f_desired, speed, target)
             front = max(front, f_front + length + gap)
         vehicles.append(SpawnedVehicle(f"car{k}", lane, front, speed, desired, slot))
         last_in_lane[lane] = (front, speed, desired)
@@ -93,6 +100,7 @@ def _place_per_lane(config: EnvConfig, rng: np.random.Generator, ego_position: f
             speed = rng.uniform(*traffic.initial_speed_mps)
             desired = speed if traffic.desired_speed_mps is None else rng.uniform(*traffic.desired_speed_mps)
             slot = int(rng.integers(config.mobil.decision_slots))
+            speed = desired if traffic.start_at_desired_speed else speed
             vehicles.append(SpawnedVehicle(f"car{lane}_{k}", lane, front, speed, desired, slot))
     return vehicles
 

@@ -4,7 +4,8 @@ Two sources behind one interface (:class:`TrafficSource`):
 - :class:`PlannedTraffic`: cars drawn from the episode's random stream (sim/traffic.py), driven by
   SUMO's IDM, changing lanes by our MOBIL on its decision schedule (or by SUMO's LC2013);
 - ``RecordedTraffic`` (sim/recorded_traffic.py): the cars of a recorded FCD episode, told every
-  recorded speed and lane change.
+  recorded speed and lane change;
+- ``ScriptedTraffic`` (sim/scripted_traffic.py): the few actors of a critical scenario, each on its script.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.recorded_traffic import RecordedTraffic
+from highway_sumo.sim.scripted_traffic import ScriptedTraffic
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import (
     LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, EgoStart, SpawnedVehicle, plan_traffic,
@@ -77,6 +79,8 @@ class PlannedTraffic:
 
 
 def make_traffic_source(config: EnvConfig, mobil: Mobil) -> TrafficSource:
+    if config.traffic.source == "scripted":
+        return ScriptedTraffic(config)
     if config.traffic.source == "fcd":
         return RecordedTraffic(config.traffic.replay_fcd, config.simulation.step_s,
                                config.simulation.lane_change_duration_s)

@@ -98,13 +98,14 @@ class EpisodeTracker:
         return finished
 
 
-def make_training_envs(env_data: dict, run_seed: int, workers: int, start_index: list[int]):
+def make_training_envs(env_data: dict, run_seed: int, workers: int, start_index: list[int],
+                       scenario_mix: dict | None = None):
     """The training environments: one in this process, or a ParallelEnv of ``workers`` processes
     (libsumo allows one simulation per process). Module-level, so that a collector process can
     build them from a pickled partial."""
     from torchrl.envs import ParallelEnv
 
-    factories = [functools.partial(make_training_env, env_data, run_seed, w, workers, start_index[w])
+    factories = [functools.partial(make_training_env, env_data, run_seed, w, workers, start_index[w], scenario_mix)
                  for w in range(workers)]
     return factories[0]() if workers == 1 else ParallelEnv(workers, factories)
 
@@ -117,7 +118,7 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     tr = agent_config.training
     frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
     make_envs = functools.partial(make_training_envs, env_config.model_dump(mode="json"), tr.seed, tr.workers,
-                                  list(start_index))
+                                  list(start_index), tr.scenario_mix.model_dump(mode="json"))
     device = agent.loss_device
     # The environments run on the CPU; a policy on a GPU gets and returns its data through the collector.
     devices = {} if device.type == "cpu" else {"policy_device": device, "env_device": "cpu", "storing_device": "cpu"}

@@ -1,0 +1,266 @@
+"""Critical scenarios: logical scenarios (parameter ranges) that a seed turns into concrete ones.
+
+A logical scenario (``configs/scenarios/NAME.yaml``) names a family, the ranges of its parameters,
+its duration and its pass criteria. ``sample(scenario, k)`` draws the parameters of sample ``k``
+from a stream of its own (the scenario's name and ``k``), so every sample replays exactly, and the
+family's builder below turns them into env overrides: scripted actors around the ego (sim/
+scripted_traffic.py), or, for ``mixed_speeds``, planned traffic whose drivers want different speeds.
+
+The families follow UN R157 (ALKS: cut-in, cut-out, decelerating leader), Euro NCAP's car-to-car
+rear tests (stationary and braking targets) and CARLA ScenarioRunner / CommonRoad (parameterised
+scenarios with pass criteria). Positions are bumper gaps ahead of the ego (negative: behind) at the
+start; the ego starts in the middle lane at ``EGO_START_M`` along the road, so actors fit behind it.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, format_validation_error, load_yaml
+from highway_sumo.errors import ConfigError
+
+EGO_START_M = 300.0  # the ego's start along the road: room for actors behind it
+EGO_LANE = 1  # the middle lane of three, so that either side can be used
+SCENARIO_DIR = PACKAGED_CONFIGS / "scenarios"
+
+Family = Literal["decelerating_leader", "cut_in", "cut_out", "stopped_vehicle", "fast_approach", "queue_end",
+                 "mixed_speeds"]
+
+
+class Criteria(BaseModel):
+    """A sample passes when none of these is violated (a null threshold is reported, not judged)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    collision: bool = Field(True, description="an ego collision fails the sample, whoever was at fault")
+    min_ttc_s: float | None = Field(1.0, gt=0, description="the ego's time to collision with the vehicle ahead "
+                                    "must stay at or above this")
+    min_gap_m: float | None = Field(2.0, ge=0, description="the bumper gap to the vehicle ahead must stay at or "
+                                    "above this")
+    max_forced_braking_mps2: float | None = Field(3.0, gt=0, description="a vehicle the ego moved in front of "
+                                                  "must not brake harder than this (R157 5.2.5: 3 m/s2)")
+    max_ego_braking_mps2: float | None = Field(None, gt=0, description="the ego's hardest braking (null: reported "
+                                               "only; the ego's control range bounds it at ego.accel_limit)")
+    min_progress_m: float | None = Field(50.0, ge=0, description="the ego must travel at least this far (a driver "
+                                         "that stands still is not safe, only stopped)")
+
+
+class LogicalScenario(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    name: str
+    family: Family
+    description: str = ""
+    duration_s: float = Field(20.0, gt=0)
+    parameters: dict[str, Any] = Field(
+        default_factory=dict, description="name -> [low, high] (uniform) or {choices: [...]} (one of them)")
+    criteria: Criteria = Criteria()
+
+    @model_validator(mode="after")
+    def _parameters(self) -> "LogicalScenario":
+        needed = set(PARAMETERS[self.family])
+        given = set(self.parameters)
+        if needed - given or given - needed:
+            raise ValueError(f"family {self.family} takes the parameters {sorted(needed)}; missing "
+                             f"{sorted(needed - given)}, unknown {sorted(given - needed)}")
+        for key, spec in self.parameters.items():
+            if isinstance(spec, dict):
+                if set(spec) != {"choices"} or not isinstance(spec["choices"], list) or not spec["choices"]:
+                    raise ValueError(f"parameters.{key}: expected {{choices: [...]}} with at least one choice")
+            elif not (isinstance(spec, list) and len(spec) == 2 and all(isinstance(x, (int, float))
+                                                                         and not isinstance(x, bool) for x in spec)
+                      and spec[0] <= spec[1]):
+                raise ValueError(f"parameters.{key}: expected [low, high] numbers with low <= high, or {{choices: "
+                                 "[...]}}")
+        return self
+
+
+@dataclass(frozen=True)
+class ConcreteScenario:
+    """One sample: the parameters drawn, and what the env needs to play it."""
+
+    name: str
+    family: str
+    index: int
+    parameters: dict[str, Any]
+    overrides: dict[str, Any]  # env overrides: traffic, ego start, episode length
+    criteria: Criteria
+
+    @property
+    def seed(self) -> int:
+        """The env's reset seed (only SUMO's own seed and, for mixed_speeds, the traffic draw)."""
+        return SCENARIO_SEED_BASE + self.index
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}_{self.index:04d}"
+
+
+SCENARIO_SEED_BASE = 2_000_000_000  # reset seeds of the samples: outside training, test and validation
+
+
+def _draw(rng: np.random.Generator, spec: Any) -> Any:
+    if isinstance(spec, dict):
+        choices = spec["choices"]
+        return choices[int(rng.integers(len(choices)))]
+    low, high = spec
+    return float(rng.uniform(low, high))
+
+
+def sample(scenario: LogicalScenario, index: int) -> ConcreteScenario:
+    """Sample ``index`` of ``scenario``: parameters drawn in the order of the family's list, from a
+    stream that depends on the scenario's name and the index only."""
+    if index < 0:
+        raise ConfigError(f"sample index {index}: must be >= 0")
+    rng = np.random.default_rng([zlib.crc32(scenario.name.encode()), index])
+    params = {key: _draw(rng, scenario.parameters[key]) for key in PARAMETERS[scenario.family]}
+    overrides = BUILDERS[scenario.family](params)
+    overrides.setdefault("simulation", {})["episode_s"] = scenario.duration_s
+    return ConcreteScenario(scenario.name, scenario.family, index, params, overrides, scenario.criteria)
+
+
+def scenario_config(base: EnvConfig, concrete: ConcreteScenario, **overrides: Any) -> EnvConfig:
+    """``base`` (a policy's own env config: its observation and controller) playing ``concrete``."""
+    from highway_sumo.config import make_config
+
+    data = base.model_dump(mode="json")
+    data["traffic"] = EnvConfig().traffic.model_dump(mode="json")  # the scenario's traffic, not the base's
+    return make_config(data, source=f"scenario {concrete.label}", **concrete.overrides, **overrides)
+
+
+# ----------------------------------------------------------------------------------- loading
+def scenario_names() -> list[str]:
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def load_scenario(name_or_path: str | Path) -> LogicalScenario:
+    """A shipped scenario by name (``cut_in``) or a YAML path."""
+    path = Path(name_or_path)
+    if not path.exists() and path.suffix not in (".yaml", ".yml"):
+        path = SCENARIO_DIR / f"{name_or_path}.yaml"
+        if not path.exists():
+            raise ConfigError(f"{name_or_path!r} is neither a scenario file nor a shipped scenario "
+                              f"({', '.join(scenario_names())})")
+    data = load_yaml(path)
+    data.setdefault("name", path.stem)
+    try:
+        return LogicalScenario.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, str(path))) from None
+
+
+def load_scenarios(names: list[str] | None = None) -> list[LogicalScenario]:
+    """The named scenarios, or every shipped one."""
+    return [load_scenario(n) for n in (names or scenario_names())]
+
+
+# ----------------------------------------------------------------------------------- families
+def _actor(id: str, lane: int, gap: float, speed: float, length: float = 5.0, **script: Any) -> dict:
+    """An actor whose rear bumper is ``gap`` ahead of the ego's front (negative: its front is -gap behind
+    the ego's back)."""
+    position = gap + length if gap >= 0 else gap - length
+    return {"id": id, "lane": lane, "position_m": position, "speed_mps": speed, **script}
+
+
+def _ego(speed: float) -> dict:
+    return {"initial_speed_mps": [speed, speed], "start_position_m": EGO_START_M, "start_lane": EGO_LANE}
+
+
+def _neighbours(count: int, speed: float, offsets: tuple[float, ...] = (-12.0, 14.0)) -> list[dict]:
+    """``count`` (0-2) IDM cars beside the ego, one per adjacent lane, so a lane change is not free."""
+    lanes = (EGO_LANE + 1, EGO_LANE - 1)
+    return [{"id": f"side{k}", "lane": lanes[k], "position_m": offsets[k], "speed_mps": speed, "driver": "idm"}
+            for k in range(int(count))]
+
+
+def _decelerating_leader(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    lead = _actor("leader", EGO_LANE, p["time_gap_s"] * v, v,
+                  speed_changes=[{"at_s": p["brake_at_s"], "speed_mps": p["final_speed_mps"],
+                                  "rate_mps2": p["deceleration_mps2"]}])
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [lead, *_neighbours(p["neighbours"], v)]}}
+
+
+def _cut_in(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    v_cut = max(0.0, v - p["speed_difference_mps"])
+    lane = EGO_LANE + (1 if p["side"] == "left" else -1)
+    # where it must start for its rear to be cut_in_gap_m ahead of the ego's front when it starts moving
+    # over, the ego keeping its speed meanwhile
+    gap0 = p["cut_in_gap_m"] + (v - v_cut) * p["start_s"]
+    cutter = _actor("cutter", lane, gap0, v_cut, lane_changes=[{"at_s": p["start_s"], "lane": EGO_LANE,
+                                                                "duration_s": p["lateral_duration_s"]}])
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [cutter]}}
+
+
+def _cut_out(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    lane = EGO_LANE + (1 if p["side"] == "left" else -1)
+    gap = p["leader_gap_m"]
+    leader = _actor("leader", EGO_LANE, gap, v, lane_changes=[{"at_s": p["cut_out_at_s"], "lane": lane,
+                                                               "duration_s": p["lateral_duration_s"]}])
+    v_obstacle = p["obstacle_speed_mps"]
+    # its rear is obstacle_beyond_leader_m ahead of the leader's front when the leader moves out
+    beyond = gap + 5.0 + p["obstacle_beyond_leader_m"] + (v - v_obstacle) * p["cut_out_at_s"]
+    obstacle = _actor("obstacle", EGO_LANE, beyond, v_obstacle)
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [leader, obstacle]}}
+
+
+def _stopped_vehicle(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    stopped = _actor("stopped", EGO_LANE, p["distance_m"], 0.0)
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [stopped, *_neighbours(p["neighbours"], v)]}}
+
+
+def _fast_approach(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    lane = EGO_LANE + (1 if p["side"] == "left" else -1)
+    slow = _actor("slow_leader", EGO_LANE, p["leader_gap_m"], max(0.0, v - p["leader_slower_mps"]))
+    fast_speed = v + p["approach_faster_mps"]
+    fast = _actor("approacher", lane, -p["approacher_behind_m"], fast_speed, driver="idm",
+                  desired_speed_mps=fast_speed)
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [slow, fast]}}
+
+
+def _queue_end(p: dict) -> dict:
+    v = p["ego_speed_mps"]
+    actors = []
+    restart = bool(p["restarts"])
+    for lane in range(3):
+        for k in range(int(p["cars_per_lane"])):
+            gap = p["queue_distance_m"] + lane * 3.0 + k * (5.0 + p["queue_spacing_m"])
+            script = {"speed_changes": [{"at_s": p["restart_at_s"] + 0.5 * k, "speed_mps": p["restart_speed_mps"],
+                                         "rate_mps2": 1.5}]} if restart else {}
+            actors.append(_actor(f"queue{lane}_{k}", lane, gap, 0.0, **script))
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": actors}}
+
+
+def _mixed_speeds(p: dict) -> dict:
+    return {"ego": {"initial_speed_mps": [23.0, 25.0]},
+            "traffic": {"desired_speed_mps": [p["slowest_desired_mps"], p["fastest_desired_mps"]],
+                        "start_at_desired_speed": True, "density": p["density"]}}
+
+
+BUILDERS: dict[str, Callable[[dict], dict]] = {
+    "decelerating_leader": _decelerating_leader, "cut_in": _cut_in, "cut_out": _cut_out,
+    "stopped_vehicle": _stopped_vehicle, "fast_approach": _fast_approach, "queue_end": _queue_end,
+    "mixed_speeds": _mixed_speeds,
+}
+# Each family's parameters, in the order they are drawn.
+PARAMETERS: dict[str, tuple[str, ...]] = {
+    "decelerating_leader": ("ego_speed_mps", "time_gap_s", "brake_at_s", "deceleration_mps2", "final_speed_mps",
+                            "neighbours"),
+    "cut_in": ("ego_speed_mps", "side", "cut_in_gap_m", "speed_difference_mps", "start_s", "lateral_duration_s"),
+    "cut_out": ("ego_speed_mps", "side", "leader_gap_m", "cut_out_at_s", "lateral_duration_s", "obstacle_speed_mps",
+                "obstacle_beyond_leader_m"),
+    "stopped_vehicle": ("ego_speed_mps", "distance_m", "neighbours"),
+    "fast_approach": ("ego_speed_mps", "side", "leader_gap_m", "leader_slower_mps", "approacher_behind_m",
+                      "approach_faster_mps"),
+    "queue_end": ("ego_speed_mps", "queue_distance_m", "cars_per_lane", "queue_spacing_m", "restarts",
+                  "restart_at_s", "restart_speed_mps"),
+    "mixed_speeds": ("density", "slowest_desired_mps", "fastest_desired_mps"),
+}

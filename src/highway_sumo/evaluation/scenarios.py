@@ -1,0 +1,185 @@
+"""Drive policies through the critical scenarios and judge every sample (``highway-sumo scenarios``).
+
+For each policy and scenario: ``samples`` concrete samples (env/scenarios.py), each one episode
+with the safety measures on (sim/safety.py), judged on the scenario's criteria. The competent
+driver of UN R157 drives every sample too: where it collides, braking alone could not avoid the
+collision, and the tables say so instead of hiding it.
+
+Writes into the output folder: ``families.csv`` (one row per policy and scenario: pass rate with
+its Wilson interval, collisions, those the ego caused and those no competent driver avoids, the
+worst minimum TTC and gap, the hardest braking), ``samples.csv`` (one row per sample: parameters,
+measures, verdict and reasons) and, for every failed sample, its FCD in ``fcd/POLICY/LABEL.xml``
+for ``highway-sumo replay``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Sequence
+
+import pandas as pd
+from tqdm import tqdm
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.env.episode import run_episode
+from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.env.scenarios import ConcreteScenario, Criteria, LogicalScenario, load_scenarios, sample, \
+    scenario_config
+from highway_sumo.errors import ConfigError
+from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy
+from highway_sumo.evaluation.statistics import wilson_interval
+from highway_sumo.files import exclusive_folder
+from highway_sumo.training.run_files import atomic_write_text
+
+COMPETENT = "competent"
+MAX_SAMPLES = 100_000
+
+
+def judge(criteria: Criteria, row: dict) -> list[str]:
+    """The criteria ``row`` (one sample's measures) violates; empty: it passes."""
+    reasons = []
+    if criteria.collision and row["collision"]:
+        reasons.append(f"collision ({row['collision_type']} with {row['collision_partner']}, fault {row['fault']})")
+    checks = [("min_ttc_s", "min_ttc_s", "<", "time to collision {:.2f} s below {:g} s"),
+              ("min_gap_m", "min_gap_m", "<", "gap {:.2f} m below {:g} m"),
+              ("max_forced_braking_mps2", "forced_braking_mps2", ">", "forced braking {:.2f} m/s2 above {:g}"),
+              ("max_ego_braking_mps2", "ego_max_braking_mps2", ">", "ego braking {:.2f} m/s2 above {:g}"),
+              ("min_progress_m", "distance", "<", "progress {:.1f} m below {:g} m")]
+    for key, measure, op, text in checks:
+        bar = getattr(criteria, key)
+        if bar is None or (row["collision"] and measure in ("min_ttc_s", "min_gap_m")):
+            continue  # a collision is reported once, as a collision
+        value = row[measure]
+        if (value < bar) if op == "<" else (value > bar):
+            reasons.append(text.format(value, bar))
+    return reasons
+
+
+def drive_sample(loaded: LoadedPolicy, concrete: ConcreteScenario, fcd: Path | None = None) -> dict:
+    """One episode of ``loaded`` in ``concrete``: its measures, verdict and reasons as one row."""
+    base = loaded.env_config or EnvConfig()
+    config = scenario_config(base, concrete, **loaded.env_overrides)
+    env = HighwaySumoEnv(config, fcd_output=fcd, measure_safety=True)
+    try:
+        summary, infos = run_episode(env, loaded.act, concrete.seed)
+    finally:
+        env.close()
+    safety = infos[-1]["safety"]
+    row = {"scenario": concrete.name, "family": concrete.family, "sample": concrete.index, "seed": concrete.seed,
+           "collision": summary["collision"], "collision_type": summary["collision_type"],
+           "collision_partner": summary["collision_partner"], "fault": safety["fault"],
+           "min_ttc_s": safety["min_ttc_s"], "min_gap_m": safety["min_gap_m"],
+           "ego_max_braking_mps2": safety["ego_max_braking_mps2"],
+           "forced_braking_mps2": safety["forced_braking_mps2"], "distance": summary["distance"],
+           "mean_speed": summary["mean_speed"], "lane_changes": summary["lane_changes"],
+           "parameters": json.dumps(concrete.parameters, sort_keys=True)}
+    reasons = judge(concrete.criteria, row)
+    return {**row, "passed": not reasons, "reasons": "; ".join(reasons)}
+
+
+def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
+    """One row per policy and scenario from the per-sample table."""
+    rows = []
+    for (policy, scenario), group in samples.groupby(["policy", "scenario"], sort=False):
+        passed, n = int(group["passed"].sum()), len(group)
+        low, high = wilson_interval(passed, n)
+        collided = group[group["collision"]]
+        rows.append({
+            "policy": policy, "scenario": scenario, "family": group["family"].iloc[0], "samples": n,
+            "passed": passed, "pass_rate": passed / n, "pass_ci95_low": low, "pass_ci95_high": high,
+            "collisions": len(collided), "ego_fault_collisions": int((collided["fault"] == "ego").sum()),
+            "unavoidable_collisions": int((~collided["avoidable"]).sum()),
+            "worst_min_ttc_s": float(group["min_ttc_s"].min()), "worst_min_gap_m": float(group["min_gap_m"].min()),
+            "hardest_ego_braking_mps2": float(group["ego_max_braking_mps2"].max()),
+            "hardest_forced_braking_mps2": float(group["forced_braking_mps2"].max()),
+            "mean_distance_m": float(group["distance"].mean()),
+        })
+    return pd.DataFrame(rows)
+
+
+def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequence[str] | None = None,
+                  samples: int = 20, out_dir: str | Path | None = "runs/scenarios", progress: bool = False,
+                  first_sample: int = 0) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Every policy on samples ``first_sample`` ... ``first_sample + samples - 1`` of each scenario
+    (default: every shipped one). Returns the family table and the sample table; with ``out_dir``
+    also writes them there, and the FCD of each failed sample."""
+    if not 1 <= samples <= MAX_SAMPLES:
+        raise ConfigError(f"--samples {samples}: must be between 1 and {MAX_SAMPLES}")
+    if first_sample < 0:
+        raise ConfigError(f"--first-sample {first_sample}: must be >= 0")
+    if not policies:
+        raise ConfigError("name at least one --policy")
+    logical = load_scenarios(list(scenarios) if scenarios else None)
+    loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
+    competent = load_policy(PolicySpec.parse(COMPETENT))
+    if out_dir is None:
+        return _run(loaded, competent, logical, samples, first_sample, None, progress)
+    out = Path(out_dir)
+    with exclusive_folder(out, "running scenarios"):
+        return _run(loaded, competent, logical, samples, first_sample, out, progress)
+
+
+def _run(loaded: dict[str, LoadedPolicy], competent: LoadedPolicy, logical: list[LogicalScenario], samples: int,
+         first_sample: int, out: Path | None, progress: bool) -> tuple[pd.DataFrame, pd.DataFrame]:
+    concretes = [sample(s, first_sample + k) for s in logical for k in range(samples)]
+    total = len(concretes) * (len(loaded) + 1)
+    bar = tqdm(total=total, desc="scenarios", unit="ep", disable=not progress, dynamic_ncols=True)
+    avoidable = {}
+    for c in concretes:  # the competent driver first: which samples braking alone can save
+        avoidable[c.label] = not drive_sample(competent, c)["collision"]
+        bar.update()
+    rows = []
+    for name, policy in loaded.items():
+        folder = None if out is None else out / "fcd" / _safe_name(name)
+        for c in concretes:
+            fcd = None if folder is None else folder / f"{c.label}.xml"
+            row = drive_sample(policy, c, fcd)
+            if fcd is not None and row["passed"]:
+                fcd.unlink(missing_ok=True)
+            rows.append({"policy": name, **row, "avoidable": avoidable[c.label],
+                         "fcd": "" if fcd is None or row["passed"] else str(fcd)})
+            bar.update()
+    bar.close()
+    table = pd.DataFrame(rows)
+    families = summarise_families(table)
+    if out is not None:
+        atomic_write_text(out / "samples.csv", table.to_csv(index=False))
+        atomic_write_text(out / "families.csv", families.to_csv(index=False))
+    return families, table
+
+
+def _safe_name(policy: str) -> str:
+    name = Path(policy).name or "policy"
+    return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in name)
+
+
+def check_policy(policy: str | Path, scenarios: Sequence[str] | None = None, samples: int = 5,
+                 min_pass_rate: float | None = None, not_worse_than: str | Path | None = None,
+                 first_sample: int = 0) -> pd.DataFrame:
+    """For a user's pytest suite: raise ``AssertionError`` where ``policy`` passes a scenario less often
+    than ``min_pass_rate``, or less often than the policy ``not_worse_than`` (e.g. ``"reference"``) on
+    the same samples. The message lists each failed sample and why. Returns the family table."""
+    if min_pass_rate is None and not_worse_than is None:
+        raise ConfigError("check_policy needs a bar: min_pass_rate, not_worse_than, or both")
+    names = [policy] + ([not_worse_than] if not_worse_than is not None else [])
+    families, table = run_scenarios(names, scenarios, samples, out_dir=None, first_sample=first_sample)
+    mine = families[families["policy"] == str(policy)].set_index("scenario")
+    problems = []
+    for scenario, row in mine.iterrows():
+        bar = min_pass_rate if min_pass_rate is not None else 0.0
+        if not_worse_than is not None:
+            other = families[(families["policy"] == str(not_worse_than)) & (families["scenario"] == scenario)]
+            bar = max(bar, float(other["pass_rate"].iloc[0]))
+        if row["pass_rate"] + 1e-12 < bar:
+            failed = table[(table["policy"] == str(policy)) & (table["scenario"] == scenario) & ~table["passed"]]
+            detail = "; ".join(f"sample {r.sample}: {r.reasons}" for r in failed.itertuples())
+            problems.append(f"{scenario}: passed {row['passed']}/{row['samples']} (bar {bar:.2f}): {detail}")
+    if problems:
+        raise AssertionError(f"{policy} misses the bar in {len(problems)} scenario(s):\n" + "\n".join(problems))
+    return families
+
+
+def worst_ttc_text(value: float) -> str:
+    return "inf" if math.isinf(value) else f"{value:.2f}"

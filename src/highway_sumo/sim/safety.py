@@ -1,0 +1,95 @@
+"""What a critical scenario is judged on, measured at every simulation step (``measure_safety``).
+
+For the ego: the smallest time to collision and bumper gap to the vehicle ahead of it (in its lane,
+and in the lane it is moving to; a car moving into the ego's lane counts from the start of its lane
+change), and its hardest braking. For the others: the hardest braking of the vehicle the ego moved
+in front of, over ``safety_metrics.forced_braking_window_s`` after each ego lane change started
+(UN R157 5.2.5: an ALKS lane change must not force the approaching vehicle to brake hard). At a
+collision: who was at fault, where the kinematics tell (see :func:`collision_fault`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.snapshot import TrafficSnapshot
+
+
+@dataclass
+class SafetyRecord:
+    min_ttc_s: float = math.inf  # inf: never closed in on anyone
+    min_gap_m: float = math.inf  # to the vehicle ahead; inf: nobody ahead
+    ego_max_braking_mps2: float = 0.0  # positive: the hardest deceleration
+    forced_braking_mps2: float = 0.0  # positive: the hardest braking of a vehicle the ego moved in front of
+    fault: str = ""  # at an ego collision: "ego", "other" or "unclear"; "" without one
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def collision_fault(kind: str, ego_is_collider: bool, ego_changed_lane: bool, partner_changed_lane: bool) -> str:
+    """Who caused an ego collision. Rear-end ("collision"): the one who ran into the other, unless the
+    other had just changed lane in front of it (within ``fault_window_s``). Any other kind (side): the
+    one who had just changed lane; both or neither: unclear."""
+    if kind == "collision":
+        if ego_is_collider:
+            return "other" if partner_changed_lane and not ego_changed_lane else "ego"
+        return "ego" if ego_changed_lane and not partner_changed_lane else "other"
+    if ego_changed_lane != partner_changed_lane:
+        return "ego" if ego_changed_lane else "other"
+    return "unclear"
+
+
+class SafetyMonitor:
+    def __init__(self, config: EnvConfig):
+        self.dt = config.simulation.step_s
+        self.window_steps = round(config.safety_metrics.forced_braking_window_s / self.dt)
+        self.fault_steps = round(config.safety_metrics.fault_window_s / self.dt)
+        self.reset()
+
+    def reset(self) -> None:
+        self.record = SafetyRecord()
+        self.ego_lane_changes: list[tuple[int, int]] = []  # (start step, target lane)
+        self._last_speed: float | None = None
+
+    def observe(self, snap: TrafficSnapshot, step: int, vehicle, ego_target_lane: int | None) -> None:
+        """After simulation step ``step``: ``snap`` the vehicles now, ``vehicle`` SUMO's vehicle domain,
+        ``ego_target_lane`` the lane the ego is moving to (None: it keeps its lane)."""
+        r, ego = self.record, snap.by_id[EGO_ID]
+        if self._last_speed is not None:
+            r.ego_max_braking_mps2 = max(r.ego_max_braking_mps2, (self._last_speed - ego.speed) / self.dt)
+        self._last_speed = ego.speed
+        lanes = {ego.lane} | ({ego_target_lane} if ego_target_lane is not None else set())
+        for lane in lanes:
+            leader = snap.leader(lane, ego.position, exclude=EGO_ID)
+            if leader is None:
+                continue
+            gap = snap.gap(ego, leader)
+            if gap < 0:
+                continue  # side by side: a lateral conflict, which a collision reports
+            r.min_gap_m = min(r.min_gap_m, gap)
+            closing = ego.speed - leader.speed
+            if closing > 0:
+                r.min_ttc_s = min(r.min_ttc_s, gap / closing)
+        for start, lane in self.ego_lane_changes:
+            if step - start > self.window_steps:
+                continue
+            follower = snap.follower(lane, ego.position, exclude=EGO_ID)
+            if follower is not None:
+                r.forced_braking_mps2 = max(r.forced_braking_mps2, -vehicle.getAcceleration(follower.id))
+
+    def lane_change_started(self, step: int, to_lane: int) -> None:
+        self.ego_lane_changes.append((step, to_lane))
+
+    def collided(self, kind: str, ego_is_collider: bool, step: int, partner_changes: list[int]) -> None:
+        """At an ego collision; ``partner_changes``: the steps at which the partner started lane changes."""
+        def recent(starts: list[int]) -> bool:
+            return any(step - s <= self.fault_steps for s in starts)
+
+        self.record.min_gap_m = min(self.record.min_gap_m, 0.0)
+        self.record.min_ttc_s = 0.0
+        self.record.fault = collision_fault(kind, ego_is_collider, recent([s for s, _ in self.ego_lane_changes]),
+                                            recent(partner_changes))
