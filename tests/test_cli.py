@@ -104,3 +104,29 @@ def test_select_and_model_errors_are_one_line(capsys):
         assert main(command) == 2
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_scenarios_command_tables_and_replayable_fcd(tmp_path):
+    out = tmp_path / "scen"
+    proc = run_cli("scenarios", "--policy", "reference", "--policy", "idle", "--family", "stopped_vehicle",
+                   "--samples", "2", "--out", str(out), "--no-progress")
+    assert proc.returncode == 0, proc.stderr
+    assert "stopped_vehicle" in proc.stdout and "pass_rate" in proc.stdout
+    assert (out / "families.csv").exists() and (out / "samples.csv").exists()
+    failed = sorted((out / "fcd" / "idle").glob("*.xml"))  # IDLE runs into the stopped car
+    assert [f.name for f in failed] == ["stopped_vehicle_0000.xml", "stopped_vehicle_0001.xml"]
+    assert not (out / "fcd" / "reference").exists() or not list((out / "fcd" / "reference").glob("*.xml"))
+    replayed = run_cli("replay", str(failed[0]), "--no-animation", "--out", str(tmp_path / "replay"))
+    assert replayed.returncode == 0, replayed.stderr
+    assert "collision: True" in replayed.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--family", "nope"], "'nope' is neither a scenario file nor a shipped scenario"),
+    (["--samples", "0"], "--samples 0: must be between 1"),
+    (["--policy", "no/such/run"], "not a run folder"),
+])
+def test_scenarios_errors_are_one_line(args, message, tmp_path, capsys):
+    assert main(["scenarios", *args, "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1

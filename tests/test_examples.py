@@ -13,10 +13,19 @@ EXAMPLES = {
     "maskable_ppo.py": ["--steps", "256"],
     "record_video.py": ["--episodes", "1", "--seconds", "10"],
 }
+PYTEST_EXAMPLES = ["test_my_driver.py"]  # a user's own test file: run by pytest, as a user would
 
 
 def test_every_example_is_tested():
-    assert {p.name for p in (ROOT / "examples").glob("*.py")} == set(EXAMPLES)
+    assert {p.name for p in (ROOT / "examples").glob("*.py")} == set(EXAMPLES) | set(PYTEST_EXAMPLES)
+
+
+@pytest.mark.parametrize("name", PYTEST_EXAMPLES)
+def test_pytest_example_passes(name, tmp_path):
+    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(ROOT / "examples" / name)],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert " passed" in done.stdout
 
 
 @pytest.mark.parametrize("name", sorted(EXAMPLES))

@@ -32,3 +32,23 @@ def test_validation_seeds_are_neither_training_nor_test_seeds():
     assert seeds[0] > training_seed(MAX_RUN_SEED - 1, worker=3, workers=4, episode_index=249_999)
     with pytest.raises(ConfigError, match="lies in the validation range"):
         held_out_seeds(1, [seeds[7]])
+
+
+def test_confirmatory_seeds_need_the_flag_and_stay_apart():
+    from highway_sumo.seeds import CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEEDS
+
+    assert held_out_seeds(2, confirmatory=True) == [CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEED_BASE + 1]
+    assert held_out_seeds(1000)[-1] < CONFIRMATORY_SEED_BASE < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS \
+        <= VALIDATION_SEED_BASE
+    with pytest.raises(ConfigError, match="confirmatory range.*pass --confirmatory"):
+        held_out_seeds(1, [CONFIRMATORY_SEED_BASE + 3])
+    with pytest.raises(ConfigError, match="outside the confirmatory range"):
+        held_out_seeds(1, [TEST_SEED_BASE], confirmatory=True)
+
+
+def test_scenario_sample_ranges_never_meet():
+    """Development samples [0, 1.25e9), confirmatory [1.25e9, 1.25e9 + MAX_SAMPLES], training 3e9 + seed."""
+    from highway_sumo.evaluation.scenarios import MAX_SAMPLES
+    from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE, TRAINING_SAMPLE_BASE
+
+    assert CONFIRMATORY_SAMPLE_BASE + MAX_SAMPLES < TRAINING_SAMPLE_BASE + training_seed(0, 0, 1, 0)

@@ -82,8 +82,11 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
 
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
-                            progress=not args.no_progress, model=args.model)
+                            progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
+                            ledger=args.ledger)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    if args.confirmatory:
+        print(f"recorded in {args.ledger}")
     print(f"tables in {out}")
 
 
@@ -115,6 +118,26 @@ def _cmd_replay(args: argparse.Namespace) -> None:
     for key, value in metrics.items():
         print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
     print(f"metrics, pictures and animation in {out}")
+
+
+def _cmd_scenarios(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from highway_sumo.env.scenarios import scenario_names
+    from highway_sumo.evaluation.scenarios import run_scenarios
+
+    _quiet_torchrl()
+    if args.list:
+        print("\n".join(scenario_names()))
+        return
+    families, _ = run_scenarios(args.policy or ["reference"], args.family, samples=args.samples, out_dir=args.out,
+                                progress=not args.no_progress, first_sample=args.first_sample,
+                                confirmatory=args.confirmatory, ledger=args.ledger)
+    shown = families[["policy", "scenario", "samples", "passed", "pass_rate", "pass_ci95_low", "pass_ci95_high",
+                      "collisions", "ego_fault_collisions", "unavoidable_collisions", "worst_min_ttc_s"]]
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(shown.to_string(index=False, float_format=lambda x: f"{x:.2f}"))
+    print(f"tables in {args.out} (families.csv, samples.csv); failed samples' FCD in {Path(args.out) / 'fcd'}")
 
 
 def _cmd_experiment(args: argparse.Namespace) -> None:
@@ -163,6 +186,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override an env key of the scenario, e.g. --set traffic.density=1.5 (repeatable)")
     p.add_argument("--model", default=None, help="the run's network file (default model.pt; model_last.pt: the "
                    "last network of a run whose model.pt was selected on validation seeds)")
+    p.add_argument("--confirmatory", action="store_true", help="evaluate on the confirmatory seeds (1.25e9 + k), "
+                   "kept for a frozen configuration, and record it in --ledger")
+    p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "
+                   "evaluations (default: %(default)s)")
     p.set_defaults(func=_cmd_evaluate)
 
     p = sub.add_parser("select", help="choose a run's model.pt among its candidate networks on validation seeds")
@@ -186,6 +213,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-animation", action="store_true")
     p.set_defaults(func=_cmd_replay)
 
+    p = sub.add_parser("scenarios", help="drive policies through the critical scenarios and judge every sample")
+    p.add_argument("--policy", action="append", default=None, help="a run folder, or a fixed policy: reference, "
+                   "competent, idle, random (repeatable; default: reference)")
+    p.add_argument("--family", action="append", default=None, help="a shipped scenario (see --list) or a scenario "
+                   "YAML (repeatable; default: every shipped one)")
+    p.add_argument("--samples", type=int, default=20, help="samples per scenario (default: %(default)s)")
+    p.add_argument("--first-sample", type=int, default=0, help="index of the first sample (default: 0)")
+    p.add_argument("--out", default="runs/scenarios", help="output folder (default: %(default)s)")
+    p.add_argument("--list", action="store_true", help="list the shipped scenarios and stop")
+    p.add_argument("--confirmatory", action="store_true", help="the confirmatory samples (kept for a frozen "
+                   "configuration), each policy's run recorded in --ledger")
+    p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "
+                   "runs (default: %(default)s)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_scenarios)
+
     p = sub.add_parser("experiment", help="the study end to end: train, evaluate, figures, Table I, report")
     p.add_argument("config", help="experiment YAML, or a shipped name: paper, best")
     p.add_argument("--quick", action="store_true", help="the same pipeline in a few minutes")
@@ -199,7 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
-    p.add_argument("--policy", default="reference", choices=["reference", "random", "idle"])
+    p.add_argument("--policy", default="reference", choices=["reference", "competent", "random", "idle"])
     p.add_argument("--episodes", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", default=None, help="FCD output path; may hold {episode} and {seed}")

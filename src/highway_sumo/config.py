@@ -673,8 +673,8 @@ class ValidationConfig(_Section):
 class ScenarioMixConfig(_Section):
     """Training on random traffic mixed with sampled critical scenarios (configs/scenarios/): each
     training episode is, with probability ``share`` (drawn from its seed), a sample of one of
-    ``scenarios`` (chosen from the seed too), the sample index being the episode's seed, so no
-    training sample is one that ``highway-sumo scenarios`` tests (those start at index 0)."""
+    ``scenarios`` (chosen from the seed too), of a sample index outside those ``highway-sumo scenarios``
+    tests (seeds.py: 3e9 + the episode's seed)."""
 
     share: float = Field(0.0, ge=0, le=1, description="the share of training episodes that are critical "
                          "scenarios; 0 = random traffic only")

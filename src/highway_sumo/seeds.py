@@ -5,6 +5,11 @@ seeds >= 1e9. Training seeds of every allowed run seed stay below 1e9, so the he
 episodes are disjoint from every training episode by construction, and the reference model and
 every trained policy see the same test seeds, hence the very same initial traffic. Model selection
 (training.validation) plays the validation seeds 1.5e9 + k, which no test may use.
+
+The test seeds from 1e9 have been looked at by many policies and selection rules: they are
+development seeds. The confirmatory seeds 1.25e9 + k are for a frozen headline configuration
+only: ``evaluate`` refuses them unless asked with ``--confirmatory``, which records the run in a
+ledger (evaluation/ledger.py). Critical-scenario samples have indices of their own (below).
 """
 
 from __future__ import annotations
@@ -18,6 +23,13 @@ TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6
 MAX_RUN_SEED = TEST_SEED_BASE // TRAIN_SEEDS_PER_RUN  # training.seed must stay below this
 VALIDATION_SEED_BASE = 1_500_000_000  # model selection's seeds: [base, base + VALIDATION_SEEDS)
 VALIDATION_SEEDS = 1_000_000
+CONFIRMATORY_SEED_BASE = 1_250_000_000  # held-out seeds for a frozen configuration only, each use in the ledger
+CONFIRMATORY_SEEDS = 1_000_000
+# Critical-scenario sample indices (env/scenarios.py): development samples from 0, confirmatory ones
+# from here, and a training episode of reset seed s, where the scenario mix makes it a scenario, plays
+# sample TRAINING_SAMPLE_BASE + s: the three never meet.
+CONFIRMATORY_SAMPLE_BASE = 1_250_000_000
+TRAINING_SAMPLE_BASE = 3_000_000_000
 
 
 def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:
@@ -30,10 +42,23 @@ def training_episode_index(run_seed: int, workers: int, seed: int) -> int:
     return (seed - run_seed * TRAIN_SEEDS_PER_RUN) // workers
 
 
-def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None) -> list[int]:
-    """The first ``episodes`` test seeds, or ``seeds`` checked to lie outside the training range."""
+def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None, confirmatory: bool = False) -> list[int]:
+    """The first ``episodes`` test seeds (with ``confirmatory``, of the confirmatory range), or ``seeds``
+    checked to lie outside the training and validation ranges (and inside or outside the confirmatory
+    one, as ``confirmatory`` says)."""
     if seeds is None:
-        return [TEST_SEED_BASE + k for k in range(episodes)]
+        base = CONFIRMATORY_SEED_BASE if confirmatory else TEST_SEED_BASE
+        return [base + k for k in range(episodes)]
+    in_confirmatory = [CONFIRMATORY_SEED_BASE <= s < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS for s in seeds]
+    if confirmatory and not all(in_confirmatory):
+        bad = seeds[in_confirmatory.index(False)]
+        raise ConfigError(f"--seeds {bad} lies outside the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
+                          f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS})")
+    if not confirmatory and any(in_confirmatory):
+        bad = seeds[in_confirmatory.index(True)]
+        raise ConfigError(f"--seeds {bad} lies in the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
+                          f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS}), kept for a frozen configuration: "
+                          "pass --confirmatory, which records the evaluation in the ledger")
     bad = [s for s in seeds if s < TEST_SEED_BASE]
     if bad:
         raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")

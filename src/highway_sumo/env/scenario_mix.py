@@ -14,6 +14,7 @@ import numpy as np
 from highway_sumo.config import EnvConfig, ScenarioMixConfig
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenarios import load_scenarios, sample, scenario_config
+from highway_sumo.seeds import TRAINING_SAMPLE_BASE
 
 MIX_STREAM = 0x5CE7A  # keeps the mix draw apart from the episode's own random stream
 
@@ -32,7 +33,7 @@ class ScenarioMix(gym.Wrapper):
         rng = np.random.default_rng([MIX_STREAM, seed])
         if not self.scenarios or rng.random() >= self.share:
             return self.base, ""
-        concrete = sample(self.scenarios[int(rng.integers(len(self.scenarios)))], seed)
+        concrete = sample(self.scenarios[int(rng.integers(len(self.scenarios)))], TRAINING_SAMPLE_BASE + seed)
         return scenario_config(self.base, concrete), concrete.label
 
     def reset(self, *, seed=None, options=None):

@@ -23,6 +23,7 @@ from highway_sumo.config import AGENT_VIEW_KEYS, EnvConfig, config_value, load_c
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.env.episode import run_episode
+from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import exclusive_folder
@@ -60,12 +61,15 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
 def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds: Sequence[int] | None = None,
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
-             fcd_format: str = "xml", progress: bool = False, model: str | None = None) -> tuple[pd.DataFrame, Path]:
+             fcd_format: str = "xml", progress: bool = False, model: str | None = None, confirmatory: bool = False,
+             ledger: str | Path = DEFAULT_LEDGER) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
     evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
     drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
     ``env_overrides`` change the scenario (e.g. the denser test); ``model`` names the run's network
-    file (default model.pt). Returns the summary and the folder."""
+    file (default model.pt). With ``confirmatory`` the seeds come from the confirmatory range (seeds.py),
+    the tables go to ``evaluation_confirmatory`` by default, and the evaluation is recorded in
+    ``ledger``. Returns the summary and the folder."""
     spec = PolicySpec.parse(policy, model)
     loaded = load_policy(spec)
     trained_in = loaded.env_config
@@ -80,14 +84,21 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                               "with the observation and controller it was trained with")
     if episodes is not None and episodes < 1:
         raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
-    seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds)
+    seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     out = Path(out_dir) if out_dir else loaded.default_out
+    if confirmatory and not out_dir:
+        out = out.with_name(out.name + "_confirmatory")
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
         summary = _evaluate_into(out, loaded.name, loaded.act, env_config, loaded.env_overrides, seed_list, fcd,
                                  progress)
+    if confirmatory:
+        means = summary.set_index("metric")["mean"]
+        record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
+               f"collisions {round(means['collision'] * len(seed_list))}/{len(seed_list)}, distance "
+               f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
     return summary, out
 
 

@@ -28,9 +28,11 @@ from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenarios import ConcreteScenario, Criteria, LogicalScenario, load_scenarios, sample, \
     scenario_config
 from highway_sumo.errors import ConfigError
+from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import wilson_interval
 from highway_sumo.files import exclusive_folder
+from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE
 from highway_sumo.training.run_files import atomic_write_text
 
 COMPETENT = "competent"
@@ -101,24 +103,36 @@ def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
 
 def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequence[str] | None = None,
                   samples: int = 20, out_dir: str | Path | None = "runs/scenarios", progress: bool = False,
-                  first_sample: int = 0) -> tuple[pd.DataFrame, pd.DataFrame]:
+                  first_sample: int = 0, confirmatory: bool = False,
+                  ledger: str | Path = DEFAULT_LEDGER) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every policy on samples ``first_sample`` ... ``first_sample + samples - 1`` of each scenario
-    (default: every shipped one). Returns the family table and the sample table; with ``out_dir``
-    also writes them there, and the FCD of each failed sample."""
+    (default: every shipped one); with ``confirmatory``, counted from the confirmatory samples
+    (seeds.py), each policy's run then recorded in ``ledger``. Returns the family table and the
+    sample table; with ``out_dir`` also writes them there, and the FCD of each failed sample."""
     if not 1 <= samples <= MAX_SAMPLES:
         raise ConfigError(f"--samples {samples}: must be between 1 and {MAX_SAMPLES}")
-    if first_sample < 0:
-        raise ConfigError(f"--first-sample {first_sample}: must be >= 0")
+    if not 0 <= first_sample <= CONFIRMATORY_SAMPLE_BASE - samples:
+        raise ConfigError(f"--first-sample {first_sample}: must be from 0 to {CONFIRMATORY_SAMPLE_BASE - samples} "
+                          "(higher indices are the confirmatory samples: --confirmatory)")
+    if confirmatory:
+        first_sample += CONFIRMATORY_SAMPLE_BASE
     if not policies:
         raise ConfigError("name at least one --policy")
     logical = load_scenarios(list(scenarios) if scenarios else None)
     loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
     competent = load_policy(PolicySpec.parse(COMPETENT))
     if out_dir is None:
-        return _run(loaded, competent, logical, samples, first_sample, None, progress)
-    out = Path(out_dir)
-    with exclusive_folder(out, "running scenarios"):
-        return _run(loaded, competent, logical, samples, first_sample, out, progress)
+        families, table = _run(loaded, competent, logical, samples, first_sample, None, progress)
+    else:
+        with exclusive_folder(Path(out_dir), "running scenarios"):
+            families, table = _run(loaded, competent, logical, samples, first_sample, Path(out_dir), progress)
+    if confirmatory:
+        for policy in policies:
+            mine = families[families["policy"] == str(policy)]
+            result = ", ".join(f"{r.scenario} {r.passed}/{r.samples}" for r in mine.itertuples())
+            record(ledger, PolicySpec.parse(policy), f"scenarios ({len(mine)} scenarios)", first_sample,
+                   first_sample + samples - 1, int(mine["samples"].sum()), result)
+    return families, table
 
 
 def _run(loaded: dict[str, LoadedPolicy], competent: LoadedPolicy, logical: list[LogicalScenario], samples: int,
