@@ -98,7 +98,8 @@ def _cmd_select(args: argparse.Namespace) -> None:
     run = RunFolder(args.run)
     selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
                              ensemble=args.ensemble, check_episodes=args.check_episodes,
-                             progress=not args.no_progress)
+                             scenario_samples=args.scenario_samples,
+                             scenarios=tuple(args.scenario) if args.scenario else None, progress=not args.no_progress)
     print(selection.scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     networks = ", ".join(str(e) for e in selection.episodes)
     what = f"the network of episode {networks}" if len(selection.episodes) == 1 else \
@@ -202,6 +203,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "best candidates (default: training.validation.ensemble)")
     p.add_argument("--check-episodes", type=int, default=None, help="then drive model.pt on this many further "
                    "validation seeds (default: training.validation.check_episodes)")
+    p.add_argument("--scenario-samples", type=int, default=None, help="critical-scenario samples per scenario of "
+                   "training.validation.scenarios each candidate drives (default: training.validation.scenario_samples)")
+    p.add_argument("--scenario", action="append", default=None, help="a critical scenario the candidates drive "
+                   "(repeatable; default: training.validation.scenarios)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_select)
 

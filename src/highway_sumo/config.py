@@ -654,6 +654,8 @@ class ValidationConfig(_Section):
     ``model.pt`` becomes, of the candidates that collide in at most ``collision_rate_limit`` of them,
     the one with the highest mean normalised return (eq. 27); where none is that safe, the one with
     the fewest collisions (then the highest return); with ``ensemble`` > 1, the mean of the best few.
+    With ``scenario_samples``, the candidates also drive critical-scenario samples, and those within
+    the collision limit rank by fewest failed samples first.
     The last network stays in ``model_last.pt``."""
 
     episodes: Int = Field(0, ge=0, description="validation episodes per candidate; 0 = off (model.pt is the last "
@@ -668,6 +670,16 @@ class ValidationConfig(_Section):
     check_episodes: Int = Field(0, ge=0, description="the chosen model then drives this many further validation "
                                 "episodes, not those it was chosen on: an estimate free of the selection's optimism "
                                 "(train_summary.json, model_validation.json); 0 = none")
+    scenarios: tuple[str, ...] = Field((), description="critical scenarios (configs/scenarios/) each candidate also "
+                                       "drives, scenario_samples samples of each (validation sample indices, seeds.py)")
+    scenario_samples: Int = Field(0, ge=0, description="samples per scenario; candidates within the collision limit "
+                                  "then rank by fewest failed samples before return; 0 = random traffic only")
+
+    @model_validator(mode="after")
+    def _scenarios_named(self) -> "ValidationConfig":
+        if self.scenario_samples > 0 and not self.scenarios:
+            raise ValueError("scenario_samples > 0 needs at least one scenario in scenarios")
+        return self
 
 
 class ScenarioMixConfig(_Section):

@@ -26,9 +26,10 @@ VALIDATION_SEEDS = 1_000_000
 CONFIRMATORY_SEED_BASE = 1_250_000_000  # held-out seeds for a frozen configuration only, each use in the ledger
 CONFIRMATORY_SEEDS = 1_000_000
 # Critical-scenario sample indices (env/scenarios.py): development samples from 0, confirmatory ones
-# from here, and a training episode of reset seed s, where the scenario mix makes it a scenario, plays
-# sample TRAINING_SAMPLE_BASE + s: the three never meet.
+# from 1.25e9, model selection's from 2e9, and a training episode of reset seed s, where the scenario
+# mix makes it a scenario, plays sample 3e9 + s: the four never meet.
 CONFIRMATORY_SAMPLE_BASE = 1_250_000_000
+VALIDATION_SAMPLE_BASE = 2_000_000_000
 TRAINING_SAMPLE_BASE = 3_000_000_000
 
 

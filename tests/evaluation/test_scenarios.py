@@ -6,7 +6,8 @@ import pandas as pd
 import pytest
 
 from highway_sumo.env.scenarios import Criteria, load_scenarios
-from highway_sumo.evaluation.scenarios import check_policy, judge, run_scenarios
+from highway_sumo.env.scenario_run import judge
+from highway_sumo.evaluation.scenarios import check_policy, run_scenarios
 from highway_sumo.sim.fcd import read_fcd
 
 BEST = Path(__file__).resolve().parents[2] / "models" / "best"

@@ -123,3 +123,34 @@ def test_the_collision_limit_lets_a_candidate_with_a_few_collisions_win_on_retur
     # an ensemble's members: those within the limit by return, then the others by fewest collisions
     assert list(scores.loc[ranked_candidates(scores, 0.01), "episode"]) == [200, 400, 100, 300]
     assert list(unsafe.loc[ranked_candidates(unsafe, 0.03), "episode"]) == [300, 200, 100, 400]
+
+
+def test_within_the_limit_fewer_failed_scenario_samples_rank_first():
+    from highway_sumo.training.selection import ranked_candidates
+
+    scores = pd.DataFrame({"episode": [100, 200, 300], "validation_episodes": 100, "collisions": [0, 1, 5],
+                           "normalised_return": [70.0, 80.0, 90.0], "scenario_failures": [1, 3, 0]})
+    assert list(scores.loc[ranked_candidates(scores, 0.01), "episode"]) == [100, 200, 300]  # 300 is over the limit
+    plain = scores.drop(columns="scenario_failures")
+    assert list(plain.loc[ranked_candidates(plain, 0.01), "episode"]) == [200, 100, 300]  # by return alone
+
+
+def test_candidates_are_scored_on_critical_scenarios_as_the_scenarios_command_judges(agent_yaml, tmp_path):
+    from highway_sumo.env.scenario_run import play_sample
+    from highway_sumo.env.scenarios import load_scenario, sample
+    from highway_sumo.seeds import VALIDATION_SAMPLE_BASE
+
+    agent, env = load_agent_config(agent_yaml(training={"validation": {"episodes": 2, "every_episodes": 3}}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    with pytest.raises(RunFolderError, match="only with scenarios to drive"):
+        select_model(run, scenario_samples=2)
+    select_model(run, scenario_samples=2, scenarios=("stopped_vehicle",))
+    scores = pd.read_csv(run.validation).set_index("episode")
+    assert scores["scenario_samples"].eq(2).all()
+    act = greedy_policy(run, run.candidate(6))
+    expected = sum(not play_sample(act, sample(load_scenario("stopped_vehicle"), VALIDATION_SAMPLE_BASE + k),
+                                   env)["passed"] for k in range(2))
+    assert scores.loc[6, "scenario_failures"] == expected
+    agent_after, _ = run.read_config()
+    assert agent_after.training.validation.scenarios == ("stopped_vehicle",)
+    assert agent_after.training.validation.scenario_samples == 2

@@ -14,19 +14,14 @@ for ``highway-sumo replay``.
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
 from typing import Sequence
 
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.config import EnvConfig
-from highway_sumo.env.episode import run_episode
-from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.env.scenarios import ConcreteScenario, Criteria, LogicalScenario, load_scenarios, sample, \
-    scenario_config
+from highway_sumo.env.scenario_run import play_sample
+from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy
@@ -37,48 +32,6 @@ from highway_sumo.training.run_files import atomic_write_text
 
 COMPETENT = "competent"
 MAX_SAMPLES = 100_000
-
-
-def judge(criteria: Criteria, row: dict) -> list[str]:
-    """The criteria ``row`` (one sample's measures) violates; empty: it passes."""
-    reasons = []
-    if criteria.collision and row["collision"]:
-        reasons.append(f"collision ({row['collision_type']} with {row['collision_partner']}, fault {row['fault']})")
-    checks = [("min_ttc_s", "min_ttc_s", "<", "time to collision {:.2f} s below {:g} s"),
-              ("min_gap_m", "min_gap_m", "<", "gap {:.2f} m below {:g} m"),
-              ("max_forced_braking_mps2", "forced_braking_mps2", ">", "forced braking {:.2f} m/s2 above {:g}"),
-              ("max_ego_braking_mps2", "ego_max_braking_mps2", ">", "ego braking {:.2f} m/s2 above {:g}"),
-              ("min_progress_m", "distance", "<", "progress {:.1f} m below {:g} m")]
-    for key, measure, op, text in checks:
-        bar = getattr(criteria, key)
-        if bar is None or (row["collision"] and measure in ("min_ttc_s", "min_gap_m")):
-            continue  # a collision is reported once, as a collision
-        value = row[measure]
-        if (value < bar) if op == "<" else (value > bar):
-            reasons.append(text.format(value, bar))
-    return reasons
-
-
-def drive_sample(loaded: LoadedPolicy, concrete: ConcreteScenario, fcd: Path | None = None) -> dict:
-    """One episode of ``loaded`` in ``concrete``: its measures, verdict and reasons as one row."""
-    base = loaded.env_config or EnvConfig()
-    config = scenario_config(base, concrete, **loaded.env_overrides)
-    env = HighwaySumoEnv(config, fcd_output=fcd, measure_safety=True)
-    try:
-        summary, infos = run_episode(env, loaded.act, concrete.seed)
-    finally:
-        env.close()
-    safety = infos[-1]["safety"]
-    row = {"scenario": concrete.name, "family": concrete.family, "sample": concrete.index, "seed": concrete.seed,
-           "collision": summary["collision"], "collision_type": summary["collision_type"],
-           "collision_partner": summary["collision_partner"], "fault": safety["fault"],
-           "min_ttc_s": safety["min_ttc_s"], "min_gap_m": safety["min_gap_m"],
-           "ego_max_braking_mps2": safety["ego_max_braking_mps2"],
-           "forced_braking_mps2": safety["forced_braking_mps2"], "distance": summary["distance"],
-           "mean_speed": summary["mean_speed"], "lane_changes": summary["lane_changes"],
-           "parameters": json.dumps(concrete.parameters, sort_keys=True)}
-    reasons = judge(concrete.criteria, row)
-    return {**row, "passed": not reasons, "reasons": "; ".join(reasons)}
 
 
 def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
@@ -142,14 +95,14 @@ def _run(loaded: dict[str, LoadedPolicy], competent: LoadedPolicy, logical: list
     bar = tqdm(total=total, desc="scenarios", unit="ep", disable=not progress, dynamic_ncols=True)
     avoidable = {}
     for c in concretes:  # the competent driver first: which samples braking alone can save
-        avoidable[c.label] = not drive_sample(competent, c)["collision"]
+        avoidable[c.label] = not play_sample(competent.act, c, None, competent.env_overrides)["collision"]
         bar.update()
     rows = []
     for name, policy in loaded.items():
         folder = None if out is None else out / "fcd" / _safe_name(name)
         for c in concretes:
             fcd = None if folder is None else folder / f"{c.label}.xml"
-            row = drive_sample(policy, c, fcd)
+            row = play_sample(policy.act, c, policy.env_config, policy.env_overrides, fcd)
             if fcd is not None and row["passed"]:
                 fcd.unlink(missing_ok=True)
             rows.append({"policy": name, **row, "avoidable": avoidable[c.label],
@@ -193,7 +146,3 @@ def check_policy(policy: str | Path, scenarios: Sequence[str] | None = None, sam
     if problems:
         raise AssertionError(f"{policy} misses the bar in {len(problems)} scenario(s):\n" + "\n".join(problems))
     return families
-
-
-def worst_ttc_text(value: float) -> str:
-    return "inf" if math.isinf(value) else f"{value:.2f}"

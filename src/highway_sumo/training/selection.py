@@ -10,7 +10,10 @@ by fewest collisions and return. ``model.pt`` becomes the first of that ranking,
 then drives further validation seeds, not those it was chosen on, for an estimate free of the
 choice's optimism (``model_validation.json``). The last network is kept as ``model_last.pt``,
 every candidate's scores in ``validation.csv`` (reused by a later selection on as many episodes); a
-selection with other settings than the run's writes them into its ``config.yaml``.
+selection with other settings than the run's writes them into its ``config.yaml``. With
+``scenario_samples``, every candidate also drives that many samples of each of ``scenarios`` (the
+validation sample indices of seeds.py), and those within the collision limit rank by fewest failed
+samples before return.
 The test seeds never take part, so a held-out evaluation of the chosen model stays held out.
 """
 
@@ -30,8 +33,10 @@ from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.env.scenario_run import play_sample
+from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
-from highway_sumo.seeds import validation_seeds
+from highway_sumo.seeds import VALIDATION_SAMPLE_BASE, validation_seeds
 from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_torch_save, write_json
 
@@ -45,6 +50,7 @@ class Selection:
 
 def select_model(run: RunFolder, episodes: int | None = None, collision_rate_limit: float | None = None,
                  ensemble: int | None = None, check_episodes: int | None = None,
+                 scenario_samples: int | None = None, scenarios: tuple[str, ...] | None = None,
                  progress: bool = False) -> Selection:
     """Score every candidate of ``run`` on ``episodes`` validation seeds and make the best one within
     ``collision_rate_limit`` (the mean of the best ``ensemble``) ``model.pt``; every argument left
@@ -55,6 +61,11 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     limit = validation.collision_rate_limit if collision_rate_limit is None else collision_rate_limit
     ensemble = validation.ensemble if ensemble is None else ensemble
     check_episodes = validation.check_episodes if check_episodes is None else check_episodes
+    scenario_samples = validation.scenario_samples if scenario_samples is None else scenario_samples
+    scenarios = validation.scenarios if scenarios is None else tuple(scenarios)
+    if scenario_samples < 0 or (scenario_samples > 0 and not scenarios):
+        raise RunFolderError(f"--scenario-samples {scenario_samples}: at least 0, and above 0 only with scenarios to "
+                             "drive (--scenario, or training.validation.scenarios of the run)")
     if not 0 <= limit <= 1:
         raise RunFolderError(f"--collision-rate-limit {limit}: a share of the validation episodes, from 0 to 1")
     if episodes < 1:
@@ -70,6 +81,9 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     t0 = time.perf_counter()
     with HighwaySumoEnv(env_config) as env:
         scores = _candidate_scores(run, env, candidates, episodes, progress)
+    # after the random-traffic env is closed: each scenario sample is an env of its own (libsumo: one at a time)
+    scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, env_config, progress)
+    with HighwaySumoEnv(env_config) as env:
         chosen = ranked_candidates(scores, limit)[:ensemble]
         scores["selected"] = scores.index.isin(chosen)
         # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
@@ -88,7 +102,8 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
             write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
     used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
-                                         "check_episodes": check_episodes})
+                                         "check_episodes": check_episodes, "scenario_samples": scenario_samples,
+                                         "scenarios": scenarios})
     _record(run, agent_config, env_config, selection, used, time.perf_counter() - t0)
     return selection
 
@@ -125,7 +140,7 @@ def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path
     if run.validation.exists():
         saved = pd.read_csv(run.validation)
         if list(saved["episode"]) == numbers and saved["validation_episodes"].eq(episodes).all():
-            return saved.drop(columns="selected")
+            return saved.drop(columns=["selected", "scenario_samples", "scenario_failures"], errors="ignore")
     seeds = validation_seeds(episodes)
     rows = []
     with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
@@ -135,6 +150,29 @@ def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path
             rows.append({"episode": number, **_score(env, act, seeds)})
             bar.update(episodes)
     return pd.DataFrame(rows)
+
+
+def _scenario_scores(run: RunFolder, scores: pd.DataFrame, candidates: list[Path], scenarios: tuple[str, ...],
+                     samples: int, env_config: EnvConfig, progress: bool) -> pd.DataFrame:
+    """``scores`` with each candidate's failed critical-scenario samples (``samples`` of each of
+    ``scenarios``, from the validation sample indices), judged as ``highway-sumo scenarios`` judges
+    them; those of ``validation.csv`` where it holds them for as many samples."""
+    if samples == 0:
+        return scores.assign(scenario_samples=0, scenario_failures=0)
+    if run.validation.exists():
+        saved = pd.read_csv(run.validation)
+        if "scenario_samples" in saved and list(saved["episode"]) == list(scores["episode"]) and \
+                saved["scenario_samples"].eq(samples * len(scenarios)).all():
+            return scores.assign(scenario_samples=saved["scenario_samples"], scenario_failures=saved["scenario_failures"])
+    concretes = [sample(s, VALIDATION_SAMPLE_BASE + k) for s in load_scenarios(list(scenarios)) for k in range(samples)]
+    failures = []
+    with tqdm(total=len(candidates) * len(concretes), desc="validate candidates in scenarios", unit="ep",
+              disable=not progress, dynamic_ncols=True) as bar:
+        for path in candidates:
+            act = greedy_policy(run, path)
+            failures.append(sum(not play_sample(act, c, env_config)["passed"] for c in concretes))
+            bar.update(len(concretes))
+    return scores.assign(scenario_samples=len(concretes), scenario_failures=failures)
 
 
 def _write_ensemble(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, members: list[Path]) -> None:
@@ -147,10 +185,13 @@ def _write_ensemble(run: RunFolder, agent_config: AgentConfig, env_config: EnvCo
 
 
 def ranked_candidates(scores: pd.DataFrame, collision_rate_limit: float) -> list[int]:
-    """The index of ``scores`` (columns collisions, validation_episodes, normalised_return) best first:
-    the candidates within the collision limit by return, then the others by fewest collisions and return."""
+    """The index of ``scores`` (columns collisions, validation_episodes, normalised_return, and optionally
+    scenario_failures) best first: the candidates within the collision limit by fewest failed scenario
+    samples and then return, then the others by fewest collisions and return."""
     safe = scores["collisions"] <= collision_rate_limit * scores["validation_episodes"] + 1e-9
-    ranked = scores.assign(unsafe=~safe, rank_collisions=scores["collisions"].where(~safe, 0))
-    ranked = ranked.sort_values(["unsafe", "rank_collisions", "normalised_return"], ascending=[True, True, False],
-                                kind="stable")
+    failures = scores["scenario_failures"] if "scenario_failures" in scores else pd.Series(0, index=scores.index)
+    ranked = scores.assign(unsafe=~safe, rank_collisions=scores["collisions"].where(~safe, 0),
+                           rank_failures=failures.where(safe, 0))
+    ranked = ranked.sort_values(["unsafe", "rank_collisions", "rank_failures", "normalised_return"],
+                                ascending=[True, True, True, False], kind="stable")
     return [int(i) for i in ranked.index]
