@@ -3,8 +3,11 @@
 For the ego: the smallest time to collision and bumper gap to the vehicle ahead of it (in its lane,
 and in the lane it is moving to; a car moving into the ego's lane counts from the start of its lane
 change), and its hardest braking. For the others: the hardest braking of the vehicle the ego moved
-in front of, over ``safety_metrics.forced_braking_window_s`` after each ego lane change started
-(UN R157 5.2.5: an ALKS lane change must not force the approaching vehicle to brake hard). At a
+in front of, over ``safety_metrics.forced_braking_window_s`` after each ego lane change started,
+counted as the lesser of its actual braking and the braking IDM says the ego asks of it, while the
+ego is what it brakes for (IDM behind the ego asks for less than behind the next car ahead):
+braking it does anyway, for a slower car or its own lane change, is not the ego's doing (UN R157
+5.2.5: an ALKS lane change must not force the approaching vehicle to brake hard). At a
 collision: who was at fault, where the kinematics tell (see :func:`collision_fault`).
 """
 
@@ -14,8 +17,9 @@ import math
 from dataclasses import asdict, dataclass
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.network import EGO_ID
-from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 
 
 @dataclass
@@ -44,7 +48,8 @@ def collision_fault(kind: str, ego_is_collider: bool, ego_changed_lane: bool, pa
 
 
 class SafetyMonitor:
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, idm: Idm):
+        self.idm = idm
         self.dt = config.simulation.step_s
         self.window_steps = round(config.safety_metrics.forced_braking_window_s / self.dt)
         self.fault_steps = round(config.safety_metrics.fault_window_s / self.dt)
@@ -79,7 +84,21 @@ class SafetyMonitor:
                 continue
             follower = snap.follower(lane, ego.position, exclude=EGO_ID)
             if follower is not None:
-                r.forced_braking_mps2 = max(r.forced_braking_mps2, -vehicle.getAcceleration(follower.id))
+                asked = self._braking_asked_by_ego(snap, follower, ego, lane)
+                r.forced_braking_mps2 = max(r.forced_braking_mps2, min(asked, -vehicle.getAcceleration(follower.id)))
+
+    def _braking_asked_by_ego(self, snap: TrafficSnapshot, follower: VehicleState, ego: VehicleState,
+                              lane: int) -> float:
+        """The braking IDM asks of ``follower`` behind the ego (0 where it asks none, or where the next
+        vehicle ahead in ``lane`` asks more: then the ego is not what it brakes for)."""
+        behind_ego = self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, ego), ego.speed)
+        nxt = snap.leader(lane, ego.position + 1e-6, exclude=EGO_ID)
+        if nxt is not None and nxt.id != follower.id:
+            behind_next = self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, nxt),
+                                                nxt.speed)
+            if behind_next <= behind_ego:
+                return 0.0
+        return max(0.0, -behind_ego)
 
     def lane_change_started(self, step: int, to_lane: int) -> None:
         self.ego_lane_changes.append((step, to_lane))

@@ -80,12 +80,12 @@ class HighwaySimulation:
     def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False,
                  measure_safety: bool = False):
         self.config = config
-        # Off by default: it reads every vehicle at every step (a critical scenario's measures).
-        self.safety = SafetyMonitor(config) if measure_safety else None
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
+        # Off by default: it reads every vehicle at every step (a critical scenario's measures).
+        self.safety = SafetyMonitor(config, self.idm) if measure_safety else None
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
