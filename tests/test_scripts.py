@@ -19,3 +19,20 @@ def test_script_runs(script, args):
     proc = subprocess.run([sys.executable, str(SCRIPTS / script), *args], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert proc.stdout.strip()
+
+
+def test_critical_table(tmp_path):
+    import shutil
+
+    import pandas as pd
+
+    run = tmp_path / "best"
+    shutil.copytree(SCRIPTS.parent / "models" / "best", run)
+    out = tmp_path / "table"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "critical_table.py"), "--row", f"best={run}", "--episodes", "2",
+                           "--samples", "1", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    families = pd.read_csv(out / "families.csv")
+    assert set(families["row"]) == {"reference", "best"} and len(families) == 14
+    assert pd.read_csv(out / "paper.csv")["episodes"].tolist() == [2, 2]
+    assert (run / "evaluation_development" / "episodes.csv").exists() and "## Critical scenarios" in proc.stdout
