@@ -469,9 +469,9 @@ class EnvConfig(_Section):
         d0 = self.idm.d0_m
         return d0 - self.vehicle.length_m if self.idm.d0_centre_to_centre else d0
 
-    @property
-    def lane_change_steps(self) -> int:
-        return math.ceil(self.simulation.lane_change_duration_s / self.simulation.step_s - 1e-9)
+    def steps_of(self, seconds: float) -> int:
+        """The simulation steps a span of ``seconds`` covers (a lane change's, rounded up)."""
+        return math.ceil(seconds / self.simulation.step_s - 1e-9)
 
 
 # What belongs to the agent rather than to the scenario: what it sees and how its actions act (the

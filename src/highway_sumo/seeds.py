@@ -31,6 +31,9 @@ CONFIRMATORY_SEEDS = 1_000_000
 CONFIRMATORY_SAMPLE_BASE = 1_250_000_000
 VALIDATION_SAMPLE_BASE = 2_000_000_000
 TRAINING_SAMPLE_BASE = 3_000_000_000
+# A sample's own reset seed (SUMO's seed, mixed_speeds' traffic draw): 2e9 + its index, beyond every
+# test and validation seed above (a training-mix sample plays its training episode's seed instead).
+SCENARIO_RESET_SEED_BASE = 2_000_000_000
 
 
 def training_seed(run_seed: int, worker: int, workers: int, episode_index: int) -> int:

@@ -26,7 +26,6 @@ class ScenarioMix(gym.Wrapper):
         self.scenarios = load_scenarios(list(mix.scenarios)) if mix.share > 0 else []
         self.current = base
         super().__init__(HighwaySumoEnv(base))
-        self.last_scenario = ""  # "" for random traffic, else the sample's label
 
     def episode_config(self, seed: int) -> tuple[EnvConfig, str]:
         """The config of the episode of reset seed ``seed``, and its scenario label ("" for random traffic)."""
@@ -38,7 +37,7 @@ class ScenarioMix(gym.Wrapper):
 
     def reset(self, *, seed=None, options=None):
         if seed is not None:
-            config, self.last_scenario = self.episode_config(int(seed))
+            config, _ = self.episode_config(int(seed))
             if config != self.current:
                 self.env.close()
                 self.env = HighwaySumoEnv(config)

@@ -22,8 +22,9 @@ from typing import Any, Callable, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, format_validation_error, load_yaml
+from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, format_validation_error, load_yaml, make_config
 from highway_sumo.errors import ConfigError
+from highway_sumo.seeds import SCENARIO_RESET_SEED_BASE
 
 EGO_START_M = 300.0  # the ego's start along the road: room for actors behind it
 EGO_LANE = 1  # the middle lane of three, so that either side can be used
@@ -93,14 +94,11 @@ class ConcreteScenario:
     @property
     def seed(self) -> int:
         """The env's reset seed (only SUMO's own seed and, for mixed_speeds, the traffic draw)."""
-        return SCENARIO_SEED_BASE + self.index
+        return SCENARIO_RESET_SEED_BASE + self.index
 
     @property
     def label(self) -> str:
         return f"{self.name}_{self.index:04d}"
-
-
-SCENARIO_SEED_BASE = 2_000_000_000  # reset seeds of the samples: outside training, test and validation
 
 
 def _draw(rng: np.random.Generator, spec: Any) -> Any:
@@ -125,8 +123,6 @@ def sample(scenario: LogicalScenario, index: int) -> ConcreteScenario:
 
 def scenario_config(base: EnvConfig, concrete: ConcreteScenario, **overrides: Any) -> EnvConfig:
     """``base`` (a policy's own env config: its observation and controller) playing ``concrete``."""
-    from highway_sumo.config import make_config
-
     data = base.model_dump(mode="json")
     data["traffic"] = EnvConfig().traffic.model_dump(mode="json")  # the scenario's traffic, not the base's
     return make_config(data, source=f"scenario {concrete.label}", **concrete.overrides, **overrides)

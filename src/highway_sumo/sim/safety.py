@@ -57,12 +57,13 @@ class SafetyMonitor:
 
     def reset(self) -> None:
         self.record = SafetyRecord()
-        self.ego_lane_changes: list[tuple[int, int]] = []  # (start step, target lane)
         self._last_speed: float | None = None
 
-    def observe(self, snap: TrafficSnapshot, step: int, vehicle, ego_target_lane: int | None) -> None:
+    def observe(self, snap: TrafficSnapshot, step: int, vehicle, ego_target_lane: int | None,
+                ego_lane_changes: list[tuple[int, int]]) -> None:
         """After simulation step ``step``: ``snap`` the vehicles now, ``vehicle`` SUMO's vehicle domain,
-        ``ego_target_lane`` the lane the ego is moving to (None: it keeps its lane)."""
+        ``ego_target_lane`` the lane the ego is moving to (None: it keeps its lane), ``ego_lane_changes``
+        the (start step, target lane) of each lane change the ego began."""
         r, ego = self.record, snap.by_id[EGO_ID]
         if self._last_speed is not None:
             r.ego_max_braking_mps2 = max(r.ego_max_braking_mps2, (self._last_speed - ego.speed) / self.dt)
@@ -79,7 +80,7 @@ class SafetyMonitor:
             closing = ego.speed - leader.speed
             if closing > 0:
                 r.min_ttc_s = min(r.min_ttc_s, gap / closing)
-        for start, lane in self.ego_lane_changes:
+        for start, lane in ego_lane_changes:
             if step - start > self.window_steps:
                 continue
             follower = snap.follower(lane, ego.position, exclude=EGO_ID)
@@ -100,15 +101,13 @@ class SafetyMonitor:
                 return 0.0
         return max(0.0, -behind_ego)
 
-    def lane_change_started(self, step: int, to_lane: int) -> None:
-        self.ego_lane_changes.append((step, to_lane))
-
-    def collided(self, kind: str, ego_is_collider: bool, step: int, partner_changes: list[int]) -> None:
-        """At an ego collision; ``partner_changes``: the steps at which the partner started lane changes."""
-        def recent(starts: list[int]) -> bool:
-            return any(step - s <= self.fault_steps for s in starts)
+    def collided(self, kind: str, ego_is_collider: bool, step: int, ego_lane_changes: list[tuple[int, int]],
+                 partner_lane_changes: list[tuple[int, int]]) -> None:
+        """At an ego collision; the lane changes as (start step, target lane), the ego's and the partner's."""
+        def recent(changes: list[tuple[int, int]]) -> bool:
+            return any(step - start <= self.fault_steps for start, _ in changes)
 
         self.record.min_gap_m = min(self.record.min_gap_m, 0.0)
         self.record.min_ttc_s = 0.0
-        self.record.fault = collision_fault(kind, ego_is_collider, recent([s for s, _ in self.ego_lane_changes]),
-                                            recent(partner_changes))
+        self.record.fault = collision_fault(kind, ego_is_collider, recent(ego_lane_changes),
+                                            recent(partner_lane_changes))

@@ -103,7 +103,8 @@ class HighwaySimulation:
         self.step_index = 0
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
-        self.lane_change_starts: dict[str, list[int]] = {}  # per vehicle, the steps its lane changes began
+        # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
+        self.lane_change_starts: dict[str, list[tuple[int, int]]] = {}
         self.traffic_plan: list[SpawnedVehicle] = []
         self.target_lane = 0
         self.target_speed = 0.0
@@ -239,12 +240,8 @@ class HighwaySimulation:
         sim = self.config.simulation
         duration_s = sim.lane_change_duration_s if duration_s is None else duration_s
         self.traci.vehicle.changeLane(vid, to_lane, duration_s)
-        steps = self.config.lane_change_steps if duration_s == sim.lane_change_duration_s else \
-            math.ceil(duration_s / sim.step_s - 1e-9)
-        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + steps)
-        self.lane_change_starts.setdefault(vid, []).append(self.step_index)
-        if vid == EGO_ID and self.safety is not None:
-            self.safety.lane_change_started(self.step_index, to_lane)
+        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.steps_of(duration_s))
+        self.lane_change_starts.setdefault(vid, []).append((self.step_index, to_lane))
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
@@ -280,10 +277,11 @@ class HighwaySimulation:
 
     def _measure_safety(self, collision: Collision | None) -> None:
         changing = self.maneuvers.get(EGO_ID)
+        ego_changes = self.lane_change_starts.get(EGO_ID, [])
         self.safety.observe(self.snapshot(), self.step_index, self.traci.vehicle,
-                            changing.to_lane if changing else None)
+                            changing.to_lane if changing else None, ego_changes)
         if collision is not None:
-            self.safety.collided(collision.kind, collision.ego_is_collider, self.step_index,
+            self.safety.collided(collision.kind, collision.ego_is_collider, self.step_index, ego_changes,
                                  self.lane_change_starts.get(collision.partner, []))
 
     def _ego_collision(self) -> Collision | None:

@@ -83,23 +83,22 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         scores = _candidate_scores(run, env, candidates, episodes, progress)
     # after the random-traffic env is closed: each scenario sample is an env of its own (libsumo: one at a time)
     scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, env_config, progress)
-    with HighwaySumoEnv(env_config) as env:
-        chosen = ranked_candidates(scores, limit)[:ensemble]
-        scores["selected"] = scores.index.isin(chosen)
-        # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
-        atomic_write_bytes(run.last_model, candidates[-1].read_bytes())
-        if len(chosen) == 1:
-            atomic_write_bytes(run.model, candidates[chosen[0]].read_bytes())
-        else:
-            _write_ensemble(run, agent_config, env_config, [candidates[i] for i in chosen])
-        atomic_write_text(run.validation, scores.to_csv(index=False))
-        check = None
-        run.model_validation.unlink(missing_ok=True)  # a former model.pt's check
-        if check_episodes:
-            seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
-            check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}",
-                     **_score(env, greedy_policy(run), seeds)}
-            write_json(run.model_validation, check)
+    chosen = ranked_candidates(scores, limit)[:ensemble]
+    scores["selected"] = scores.index.isin(chosen)
+    # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
+    atomic_write_bytes(run.last_model, candidates[-1].read_bytes())
+    if len(chosen) == 1:
+        atomic_write_bytes(run.model, candidates[chosen[0]].read_bytes())
+    else:
+        _write_ensemble(run, agent_config, env_config, [candidates[i] for i in chosen])
+    atomic_write_text(run.validation, scores.to_csv(index=False))
+    check = None
+    run.model_validation.unlink(missing_ok=True)  # a former model.pt's check
+    if check_episodes:
+        seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
+        with HighwaySumoEnv(env_config) as env:
+            check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}", **_score(env, greedy_policy(run), seeds)}
+        write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
     used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
                                          "check_episodes": check_episodes, "scenario_samples": scenario_samples,
