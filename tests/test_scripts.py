@@ -27,7 +27,8 @@ def test_critical_table(tmp_path):
     import pandas as pd
 
     run = tmp_path / "best"
-    shutil.copytree(SCRIPTS.parent / "models" / "best", run)
+    # the shipped files only: a local evaluation_*/scenarios_* beside them would be reused by the script
+    shutil.copytree(SCRIPTS.parent / "models" / "best", run, ignore=shutil.ignore_patterns("evaluation*", "scenarios*"))
     out = tmp_path / "table"
     proc = subprocess.run([sys.executable, str(SCRIPTS / "critical_table.py"), "--row", f"best={run}", "--episodes", "2",
                            "--samples", "1", "--out", str(out)], capture_output=True, text=True, timeout=300)
