@@ -14,6 +14,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
     ("start_braking.py", ["--seeds", "2"]),
     ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
     ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
+    ("soak.py", ["--resets", "4", "--every", "2"]),
 ])
 def test_script_runs(script, args):
     proc = subprocess.run([sys.executable, str(SCRIPTS / script), *args], capture_output=True, text=True, timeout=300)

@@ -20,7 +20,7 @@ def test_training_episode_index_inverts_training_seed(run_seed, worker, workers,
 
 
 def test_held_out_seeds_refuse_a_training_seed():
-    assert held_out_seeds(3) == [TEST_SEED_BASE, TEST_SEED_BASE + 1, TEST_SEED_BASE + 2]
+    assert list(held_out_seeds(3)) == [TEST_SEED_BASE, TEST_SEED_BASE + 1, TEST_SEED_BASE + 2]
     assert held_out_seeds(0, [TEST_SEED_BASE + 7]) == [TEST_SEED_BASE + 7]
     with pytest.raises(ConfigError, match="lies in the training range"):
         held_out_seeds(1, [5])
@@ -37,7 +37,7 @@ def test_validation_seeds_are_neither_training_nor_test_seeds():
 def test_confirmatory_seeds_need_the_flag_and_stay_apart():
     from highway_sumo.seeds import CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEEDS
 
-    assert held_out_seeds(2, confirmatory=True) == [CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEED_BASE + 1]
+    assert list(held_out_seeds(2, confirmatory=True)) == [CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEED_BASE + 1]
     assert held_out_seeds(1000)[-1] < CONFIRMATORY_SEED_BASE < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS \
         <= VALIDATION_SEED_BASE
     with pytest.raises(ConfigError, match="confirmatory range.*pass --confirmatory"):

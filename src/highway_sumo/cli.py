@@ -14,6 +14,7 @@ from pathlib import Path
 
 from highway_sumo import __version__
 from highway_sumo.errors import HighwaySumoError
+from highway_sumo.interrupts import Terminated, handled_signals
 
 
 def _cmd_build_net(args: argparse.Namespace) -> None:
@@ -27,12 +28,15 @@ def _cmd_build_net(args: argparse.Namespace) -> None:
 
 def _cmd_episode(args: argparse.Namespace) -> None:
     from highway_sumo.evaluation.episode import run_episodes
+    from highway_sumo.files import atomic_write_text, ensure_writable
 
+    if args.json:  # a folder that cannot take the file: now, not after the episodes
+        ensure_writable(Path(args.json).parent)
     summary = run_episodes(args.config, policy=args.policy, episodes=args.episodes, seed=args.seed,
                            fcd_output=args.fcd)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.2f}"))
     if args.json:
-        Path(args.json).write_text(json.dumps(summary.to_dict(orient="records"), indent=2))
+        atomic_write_text(Path(args.json), json.dumps(summary.to_dict(orient="records"), indent=2))
 
 
 def _quiet_torchrl() -> None:
@@ -62,8 +66,7 @@ def _cmd_train(args: argparse.Namespace) -> None:
 
 def _settings(pairs: list[str]) -> dict:
     """``KEY=VALUE`` pairs as dotted overrides, each VALUE read as YAML (numbers, lists, null...)."""
-    import yaml
-
+    from highway_sumo.config import parse_yaml
     from highway_sumo.errors import ConfigError
 
     out = {}
@@ -71,7 +74,9 @@ def _settings(pairs: list[str]) -> dict:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise ConfigError(f"--set {pair!r}: expected KEY=VALUE, e.g. traffic.density=1.5")
-        out[key] = yaml.safe_load(value)
+        if key in out:
+            raise ConfigError(f"--set {key} is given twice")
+        out[key] = parse_yaml(value, f"--set {pair!r}")
     return out
 
 
@@ -142,14 +147,14 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
 
 
 def _cmd_experiment(args: argparse.Namespace) -> None:
-    from highway_sumo.config import load_experiment_config
+    from highway_sumo.config import experiment_with_seeds, load_experiment_config, updated_experiment
     from highway_sumo.study.study import run_experiment
 
     experiment, methods = load_experiment_config(args.config)
     if args.seeds:
-        experiment = experiment.model_copy(update={"seeds": tuple(args.seeds)})
-    if args.jobs:
-        experiment = experiment.model_copy(update={"parallel_jobs": args.jobs})
+        experiment = experiment_with_seeds(experiment, args.seeds)
+    if args.jobs is not None:
+        experiment = updated_experiment(experiment, "--jobs", parallel_jobs=args.jobs)
     out = args.out or f"runs/experiment_{experiment.name}{'_quick' if args.quick else ''}"
     report = run_experiment(experiment, methods, out, quick=args.quick, ray_address=args.ray)
     print(f"report: {report}")
@@ -264,10 +269,16 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        args.func(args)
+        with handled_signals():
+            args.func(args)
     except HighwaySumoError as err:
         print(f"highway-sumo: error: {err}", file=sys.stderr)
         return 2
+    except (KeyboardInterrupt, Terminated) as err:
+        what = "interrupted" if isinstance(err, KeyboardInterrupt) else "terminated"
+        print(f"highway-sumo: {what}: every file written so far is whole; a training run continues from its last "
+              "checkpoint with --resume", file=sys.stderr)
+        return 130 if isinstance(err, KeyboardInterrupt) else 143
     return 0
 
 

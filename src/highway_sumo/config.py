@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Annotated, Any, Literal, Mapping
+from typing import Annotated, Any, Literal, Mapping, get_args
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
@@ -23,10 +23,42 @@ from highway_sumo.seeds import MAX_RUN_SEED
 # Counts and switches take no look-alikes: `true` is not 1, 3.5 is not 3, "yes" is not true.
 Int = Annotated[int, Strict()]
 Bool = Annotated[bool, Strict()]
+PositiveInt = Annotated[int, Strict(), Field(gt=0)]
+RunSeed = Annotated[int, Strict(), Field(ge=0, lt=MAX_RUN_SEED)]
 
 
-class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+def _takes_float(annotation: Any) -> bool:
+    """Whether a field's type is a float (alone, optional, or inside a tuple/list/dict) and not a bool."""
+    if annotation is float:
+        return True
+    args = get_args(annotation)
+    return bool(args) and bool not in args and any(_takes_float(a) for a in args if a is not type(None))
+
+
+def _bools_in(value: Any) -> bool:
+    if isinstance(value, bool):
+        return True
+    if isinstance(value, (list, tuple)):
+        return any(_bools_in(v) for v in value)
+    if isinstance(value, dict):
+        return any(_bools_in(v) for v in value.values())
+    return False
+
+
+class Section(BaseModel):
+    """A config section: unknown keys, non-finite numbers and `true` where a number goes are refused."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bools_for_numbers(cls, data: Any) -> Any:
+        # pydantic's lax mode reads `true` as 1.0 for a float; counts are already Strict ints.
+        if isinstance(data, dict):
+            for name, field in cls.model_fields.items():
+                if name in data and _takes_float(field.annotation) and _bools_in(data[name]):
+                    raise ValueError(f"{name}: expected a number, got {data[name]!r}")
+        return data
 
 
 def _range_ok(lo_hi: tuple[float, float], name: str) -> None:
@@ -35,7 +67,7 @@ def _range_ok(lo_hi: tuple[float, float], name: str) -> None:
         raise ValueError(f"{name}: lower bound {lo} is above upper bound {hi}")
 
 
-class RoadConfig(_Section):
+class RoadConfig(Section):
     """A straight highway of one edge; SUMO lane 0 is the rightmost."""
 
     lanes: Int = Field(3, ge=1, le=8)
@@ -57,7 +89,7 @@ class RoadConfig(_Section):
         return self.destination_m if self.destination_m is not None else self.length_m - 50.0
 
 
-class SimulationConfig(_Section):
+class SimulationConfig(Section):
     step_s: float = Field(0.05, gt=0, le=1, description="SUMO step: 20 Hz in the paper")
     policy_period_s: float = Field(1.0, gt=0, description="one meta-action per period: 1 Hz")
     episode_s: float = Field(100.0, gt=0, description="truncation time")
@@ -85,12 +117,12 @@ class SimulationConfig(_Section):
         return round(self.episode_s / self.policy_period_s)
 
 
-class VehicleConfig(_Section):
+class VehicleConfig(Section):
     length_m: float = Field(5.0, gt=0)
     width_m: float = Field(2.0, gt=0)
 
 
-class IdmConfig(_Section):
+class IdmConfig(Section):
     """IDM, eq. (1)-(2). Mapped onto SUMO's carFollowModel="IDM" attributes (see sim/network.py).
 
     SUMO's ``minGap`` is a bumper-to-bumper distance. The paper's d0 = 10 m comes from highway-env,
@@ -113,7 +145,7 @@ class IdmConfig(_Section):
         return self
 
 
-class MobilConfig(_Section):
+class MobilConfig(Section):
     """MOBIL, eq. (3)-(4), decided in our code; ``lc2013`` hands lane changing to SUMO instead."""
 
     model: Literal["mobil", "lc2013"] = "mobil"
@@ -126,7 +158,7 @@ class MobilConfig(_Section):
     )
 
 
-class SpeedChange(_Section):
+class SpeedChange(Section):
     """A scripted actor's speed change: from ``at_s`` it moves toward ``speed_mps`` at ``rate_mps2``."""
 
     at_s: float = Field(ge=0, description="seconds after the start of the episode")
@@ -134,7 +166,7 @@ class SpeedChange(_Section):
     rate_mps2: float = Field(gt=0, description="how fast it gets there (braking or accelerating), m/s2")
 
 
-class LaneChangeEvent(_Section):
+class LaneChangeEvent(Section):
     """A scripted actor's lane change: at ``at_s`` it moves to ``lane`` over ``duration_s``, checking
     nobody (as the ego's own lane changes: lane-change mode 0)."""
 
@@ -143,7 +175,7 @@ class LaneChangeEvent(_Section):
     duration_s: float = Field(1.0, gt=0, le=10, description="the lateral movement takes this long")
 
 
-class ActorConfig(_Section):
+class ActorConfig(Section):
     """One vehicle of a scripted scenario (``traffic.source: scripted``), placed relative to the ego.
 
     ``driver: scripted`` drives its speed profile and lane changes and reacts to nobody (SUMO's
@@ -173,7 +205,7 @@ class ActorConfig(_Section):
         return self
 
 
-class TrafficConfig(_Section):
+class TrafficConfig(Section):
     """Where the surrounding cars start (see sim/traffic.py) and how they drive.
 
     ``placement: highway_env`` (the paper default) places ``vehicles`` cars one after another, each
@@ -248,7 +280,7 @@ class TrafficConfig(_Section):
         return self
 
 
-class EgoConfig(_Section):
+class EgoConfig(Section):
     driver: Literal["agent", "reference", "competent"] = Field(
         "agent", description="agent: meta-actions drive the ego; reference: IDM + MOBIL drive it (actions ignored); "
         "competent: a careful and competent human driver in the spirit of UN R157 (competent_driver; actions ignored)"
@@ -293,7 +325,7 @@ class EgoConfig(_Section):
         return self
 
 
-class CompetentDriverConfig(_Section):
+class CompetentDriverConfig(Section):
     """The careful and competent driver of UN Regulation 157 (Annex 4), as the ego (``ego.driver:
     competent``): it keeps its lane and its start speed until it perceives a hazard ahead (the leader
     in its lane, or a car moving into it, closes with a time to collision under ``hazard_ttc_s``, or
@@ -314,7 +346,7 @@ class CompetentDriverConfig(_Section):
         return self.perception_time_s + self.reaction_time_s
 
 
-class SafetyMetricsConfig(_Section):
+class SafetyMetricsConfig(Section):
     """How the safety measures of a critical scenario are taken (sim/safety.py; with measure_safety)."""
 
     forced_braking_window_s: float = Field(3.0, gt=0, description="after an ego lane change starts, the braking "
@@ -326,7 +358,7 @@ class SafetyMetricsConfig(_Section):
 ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate"]
 
 
-class ObservationConfig(_Section):
+class ObservationConfig(Section):
     """Rows: the ego, then its neighbours (see env/observation.py)."""
 
     layout: Literal["nearest", "lanes"] = Field(
@@ -356,7 +388,7 @@ class ObservationConfig(_Section):
         return self
 
 
-class RewardConfig(_Section):
+class RewardConfig(Section):
     """Eq. (27): r = -w_c*collision - w_v*(v - v_max)^2 - w_L*(L - 1)^2 (see env/reward.py)."""
 
     collision_weight: float = Field(1.0, ge=0)
@@ -387,7 +419,7 @@ class RewardConfig(_Section):
     )
 
 
-class SumoConfig(_Section):
+class SumoConfig(Section):
     """How SUMO runs; never what it simulates (the same seed gives the same episode either way)."""
 
     backend: Literal["libsumo", "traci"] = Field(
@@ -397,7 +429,7 @@ class SumoConfig(_Section):
     )
 
 
-class EnvConfig(_Section):
+class EnvConfig(Section):
     sumo: SumoConfig = SumoConfig()
     road: RoadConfig = RoadConfig()
     simulation: SimulationConfig = SimulationConfig()
@@ -422,8 +454,22 @@ class EnvConfig(_Section):
             raise ValueError("idm.d0_m measured centre to centre must be at least vehicle.length_m")
         if self.ego.max_speed_mps > self.road.speed_limit_mps:
             raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
+        self._check_spacing()
         self._check_actors()
         return self
+
+    def _check_spacing(self) -> None:
+        """Without safe_start nothing moves a car placed too close: the smallest offset between two
+        consecutive cars (sim/traffic.py) must exceed a car's length, or cars start on top of each other."""
+        t = self.traffic
+        if t.source != "idm_mobil" or t.placement != "highway_env" or t.safe_start or t.vehicles == 0:
+            return
+        lane_factor = math.exp(-5.0 / 40.0 * self.road.lanes) / t.density
+        smallest = (t.spacing_base_m + t.spacing_per_speed_s * t.initial_speed_mps[0]) * lane_factor * t.spacing_jitter[0]
+        if smallest <= self.vehicle.length_m:
+            raise ValueError(f"traffic: with safe_start false, two cars may start {smallest:.1f} m apart, front to "
+                             f"front, less than a car's length ({self.vehicle.length_m:g} m): they would overlap; "
+                             "raise traffic.spacing_base_m or lower traffic.density, or set safe_start true")
 
     def _check_actors(self) -> None:
         """Scripted actors must start on the road, apart from each other and the ego, and change
@@ -523,7 +569,10 @@ def format_validation_error(err: ValidationError, source: str) -> str:
     lines = []
     for e in err.errors():
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
-        msg = e["msg"]
+        msg = e["msg"].removeprefix("Value error, ")
+        field, sep, rest = msg.partition(": ")
+        if sep and field.isidentifier() and e["type"] == "value_error":  # "delta: ..." raised by a section
+            key, msg = (f"{key}.{field}" if e["loc"] else field), rest
         if e["type"] == "extra_forbidden":
             msg = "unknown key"
         lines.append(f"{key}: {msg}")
@@ -557,6 +606,32 @@ def config_path(name: str | Path, kind: str) -> Path:
     raise ConfigError(f"{name!r} is neither a config file nor a shipped {kind} config ({', '.join(names)})")
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.safe_load, except that a key given twice in one mapping is an error, not the last one winning."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice",
+                                                        key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """YAML text as Python values; an error names ``source`` and the line, never a bare parser traceback
+    (unsafe tags such as ``!!python/object`` are refused, not executed)."""
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}:" if mark else ""
+        problem = getattr(err, "problem", None) or str(err)
+        raise ConfigError(f"{source}:{where} is not valid YAML: {problem}") from None
+
+
 def load_yaml(path: str | Path) -> dict[str, Any]:
     """Read a YAML mapping, with errors naming the file (and line, where YAML says it)."""
     path = Path(path)
@@ -566,12 +641,7 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"cannot read config file {path}: {err.strerror}") from None
     except UnicodeDecodeError:
         raise ConfigError(f"{path} is not a YAML text file (it is not UTF-8 text)") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(f"{path}:{where} is not valid YAML: {getattr(err, 'problem', err)}") from None
+    data = parse_yaml(text, str(path))
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -589,18 +659,24 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
 # ============================================================================ agents and training
 
 
-class NetworkConfig(_Section):
+class NetworkConfig(Section):
     """Q-network: a shared trunk, then one head (mlp) or value + advantage streams (dueling)."""
 
     kind: Literal["mlp", "dueling"] = "dueling"
-    trunk: tuple[int, ...] = Field((256, 128), description="hidden units of the shared layers")
+    trunk: tuple[PositiveInt, ...] = Field((256, 128), description="hidden units of the shared layers")
     stream_units: Int = Field(128, ge=1, description="units of the value and advantage streams (and the mlp head)")
     aggregation: Literal["max", "mean"] = Field(
         "max", description="dueling: Q = V + A - max A (paper eq. 19) or - mean A (Wang et al.)"
     )
 
+    @model_validator(mode="after")
+    def _some_layers(self) -> "NetworkConfig":
+        if not self.trunk:
+            raise ValueError("trunk: give at least one hidden layer, e.g. [256, 128]")
+        return self
 
-class DqnConfig(_Section):
+
+class DqnConfig(Section):
     gamma: float = Field(0.8, gt=0, le=1)
     learning_rate: float = Field(
         5e-4, gt=0, description="Adam step size; the paper's 0.2 is a tabular Q-learning rate, not an optimiser's"
@@ -644,10 +720,12 @@ class DqnConfig(_Section):
     def _epsilon_falls(self) -> "DqnConfig":
         if self.epsilon_end > self.epsilon_start:
             raise ValueError(f"epsilon_end ({self.epsilon_end}) must not exceed epsilon_start ({self.epsilon_start})")
+        if self.buffer_size < self.batch_size:  # every update would sample a batch from fewer transitions
+            raise ValueError(f"buffer_size ({self.buffer_size}) must be at least batch_size ({self.batch_size})")
         return self
 
 
-class ValidationConfig(_Section):
+class ValidationConfig(Section):
     """Model selection on validation seeds (disjoint from training and test seeds, see seeds.py), as
     Stable-Baselines3's EvalCallback keeps a best model: every ``every_episodes`` the greedy network is
     kept as a candidate; after training each candidate drives ``episodes`` validation episodes and
@@ -682,7 +760,7 @@ class ValidationConfig(_Section):
         return self
 
 
-class ScenarioMixConfig(_Section):
+class ScenarioMixConfig(Section):
     """Training on random traffic mixed with sampled critical scenarios (configs/scenarios/): each
     training episode is, with probability ``share`` (drawn from its seed), a sample of one of
     ``scenarios`` (chosen from the seed too), of a sample index outside those ``highway-sumo scenarios``
@@ -699,7 +777,7 @@ class ScenarioMixConfig(_Section):
         return self
 
 
-class TrainingConfig(_Section):
+class TrainingConfig(Section):
     episodes: Int = Field(2000, ge=1)
     seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
     workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
@@ -727,16 +805,16 @@ class TrainingConfig(_Section):
     )
 
 
-class EvaluationConfig(_Section):
+class EvaluationConfig(Section):
     episodes: Int = Field(50, ge=1)
 
 
-class EnvSource(_Section):
+class EnvSource(Section):
     config: str | None = Field(None, description="env YAML, relative to this file; null = the paper scenario")
     overrides: dict[str, Any] = Field(default_factory=dict)
 
 
-class AgentConfig(_Section):
+class AgentConfig(Section):
     name: str = "ddqn"
     env: EnvSource = EnvSource()
     network: NetworkConfig = NetworkConfig()
@@ -776,22 +854,22 @@ def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, 
 
 
 # ============================================================================ the study (issue: experiment)
-class QuickConfig(_Section):
+class QuickConfig(Section):
     """``--quick``: the same pipeline, scaled down to minutes."""
 
     episodes: Int = Field(20, ge=1)
-    seeds: tuple[int, ...] = (0,)
+    seeds: tuple[RunSeed, ...] = Field((0,), min_length=1)
     test_episodes: Int = Field(3, ge=2)
     episode_s: float = Field(15.0, gt=0)
 
 
-class ExperimentConfig(_Section):
+class ExperimentConfig(Section):
     name: str = "paper"
     methods: dict[str, str] = Field(
         default_factory=lambda: {"dqn": "../agent/dqn.yaml", "ddqn": "../agent/ddqn.yaml"},
         description="method name -> agent YAML (relative to this file)",
     )
-    seeds: tuple[int, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
+    seeds: tuple[RunSeed, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
     test_episodes: Int = Field(50, ge=2, description="held-out test seeds, the same for every method")
     adaptability: dict[str, Any] = Field(
         default_factory=lambda: {"traffic": {"vehicles_per_lane": 14, "initial_speed_mps": [17.0, 21.0]}},
@@ -810,7 +888,24 @@ class ExperimentConfig(_Section):
             raise ValueError("methods must name at least one agent config")
         if "reference" in self.methods:
             raise ValueError("'reference' is built in; do not list it under methods")
+        for seeds, key in ((self.seeds, "seeds"), (self.quick.seeds, "quick.seeds")):
+            if len(set(seeds)) != len(seeds):
+                raise ValueError(f"{key}: a training seed is given twice ({list(seeds)})")
         return self
+
+
+def updated_experiment(experiment: ExperimentConfig, source: str, **updates: Any) -> ExperimentConfig:
+    """``experiment`` with top-level keys replaced, validated again (model_copy would not check them)."""
+    try:
+        return ExperimentConfig.model_validate({**experiment.model_dump(), **updates})
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, source)) from None
+
+
+def experiment_with_seeds(experiment: ExperimentConfig, seeds: list[int]) -> ExperimentConfig:
+    """``--seeds``: these training seeds, with and without ``--quick`` (quick.seeds is replaced too)."""
+    quick = {**experiment.quick.model_dump(), "seeds": seeds}
+    return updated_experiment(experiment, "--seeds", seeds=seeds, quick=quick)
 
 
 def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str, tuple[AgentConfig, EnvConfig]]]:

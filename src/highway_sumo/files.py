@@ -8,41 +8,79 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import io
 import os
 import tempfile
+import time
 from pathlib import Path
-from typing import Iterator
+from typing import BinaryIO, Callable, Iterator
 
 from highway_sumo.errors import HighwaySumoError
 
 FILE_MODE = 0o644  # mkstemp makes 0600 files; results are meant to be read by others too
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+class WriteError(HighwaySumoError, OSError):
+    """A file could not be written (a full disk, a folder where a file goes...); nothing half-written is left."""
+
+
+def _write_temp(path: Path, data: bytes) -> str:
+    """``data`` in a temporary file beside ``path``, flushed to disk; its name. A failure leaves no file."""
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         os.chmod(tmp, FILE_MODE)
-        os.replace(tmp, path)
+        return tmp
+    except BaseException as err:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+        if isinstance(err, OSError):
+            raise WriteError(f"cannot write {path}: {err.strerror or err}") from None
+        raise
+
+
+def atomic_write_many(files: dict[Path, bytes]) -> None:
+    """Write several files all or none: every one goes to a temporary file first, and only when all are
+    on disk are they renamed into place (a full disk after the first of four tables leaves none)."""
+    written: dict[Path, str] = {}
+    try:
+        for path, data in files.items():
+            written[Path(path)] = _write_temp(Path(path), data)
     except BaseException:
-        if os.path.exists(tmp):
+        for tmp in written.values():
             os.unlink(tmp)
         raise
+    for path, tmp in written.items():
+        os.replace(tmp, path)
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    atomic_write_many({Path(path): data})
 
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
 
 
+def atomic_write_with(path: Path, write: Callable[[BinaryIO], None]) -> Path:
+    """What ``write`` writes to a file object (a figure's savefig, an image's save) into ``path``, whole."""
+    buffer = io.BytesIO()
+    write(buffer)
+    atomic_write_bytes(path, buffer.getvalue())
+    return Path(path)
+
+
 def ensure_writable(folder: Path) -> Path:
     """Create ``folder`` and prove a file can be written there, before any work is spent: a
     read-only or missing-permission output then fails at once with one line naming it."""
     folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise HighwaySumoError(f"{folder} is a file, not a folder: name a folder for the output")
     try:
         folder.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=folder):
@@ -70,8 +108,15 @@ def exclusive_folder(folder: Path, activity: str) -> Iterator[Path]:
             raise FolderInUseError(f"{folder} is in use: {holder}") from None
         handle.seek(0)
         handle.truncate()
-        handle.write(f"process {os.getpid()} is {activity} into it")
-        handle.flush()
+        since = time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())
+        # A kill skips the `finally` below, so the text may outlive the lock (flock dies with its process).
+        try:
+            handle.write(f"process {os.getpid()} has been {activity} into it since {since} (if that process has "
+                         "ended, this line is stale and the folder is free)")
+            handle.flush()
+        except OSError as err:  # a full disk: the lock holds without its text
+            handle.truncate(0)
+            raise WriteError(f"cannot write to {folder}: {err.strerror or err}") from None
         try:
             remove_stale_temp_files(folder)
             yield folder

@@ -46,13 +46,20 @@ def training_episode_index(run_seed: int, workers: int, seed: int) -> int:
     return (seed - run_seed * TRAIN_SEEDS_PER_RUN) // workers
 
 
-def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None, confirmatory: bool = False) -> list[int]:
+def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None, confirmatory: bool = False) -> Sequence[int]:
     """The first ``episodes`` test seeds (with ``confirmatory``, of the confirmatory range), or ``seeds``
     checked to lie outside the training and validation ranges (and inside or outside the confirmatory
     one, as ``confirmatory`` says)."""
     if seeds is None:
-        base = CONFIRMATORY_SEED_BASE if confirmatory else TEST_SEED_BASE
-        return [base + k for k in range(episodes)]
+        base, room = ((CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEEDS) if confirmatory
+                      else (TEST_SEED_BASE, CONFIRMATORY_SEED_BASE - TEST_SEED_BASE))
+        if episodes > room:
+            raise ConfigError(f"--episodes {episodes}: the {'confirmatory' if confirmatory else 'test'} seed range "
+                              f"holds {room} episodes")
+        return range(base, base + episodes)  # lazily: a large count costs no memory before its episodes run
+    if len(set(seeds)) != len(seeds):
+        twice = next(s for s in seeds if list(seeds).count(s) > 1)
+        raise ConfigError(f"--seeds {twice} is given twice: each test episode counts once")
     in_confirmatory = [CONFIRMATORY_SEED_BASE <= s < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS for s in seeds]
     if confirmatory and not all(in_confirmatory):
         bad = seeds[in_confirmatory.index(False)]

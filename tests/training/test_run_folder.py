@@ -60,7 +60,7 @@ def test_a_second_evaluate_into_the_same_folder_is_refused(tmp_path):
             time.sleep(0.1)
         second = subprocess.run(command + ["--episodes", "1"], capture_output=True, text=True)
         assert second.returncode == 2
-        assert f"is in use: process {first.pid} is evaluating into it" in second.stderr
+        assert f"is in use: process {first.pid} has been evaluating into it" in second.stderr
         assert not (out / "episodes.csv").exists()  # the second wrote nothing
     finally:
         first.kill()
@@ -80,7 +80,7 @@ def test_a_second_process_training_into_the_same_folder_is_refused(agent_yaml, t
             second = subprocess.run([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
                                      "--out", str(out), "--no-progress", *extra], capture_output=True, text=True)
             assert second.returncode == 2
-            assert f"is in use: process {first.pid} is training into it" in second.stderr
+            assert f"is in use: process {first.pid} has been training into it" in second.stderr
             assert "Traceback" not in second.stderr
     finally:
         first.kill()

@@ -22,6 +22,7 @@ import pandas as pd  # noqa: E402
 from highway_sumo.config import RoadConfig, make_config  # noqa: E402
 from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.render import FrameRenderer  # noqa: E402
+from highway_sumo.files import atomic_write_with  # noqa: E402
 from highway_sumo.sim.network import EGO_ID  # noqa: E402
 from highway_sumo.sim.simulation import VehicleTable  # noqa: E402
 
@@ -63,7 +64,7 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
     ax_speed.set_ylabel("ego speed (m/s)")
     ax_lane.set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path
 
@@ -110,5 +111,6 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
         ImageDraw.Draw(image).text((6, 4), label, fill=(255, 255, 255))
         images.append(image)
     path = path.with_suffix(".gif")
-    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+    atomic_write_with(path, lambda f: images[0].save(f, format="GIF", save_all=True, append_images=images[1:],
+                                                     duration=round(1000 / fps), loop=0))
     return path

@@ -8,6 +8,7 @@ instant the ego's footprint overlaps another vehicle's.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -95,6 +96,9 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
 
     fcd_path = Path(fcd_path)
     fcd = read_fcd(fcd_path, require=EGO_ID)
+    if actions and seed is None:  # evaluate names each episode's FCD fcd_SEED.xml
+        named = re.fullmatch(r"fcd_(\d+)", fcd_path.stem)
+        seed = int(named.group(1)) if named else None
     action_table = read_actions(actions, seed) if actions else None
     metrics = fcd_metrics(fcd, footprint)
     out = ensure_writable(Path(out_dir) if out_dir else fcd_path.with_suffix("").with_name(fcd_path.stem + "_replay"))
@@ -120,6 +124,10 @@ def read_actions(path: str | Path, seed: int | None = None) -> pd.DataFrame:
         table = table[table["seed"] == seed]
         if table.empty:
             raise FcdError(f"{path}: no actions of seed {seed}")
+    elif "seed" in table.columns and table["seed"].nunique() > 1:  # their labels would mix two episodes
+        seeds = sorted(table["seed"].unique())
+        raise FcdError(f"{path} holds the actions of {len(seeds)} episodes (seeds {seeds[0]}..{seeds[-1]}): pass "
+                       "--seed to say which one the FCD file records")
     actions = pd.to_numeric(table["action"], errors="coerce")
     if actions.isna().any() or not actions.between(0, 4).all():
         raise FcdError(f"{path}: an action is not one of the meta-actions 0..4")

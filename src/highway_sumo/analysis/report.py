@@ -21,7 +21,7 @@ from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.reward import Reward  # noqa: E402
 from highway_sumo.evaluation.evaluate import SCENARIOS, SUMMARY_METRICS  # noqa: E402
 from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise  # noqa: E402
-from highway_sumo.training.run_files import atomic_write_text  # noqa: E402
+from highway_sumo.files import atomic_write_text, atomic_write_with  # noqa: E402
 from highway_sumo.machine import machine_description  # noqa: E402
 
 ROLLING = 50
@@ -83,7 +83,7 @@ def _curve_figure(plan, curves, path: Path, panels: list[tuple[str, str]], title
     axes[-1, 0].set_xlabel("training episode")
     axes[0, 0].set_title(title + f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path
 
@@ -103,7 +103,7 @@ def _fig7(plan, curves, path: Path) -> tuple[Path, dict]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path, stops
 
@@ -139,7 +139,7 @@ def _fig8(plan, path: Path) -> Path:
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("policy step (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path
 
@@ -177,7 +177,7 @@ def _fig10(plan, path: Path) -> Path:
         ax.legend(fontsize=7)
     axes[0, 0].set_ylabel("accumulated normalised reward")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path
 
@@ -199,7 +199,7 @@ def _fig11(results: pd.DataFrame, path: Path) -> Path:
                  fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
     plt.close(fig)
     return path
 

@@ -76,6 +76,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
+        self._was_reset = False  # a reset succeeded once: there is a road to draw and a mask to read
         # Read once a policy step: the lanes the mask forbids (ego.lane_change_safety) and the lanes a
         # lane change into would be unsafe for (reward.unsafe_lane_change_cost).
         self._unsafe_lanes: frozenset[int] = frozenset()
@@ -83,12 +84,19 @@ class HighwaySumoEnv(gym.Env, EzPickle):
 
     # --------------------------------------------------------------------------------- api
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if options is not None and not isinstance(options, dict):
+            raise ConfigError(f"reset(options={options!r}): options must be a dict (this env takes none)")
+        if options:  # a typo'd option would otherwise be ignored without a word
+            raise ConfigError(f"reset(options=...): unknown option(s) {sorted(map(str, options))}; this env takes "
+                              "none (the scenario is its config: HighwaySumoEnv(config, **overrides))")
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ConfigError(f"reset(seed={seed!r}): a seed is an integer >= 0")
         super().reset(seed=seed)
         self._episode_seed = -1 if seed is None else int(seed)
         sim = self._simulation()
         self._running = False  # stays so if the reset fails
         sim.reset(self.np_random, seed)
-        self._running = True
+        self._running = self._was_reset = True
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
@@ -143,7 +151,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             return None
         if self.render_mode == "human":
             return None  # sumo-gui draws the simulation as it runs
-        return self.renderer.frame(self._simulation().vehicle_table())
+        return self.renderer.frame(self._simulation_after_reset("render").vehicle_table())
 
     def close(self):
         if self.sim is not None:
@@ -165,6 +173,12 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             raise RuntimeError("the environment is closed")
         return self.sim
 
+    def _simulation_after_reset(self, call: str) -> HighwaySimulation:
+        sim = self._simulation()
+        if not self._was_reset:
+            raise gym.error.ResetNeeded(f"cannot call env.{call}() before calling env.reset()")
+        return sim
+
     def _read_unsafe_lanes(self) -> None:
         """The lanes the ego may not enter until the next step (``ego.lane_change_safety``), and those
         whose entry would cost ``reward.unsafe_lane_change_cost``."""
@@ -179,7 +193,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
 
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE)."""
-        sim = self._simulation()
+        sim = self._simulation_after_reset("action_mask")
         if self.built_in_driver:
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()

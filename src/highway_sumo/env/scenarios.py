@@ -14,15 +14,16 @@ start; the ego starts in the middle lane at ``EGO_START_M`` along the road, so a
 
 from __future__ import annotations
 
+import math
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
-from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, format_validation_error, load_yaml, make_config
+from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, Section, format_validation_error, load_yaml, make_config
 from highway_sumo.errors import ConfigError
 from highway_sumo.seeds import SCENARIO_RESET_SEED_BASE
 
@@ -34,10 +35,9 @@ Family = Literal["decelerating_leader", "cut_in", "cut_out", "stopped_vehicle", 
                  "mixed_speeds"]
 
 
-class Criteria(BaseModel):
+class Criteria(Section):
     """A sample passes when none of these is violated (a null threshold is reported, not judged)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
     collision: bool = Field(True, description="an ego collision fails the sample, whoever was at fault")
     min_ttc_s: float | None = Field(1.0, gt=0, description="the ego's time to collision with the vehicle ahead "
                                     "must stay at or above this")
@@ -51,8 +51,7 @@ class Criteria(BaseModel):
                                          "that stands still is not safe, only stopped)")
 
 
-class LogicalScenario(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class LogicalScenario(Section):
     name: str
     family: Family
     description: str = ""
@@ -73,9 +72,10 @@ class LogicalScenario(BaseModel):
                 if set(spec) != {"choices"} or not isinstance(spec["choices"], list) or not spec["choices"]:
                     raise ValueError(f"parameters.{key}: expected {{choices: [...]}} with at least one choice")
             elif not (isinstance(spec, list) and len(spec) == 2 and all(isinstance(x, (int, float))
-                                                                         and not isinstance(x, bool) for x in spec)
+                                                                         and not isinstance(x, bool)
+                                                                         and math.isfinite(x) for x in spec)
                       and spec[0] <= spec[1]):
-                raise ValueError(f"parameters.{key}: expected [low, high] numbers with low <= high, or {{choices: "
+                raise ValueError(f"parameters.{key}: expected [low, high] finite numbers with low <= high, or {{choices: "
                                  "[...]}}")
         return self
 

@@ -16,6 +16,8 @@ def run_episodes(config: str | Path | None, policy: str = "reference", episodes:
                  fcd_output: str | None = None) -> pd.DataFrame:
     if episodes < 1:
         raise ConfigError(f"--episodes {episodes}: run at least one episode")
+    if seed < 0:
+        raise ConfigError(f"--seed {seed}: a reset seed is an integer >= 0")
     act, overrides = fixed_policy(policy, seed)
     env = HighwaySumoEnv(config, fcd_output=fcd_output, **overrides)
     rows = []

@@ -11,6 +11,7 @@ test time of Table I), plus FCD per episode on request.
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 from typing import Sequence
@@ -26,10 +27,9 @@ from highway_sumo.env.episode import run_episode
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
-from highway_sumo.files import exclusive_folder
+from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.seeds import held_out_seeds
-from highway_sumo.training.run_files import atomic_write_text, write_json
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"  # the reference model's name, as a policy and in a study's tables
@@ -84,6 +84,11 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                               "with the observation and controller it was trained with")
     if episodes is not None and episodes < 1:
         raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
+    if episodes is not None and seeds is not None and episodes != len(seeds):
+        raise ConfigError(f"--episodes {episodes} and --seeds ({len(seeds)} seeds) disagree: --seeds alone says "
+                          "which episodes to run")
+    if fcd_dir is not None:
+        ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     out = Path(out_dir) if out_dir else loaded.default_out
     if confirmatory and not out_dir:
@@ -103,7 +108,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
 
 
 def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
-                   overrides: dict, seed_list: list[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
+                   overrides: dict, seed_list: Sequence[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
     """The episodes of ``seed_list``, then the four tables of the module docstring in ``out``."""
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
     rows, steps = [], []
@@ -123,12 +128,13 @@ def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS)
-    atomic_write_text(out / "episodes.csv", table.to_csv(index=False))
-    atomic_write_text(out / "actions.csv", pd.DataFrame(steps).to_csv(index=False))
-    atomic_write_text(out / "summary.csv", summary.to_csv(index=False))
-    write_json(out / "evaluation.json", {
-        "policy": name, "episodes": len(seed_list), "seeds": [seed_list[0], seed_list[-1]],
-        "test_time_s": test_time, "test_time_per_episode_s": test_time / len(seed_list),
-        "machine": machine_description(),
+    about = {"policy": name, "episodes": len(seed_list), "seeds": [seed_list[0], seed_list[-1]],
+             "test_time_s": test_time, "test_time_per_episode_s": test_time / len(seed_list),
+             "machine": machine_description()}
+    atomic_write_many({  # all four or none (a full disk), never a mix of this evaluation's and an older one's
+        out / "episodes.csv": table.to_csv(index=False).encode(),
+        out / "actions.csv": pd.DataFrame(steps).to_csv(index=False).encode(),
+        out / "summary.csv": summary.to_csv(index=False).encode(),
+        out / "evaluation.json": (json.dumps(about, indent=2, default=str) + "\n").encode(),
     })
     return summary

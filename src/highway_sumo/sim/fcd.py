@@ -111,7 +111,29 @@ def _read_xml(path: Path) -> pd.DataFrame:
     except (ValueError, TypeError) as err:
         raise FcdError(f"{path}: malformed vehicle element at line {_first_unparsed_vehicle_line(path)}: "
                        f"a numeric attribute does not parse ({err})") from None
+    required = ["time", "x", "y", "speed", "pos"]
+    if frame[required].isna().any().any():  # x="" reads as NaN, like x="nan"
+        raise FcdError(f"{path}: malformed vehicle element at line {_first_unparsed_vehicle_line(path)}: "
+                       f"an attribute of {required} is empty or not a number")
     return frame
+
+
+def looks_whole(path: Path) -> bool:
+    """Whether SUMO finished writing the FCD file at ``path`` (cheap: its last bytes): XML ends with its
+    closing tag, Parquet with its footer magic, CSV with a line break. A full disk or a kill cuts it."""
+    try:
+        with open(path, "rb") as f:
+            f.seek(0, 2)
+            size = f.tell()
+            f.seek(max(0, size - 64))
+            tail = f.read()
+    except OSError:
+        return False
+    if path.suffix == ".parquet":
+        return tail.endswith(b"PAR1")
+    if path.suffix == ".csv":
+        return tail.endswith(b"\n")
+    return tail.rstrip().endswith(b"</fcd-export>")
 
 
 def _read_table(path: Path) -> pd.DataFrame:

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from highway_sumo.config import EnvConfig, RoadConfig
 from highway_sumo.errors import SumoError
-from highway_sumo.files import atomic_write_text
+from highway_sumo.files import atomic_write_text, ensure_writable
 
 EDGE_ID = "highway"
 ROUTE_ID = "highway_route"
@@ -191,6 +191,7 @@ def gui_config(step_s: float) -> str:
 
 def write_committed_files(config: EnvConfig, out_dir: Path = REPO_NET_DIR) -> list[Path]:
     """Regenerate ``sumo_net/``: sources, net, vehicle types and a sumo-gui configuration (``build-net``)."""
+    ensure_writable(Path(out_dir))  # a file where the folder goes: one line, before netconvert runs
     net = build_network(config.road, out_dir)
     routes = out_dir / f"{NET_BASENAME}.rou.xml"
     atomic_write_text(routes, routes_xml(config))

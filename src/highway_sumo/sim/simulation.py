@@ -10,6 +10,7 @@ sim/traffic_source.py) and the ego driver (agent or reference, sim/ego_driver.py
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
 from highway_sumo.sim.ego_driver import make_ego_driver
+from highway_sumo.sim.fcd import looks_whole
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
@@ -92,6 +94,7 @@ class HighwaySimulation:
         self.traffic = make_traffic_source(config, self.mobil)
         self.driver = make_ego_driver(config, self.mobil, self.low)
         self.episode = 0
+        self._fcd_partial: tuple[Path, Path] | None = None  # SUMO's file of this episode, and its name when whole
         self._reset_state()
 
     @property
@@ -121,12 +124,29 @@ class HighwaySimulation:
             return None
         return Path(str(self.fcd_output).format(episode=self.episode, seed="none" if seed is None else seed))
 
+    def _finish_fcd(self, files: tuple[Path, Path] | None) -> None:
+        """SUMO has closed an episode's FCD ``files`` (partial, final) at a new load or at close: give it
+        its name if whole. SUMO writes into a hidden partial file, so a kill or a full disk never leaves a
+        cut file under the name a reader trusts; a cut one is removed and named in the error."""
+        if files is None:
+            return
+        partial, final = files
+        if looks_whole(partial):
+            os.replace(partial, final)
+            return
+        partial.unlink(missing_ok=True)
+        raise SumoError(f"the FCD file {final} could not be written whole (a full disk?); it was removed")
+
     def reset(self, rng: np.random.Generator, seed: int | None = None) -> None:
         """A new episode drawn from ``rng``; ``seed`` (the env's reset seed) only names the FCD file."""
         cfg = self.config
         sumo_seed = int(rng.integers(2**31 - 1))
         self.episode += 1
-        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, self.fcd_path(seed)))
+        final = self.fcd_path(seed)
+        partial = None if final is None else final.with_name(f".{final.stem}.partial{final.suffix}")
+        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, partial))
+        before, self._fcd_partial = self._fcd_partial, (None if final is None else (partial, final))
+        self._finish_fcd(before)  # the load closed the episode before's
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
@@ -296,3 +316,5 @@ class HighwaySimulation:
 
     def close(self) -> None:
         self.session.close()
+        files, self._fcd_partial = self._fcd_partial, None
+        self._finish_fcd(files)

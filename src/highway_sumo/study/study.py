@@ -61,8 +61,8 @@ def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, ov
     if (Path(out) / "evaluation.json").exists():
         return f"{out}: reused"
     env = EnvConfig.model_validate(env_data) if env_data is not None else None
-    evaluate(policy, episodes=episodes, seeds=seeds, out_dir=out, env_config=env, env_overrides=overrides,
-             fcd_dir=fcd_dir)
+    evaluate(policy, episodes=None if seeds is not None else episodes, seeds=seeds, out_dir=out, env_config=env,
+             env_overrides=overrides, fcd_dir=fcd_dir)
     return f"{out}: evaluated"
 
 

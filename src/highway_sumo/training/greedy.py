@@ -19,9 +19,14 @@ def greedy_policy(run: RunFolder, model: Path | None = None) -> Policy:
     agent_config, env_config = run.read_config()
     model = run.model if model is None else model
     state = run.load(model)
+    observation_shape, action_spec = env_spaces(env_config)
     try:
-        actor = build_actor(agent_config, tuple(state["observation_shape"]), env_spaces(env_config)[1],
-                            members=state.get("members", 1))  # several: a selected ensemble
+        shape = tuple(state["observation_shape"])
+        if shape != tuple(observation_shape):  # a model.pt of another run's observation
+            raise RunFolderError(f"{model} takes observations of shape {shape}, but {run.config} gives "
+                                 f"observations of shape {tuple(observation_shape)}: the network belongs "
+                                 "to another observation config")
+        actor = build_actor(agent_config, shape, action_spec, members=state.get("members", 1))  # >1: an ensemble
         actor.load_state_dict(state["actor"])
     except (KeyError, TypeError, RuntimeError) as err:  # a model.pt of another network, or not ours at all
         first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__

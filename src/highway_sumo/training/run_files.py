@@ -1,6 +1,7 @@
 """The files of a run folder, written so that a kill at any moment leaves them readable.
 
-- ``config.yaml``: the resolved agent and env configuration;
+- ``config.yaml``: the resolved agent and env configuration, under a digest of itself (a file cut short is
+  refused, not read with defaults in the keys it lost);
 - ``metrics.csv``: one row per episode, each appended by a single ``write`` of a whole line;
 - ``checkpoint.pt`` and ``model.pt``: written to a temporary file, then renamed over the old one;
 - ``train_summary.json``, ``evaluation/...``: likewise written whole, then renamed.
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import io
 import json
 import os
@@ -25,6 +27,13 @@ from pydantic import ValidationError
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.errors import HighwaySumoError
 from highway_sumo.files import FolderInUseError, atomic_write_bytes, atomic_write_text, exclusive_folder
+
+
+CONFIG_DIGEST_PREFIX = "# sha256 of the lines below: "
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 class RunFolderError(HighwaySumoError):
@@ -104,13 +113,22 @@ class RunFolder:
 
     def write_config(self, agent: AgentConfig, env: EnvConfig) -> None:
         data = {"agent": agent.model_dump(mode="json"), "env": env.model_dump(mode="json")}
-        atomic_write_text(self.config, yaml.safe_dump(data, sort_keys=False))
+        body = yaml.safe_dump(data, sort_keys=False)
+        atomic_write_text(self.config, f"{CONFIG_DIGEST_PREFIX}{_digest(body)}\n{body}")
 
     def read_config(self) -> tuple[AgentConfig, EnvConfig]:
         if not self.config.exists():
             raise RunFolderError(f"{self.root} is not a run folder: {self.config.name} is missing")
         try:
-            data = yaml.safe_load(self.config.read_text())
+            text = self.config.read_text()
+            first, _, body = text.partition("\n")
+            # A missing key would silently take its default (a config cut at `vehicles: 3` is a 3-car road),
+            # so the file carries a digest of itself; files of versions before it have none and are read as is.
+            if first.startswith(CONFIG_DIGEST_PREFIX) and first.removeprefix(CONFIG_DIGEST_PREFIX) != _digest(body):
+                raise RunFolderError(f"{self.config} was cut short or edited after the run wrote it (its digest, "
+                                     "the first line, does not match): restore it, or delete that line to take "
+                                     "the file as it is")
+            data = yaml.safe_load(text)
             return AgentConfig.model_validate(data["agent"]), EnvConfig.model_validate(data["env"])
         except (yaml.YAMLError, UnicodeDecodeError, KeyError, TypeError, ValidationError) as err:
             first = str(err).splitlines()[0] if str(err) else type(err).__name__

@@ -57,6 +57,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     None is the run's ``training.validation``."""
     agent_config, env_config = run.read_config()
     validation = agent_config.training.validation
+    given_episodes = episodes
     episodes = validation.episodes if episodes is None else episodes
     limit = validation.collision_rate_limit if collision_rate_limit is None else collision_rate_limit
     ensemble = validation.ensemble if ensemble is None else ensemble
@@ -69,8 +70,9 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     if not 0 <= limit <= 1:
         raise RunFolderError(f"--collision-rate-limit {limit}: a share of the validation episodes, from 0 to 1")
     if episodes < 1:
-        raise RunFolderError(f"model selection needs at least one validation episode (training.validation.episodes "
-                             f"of {run.config} is {episodes}; pass --episodes)")
+        where = (f"training.validation.episodes of {run.config} is {episodes}; pass --episodes" if given_episodes is None
+                 else f"--episodes {episodes}")
+        raise RunFolderError(f"model selection needs at least one validation episode ({where})")
     if ensemble < 1 or check_episodes < 0:
         raise RunFolderError(f"--ensemble {ensemble} / --check-episodes {check_episodes}: an ensemble has at least "
                              "one network, a check at least zero episodes")

@@ -23,10 +23,12 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from highway_sumo import interrupts
 from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
 from highway_sumo.agents.torchrl_env import NOT_REPLAYED, env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
+from highway_sumo.files import WriteError
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
 from highway_sumo.training.run_files import (
@@ -160,7 +162,11 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                 raise RunFolderError(f"{run.root} already holds a {state} run: pass --resume to continue it, "
                                      "--overwrite to start it again, or choose another --out")
             run.clear()
-        return _train_locked(run, agent_config, env_config, resume, progress)
+        try:
+            return _train_locked(run, agent_config, env_config, resume, progress)
+        except WriteError as err:  # a full disk: every file written so far is whole (files.py)
+            raise RunFolderError(f"{err}; {run.root} keeps its last checkpoint: free some space, then continue "
+                                 "with --resume") from None
 
 
 @dataclass
@@ -322,11 +328,13 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     try:
         if not trainer.finished:
             collector, env = make_collector(agent, env_config, agent_config, trainer.start_index)
-            for batch in collector:
-                if trainer.step(batch):
-                    break
-                if tr.collection == "async":
-                    collector.update_policy_weights_()
+            with interrupts.deferred():  # Ctrl-C / SIGTERM stop between batches, never inside torchrl
+                for batch in collector:
+                    if trainer.step(batch):
+                        break
+                    if tr.collection == "async":
+                        collector.update_policy_weights_()
+                    interrupts.check()
     finally:
         trainer.bar.close()
         if collector is not None:
