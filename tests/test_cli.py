@@ -88,6 +88,9 @@ def test_the_shipped_best_model_drives_a_test_episode(tmp_path, capsys):
     best = Path(__file__).resolve().parents[1] / "models" / "best"
     assert main(["evaluate", "--policy", str(best), "--episodes", "1", "--out", str(tmp_path), "--no-progress"]) == 0
     assert (tmp_path / "episodes.csv").exists()
+    # another scenario by its shipped name, as for the reference
+    assert main(["evaluate", "--policy", str(best), "--config", "dense", "--episodes", "1", "--out",
+                 str(tmp_path / "dense"), "--no-progress"]) == 0
     assert "ddqn_best" in (best / "config.yaml").read_text()
 
 

@@ -95,3 +95,37 @@ def test_scenario_of_leaves_out_what_only_the_agent_has():
                              reward={"headway_weight": 0.5})
     assert scenario_of(agent_side) == scenario_of(EnvConfig())
     assert scenario_of(make_config(traffic={"density": 2.0})) != scenario_of(EnvConfig())
+
+
+def test_a_user_yaml_anywhere_names_shipped_configs(tmp_path):
+    """``base: ddqn`` and ``env: {config: dense}`` in a YAML outside the repository are shipped names;
+    a path relative to the YAML still works."""
+    from highway_sumo.config import load_agent_config
+
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("base: ddqn\nname: mine\nenv:\n  config: dense\ntraining:\n  episodes: 7\n")
+    agent, env = load_agent_config(mine)
+    ddqn, _ = load_agent_config("ddqn")
+    assert agent.dqn == ddqn.dqn and agent.training.episodes == 7 and env == load_config("dense")
+    (tmp_path / "sub").mkdir()
+    child = tmp_path / "sub" / "child.yaml"
+    child.write_text("base: ../mine.yaml\nname: child\n")
+    assert load_agent_config(child)[1] == env
+    child.write_text("base: no_such_agent\n")
+    with pytest.raises(ConfigError, match="'no_such_agent' is neither a config file nor a shipped agent config"):
+        load_agent_config(child)
+
+
+def test_a_bad_override_is_blamed_on_the_overrides_not_the_file():
+    with pytest.raises(ConfigError, match=r"overrides of paper.yaml \(traffic\)\): traffic.vehicle: unknown key"):
+        load_config("paper", traffic={"vehicle": 3})
+
+
+def test_the_default_adaptability_scenario_is_valid(tmp_path):
+    from highway_sumo.config import ExperimentConfig, load_experiment_config
+
+    assert load_config(**ExperimentConfig().adaptability).traffic.vehicles == 40
+    bad = tmp_path / "exp.yaml"
+    bad.write_text(f"methods: {{ddqn: {REPO / 'configs/agent/ddqn.yaml'}}}\nadaptability: {{traffic: {{vehicle: 3}}}}\n")
+    with pytest.raises(ConfigError, match="adaptability.*traffic.vehicle: unknown key"):
+        load_experiment_config(bad)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -40,15 +41,16 @@ def _cmd_episode(args: argparse.Namespace) -> None:
 
 
 def _quiet_torchrl() -> None:
-    """torchrl logs INFO lines to stdout (buffer creation...), which break the progress bar."""
-    logging.getLogger("torchrl").setLevel(logging.WARNING)
+    """torchrl logs coloured INFO lines to stdout (buffer creation...), which break the progress bars:
+    warnings only, here and in every worker process (torchrl reads RL_LOGGING_LEVEL at import), unless
+    the user set the variable."""
+    os.environ.setdefault("RL_LOGGING_LEVEL", "WARNING")
+    logging.getLogger("torchrl").setLevel(os.environ["RL_LOGGING_LEVEL"])
 
 
 def _cmd_train(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_agent_config
     from highway_sumo.training.train import train
-
-    _quiet_torchrl()
 
     overrides = {}
     if args.episodes is not None:
@@ -59,9 +61,12 @@ def _cmd_train(args: argparse.Namespace) -> None:
         overrides["training.device"] = args.device
     agent, env = load_agent_config(args.config, **overrides)
     out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
+    print(f"training {agent.name} (seed {agent.training.seed}, {agent.training.episodes} episodes) into {out}",
+          flush=True)
     run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
-    print(f"run folder: {run.root}")
     print(Path(run.summary).read_text())
+    print(f"run folder: {run.root}\nnext: highway-sumo evaluate --policy {run.root}   (held-out test seeds), then "
+          f"highway-sumo scenarios --policy {run.root}   (the critical scenarios)")
 
 
 def _settings(pairs: list[str]) -> dict:
@@ -83,8 +88,6 @@ def _settings(pairs: list[str]) -> dict:
 def _cmd_evaluate(args: argparse.Namespace) -> None:
     from highway_sumo.evaluation.evaluate import evaluate
 
-    _quiet_torchrl()
-
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
                             progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
@@ -99,7 +102,6 @@ def _cmd_select(args: argparse.Namespace) -> None:
     from highway_sumo.training.run_files import RunFolder
     from highway_sumo.training.selection import select_model
 
-    _quiet_torchrl()
     run = RunFolder(args.run)
     selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
                              ensemble=args.ensemble, check_episodes=args.check_episodes,
@@ -132,7 +134,6 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
     from highway_sumo.env.scenarios import scenario_names
     from highway_sumo.evaluation.scenarios import run_scenarios
 
-    _quiet_torchrl()
     if args.list:
         print("\n".join(scenario_names()))
         return
@@ -268,6 +269,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    _quiet_torchrl()
     try:
         with handled_signals():
             args.func(args)

@@ -653,7 +653,11 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
     """The env config from a YAML file or a shipped name (or the paper defaults) with overrides on top."""
     path = config_path(path, "env") if path is not None else None
     data = load_yaml(path) if path is not None else {}
-    return make_config(data, source=str(path) if path else "overrides", **overrides)
+    source = str(path) if path else "overrides"
+    if overrides and path is not None:  # an error then names what brought the bad key: the file, or the overrides
+        make_config(data, source=source)
+        source = f"overrides of {path.name} ({', '.join(overrides)})"
+    return make_config(data, source=source, **overrides)
 
 
 # ============================================================================ agents and training
@@ -823,17 +827,23 @@ class AgentConfig(Section):
     evaluation: EvaluationConfig = EvaluationConfig()
 
 
+def _config_ref(ref: str, folder: Path, kind: str) -> Path:
+    """A config that a YAML in ``folder`` names: a path relative to it, or a shipped name (``base: ddqn``)."""
+    relative = folder / ref
+    return relative if relative.exists() or relative.suffix in (".yaml", ".yml") else config_path(ref, kind)
+
+
 def _agent_yaml(path: Path, top_dir: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
     """An agent YAML with its ``base:`` chain merged under it (``base`` relative to the file naming it).
     An ``env.config`` set in a base file is rewritten relative to ``top_dir``, the folder of the YAML loaded."""
     data = load_yaml(path)
     env = data.get("env")
     if isinstance(env, dict) and isinstance(env.get("config"), str):
-        data["env"] = dict(env, config=os.path.relpath(path.parent / env["config"], top_dir))
+        data["env"] = dict(env, config=os.path.relpath(_config_ref(env["config"], path.parent, "env"), top_dir))
     base = data.pop("base", None)
     if base is None:
         return data
-    base_path = (path.parent / str(base)).resolve()
+    base_path = _config_ref(str(base), path.parent, "agent").resolve()
     if base_path in seen:
         raise ConfigError(f"{path}: base {base} includes itself")
     return _merge(_agent_yaml(base_path, top_dir, (*seen, base_path)), data)
@@ -872,7 +882,7 @@ class ExperimentConfig(Section):
     seeds: tuple[RunSeed, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
     test_episodes: Int = Field(50, ge=2, description="held-out test seeds, the same for every method")
     adaptability: dict[str, Any] = Field(
-        default_factory=lambda: {"traffic": {"vehicles_per_lane": 14, "initial_speed_mps": [17.0, 21.0]}},
+        default_factory=lambda: {"traffic": {"vehicles": 40, "density": 1.5, "initial_speed_mps": [17.0, 21.0]}},
         description="env overrides of the similar but unseen scenario (section IV.C)",
     )
     parallel_jobs: Int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
@@ -916,4 +926,6 @@ def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str
     except ValidationError as err:
         raise ConfigError(format_validation_error(err, str(path))) from None
     methods = {name: load_agent_config(path.parent / agent) for name, agent in experiment.methods.items()}
+    for _, env in methods.values():  # the adaptability scenario must be one, before any training starts
+        make_config(env.model_dump(mode="json"), source=f"{path}: adaptability", **experiment.adaptability)
     return experiment, methods

@@ -22,6 +22,16 @@ def test_committed_net_matches_a_fresh_netconvert_build(tmp_path):
     assert strip_generated_header(fresh.read_text()) == strip_generated_header(committed.read_text())
 
 
+def test_a_rebuild_of_the_same_road_leaves_the_net_file_alone(tmp_path):
+    """build-net on an unchanged road must not rewrite a tracked net for netconvert's date alone."""
+    first = build_network(EnvConfig().road, tmp_path).read_text()
+    (tmp_path / "highway.net.xml").write_text(first.replace("generated on", "generated earlier on", 1))
+    build_network(EnvConfig().road, tmp_path)
+    assert "generated earlier on" in (tmp_path / "highway.net.xml").read_text()
+    build_network(make_config(road={"lanes": 2}).road, tmp_path)  # another road: rewritten
+    assert "generated earlier on" not in (tmp_path / "highway.net.xml").read_text()
+
+
 def test_paper_net_has_three_lanes_of_the_road_length():
     net = sumolib.net.readNet(str(REPO_NET_DIR / "highway.net.xml"))
     edge = net.getEdge("highway")

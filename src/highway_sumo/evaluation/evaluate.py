@@ -20,7 +20,9 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.agents.reference import Policy
-from highway_sumo.config import AGENT_VIEW_KEYS, EnvConfig, config_value, load_config, load_yaml, make_config
+from highway_sumo.config import (
+    AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config,
+)
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.env.episode import run_episode
@@ -46,7 +48,7 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
     controller (speed grid, safety checks) of the run (a policy cannot see or act otherwise).
     ``other`` setting either to something else is an error that names the key."""
     source = str(other) if not isinstance(other, EnvConfig) else "the given env config"
-    data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(other)
+    data = other.model_dump(mode="json") if isinstance(other, EnvConfig) else load_yaml(config_path(other, "env"))
     scenario = make_config(data, source=source)
     default = EnvConfig()
     for key in AGENT_VIEW_KEYS:

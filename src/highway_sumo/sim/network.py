@@ -130,8 +130,17 @@ def build_network(road: RoadConfig, out_dir: Path) -> Path:
             raise SumoError(f"netconvert failed in {out_dir}: {proc.stderr.strip() or proc.stdout.strip()}")
         net = out_dir / f"{NET_BASENAME}.net.xml"
         for name in [*sources, net.name]:
+            if _same_but_the_header(Path(tmp) / name, out_dir / name):
+                continue  # only netconvert's date would change: a tracked net stays as it is
             os.replace(Path(tmp) / name, out_dir / name)
     return net
+
+
+def _same_but_the_header(new: Path, old: Path) -> bool:
+    try:
+        return strip_generated_header(new.read_text()) == strip_generated_header(old.read_text())
+    except OSError:
+        return False
 
 
 def cache_dir() -> Path:
