@@ -1,8 +1,8 @@
 # The best DQN-family configuration found (issue 8): dueling DQN plus the levers of the ablation in
-# docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; the README says why.
-# Until the closing-rate feature it was ablation/ddqn_best_v2.yaml; new since: closing_rate,
+# docs/results/ablation/. Each key below differs from the paper's ddqn.yaml; docs/results/ablation/README.md says why.
+# Until the closing-rate feature it was docs/results/ablation/configs/ddqn_best_v2.yaml; new since: closing_rate,
 # unsafe_lane_change_cost, 2000 episodes instead of 1000, and the model selection (training.validation);
-# until the ensemble it was ablation/ddqn_best_v3.yaml (model.pt the single best network).
+# until the ensemble it was docs/results/ablation/configs/ddqn_best_v3.yaml (model.pt the single best network).
 base: ddqn.yaml
 name: ddqn_best
 env:

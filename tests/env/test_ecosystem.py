@@ -3,6 +3,7 @@ dicts, names or YAML that dump back, pickling, SB3's SubprocVecEnv, and shipped 
 
 import pickle
 import warnings
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -89,7 +90,11 @@ def test_shipped_configs_load_by_name_from_any_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     agent, env = load_agent_config("ddqn_best")
     assert agent.name == "ddqn_best" and env.observation.layout == "lanes"
-    assert load_agent_config("ablation/ddqn_best_no_gap")[0].name == "ddqn_best_no_gap"
+    # Only product configs ship; an ablation row's config lives beside its table and loads by path.
+    shipped = sorted(p.stem for p in (Path(highway_sumo.__file__).parent / "configs" / "agent").rglob("*.yaml"))
+    assert shipped == ["ddqn", "ddqn_best", "ddqn_critical", "ddqn_gamma95", "ddqn_safe", "dqn"]
+    row = Path(__file__).resolve().parents[2] / "docs/results/ablation/configs/ddqn_best_no_gap.yaml"
+    assert load_agent_config(row)[0].name == "ddqn_best_no_gap"
     assert load_config("dense").traffic.vehicles == 40
     assert config_path("paper", "experiments").name == "paper.yaml"
     with pytest.raises(ConfigError, match="neither a config file nor a shipped agent config .*ddqn_best"):

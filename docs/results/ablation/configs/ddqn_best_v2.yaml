@@ -1,7 +1,7 @@
 # Ablation: the second ddqn_best (docs/results/best_study_v2/, models/best until the closing-rate
 # feature): dueling DQN plus the levers of the ablation in docs/results/ablation/. Each key below
 # differs from the paper's ddqn.yaml; the README says why. The ablation rows named ddqn_best_* change it.
-base: ../ddqn.yaml
+base: ddqn
 name: ddqn_best_v2
 env:
   overrides:
