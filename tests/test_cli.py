@@ -133,3 +133,13 @@ def test_scenarios_errors_are_one_line(args, message, tmp_path, capsys):
     assert main(["scenarios", *args, "--out", str(tmp_path / "o"), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_evaluate_gives_each_scenario_its_own_default_folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    short = ["--episodes", "1", "--no-progress", "--set", "simulation.episode_s=3", "--set", "traffic.vehicles=4"]
+    assert main(["evaluate", "--policy", "reference", *short]) == 0
+    assert main(["evaluate", "--policy", "reference", "--config", "dense", *short]) == 0
+    folders = sorted(p.name for p in (tmp_path / "runs" / "reference").iterdir())
+    assert folders == ["evaluation_dense_simulation.episode_s=3_traffic.vehicles=4",
+                       "evaluation_simulation.episode_s=3_traffic.vehicles=4"]

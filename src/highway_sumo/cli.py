@@ -186,7 +186,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
     p.add_argument("--fcd", default=None, help="write FCD per episode into this folder")
-    p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation)")
+    p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation; with --config or --set "
+                   "RUN/evaluation_SCENARIO, so that another scenario never replaces its tables)")
     p.add_argument("--config", default=None, help="env YAML: the scenario (default: the run's own, or the paper's "
                    "for the reference); a run keeps its observation and speed grid")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

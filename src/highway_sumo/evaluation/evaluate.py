@@ -12,6 +12,7 @@ test time of Table I), plus FCD per episode on request.
 from __future__ import annotations
 
 import json
+import re
 import time
 from pathlib import Path
 from typing import Sequence
@@ -72,6 +73,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     file (default model.pt). With ``confirmatory`` the seeds come from the confirmatory range (seeds.py),
     the tables go to ``evaluation_confirmatory`` by default, and the evaluation is recorded in
     ``ledger``. Returns the summary and the folder."""
+    env_config_arg = env_config
     spec = PolicySpec.parse(policy, model)
     loaded = load_policy(spec)
     trained_in = loaded.env_config
@@ -93,8 +95,9 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
         ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     out = Path(out_dir) if out_dir else loaded.default_out
-    if confirmatory and not out_dir:
-        out = out.with_name(out.name + "_confirmatory")
+    if not out_dir:  # each scenario its own default folder: another one never replaces these tables
+        out = out.with_name(out.name + _scenario_label(env_config_arg, env_overrides)
+                            + ("_confirmatory" if confirmatory else ""))
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
@@ -107,6 +110,18 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                f"collisions {round(means['collision'] * len(seed_list))}/{len(seed_list)}, distance "
                f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
     return summary, out
+
+
+def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict | None) -> str:
+    """``""`` for the policy's own scenario; else ``_dense``, ``_traffic.density=1.5`` ...: a folder name."""
+    parts = []
+    if isinstance(env_config, EnvConfig):
+        parts.append("config")
+    elif env_config is not None:
+        parts.append(Path(env_config).stem)
+    parts += [f"{key}={value}" for key, value in (overrides or {}).items()]
+    label = "_".join(parts)
+    return "_" + re.sub(r"[^\w.=+-]+", "-", label)[:120] if label else ""
 
 
 def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
