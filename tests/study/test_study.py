@@ -38,7 +38,7 @@ def experiment_yaml(tmp_path):
     return _write
 
 
-def _check_outputs(out: Path, featured_may_be_missing: bool = False):
+def _check_outputs(out: Path, featured_may_be_missing: bool = False, episode_s: float = 8.0):
     report = (out / "report.md").read_text()
     for name in FIGURES:
         if featured_may_be_missing and name.startswith(("fig12", "fig13")) and not (out / "figures" / name).exists():
@@ -50,7 +50,7 @@ def _check_outputs(out: Path, featured_may_be_missing: bool = False):
     results = pd.read_csv(out / "test_results.csv")
     assert set(results["method"]) == {"reference", "dqn", "ddqn"}
     assert set(results["scenario"]) == {"paper", "adaptability"}
-    for needle in ("## Test results", "## Table I", "8 h", "6 h", "27.89", "26.56", "beyond the paper", "progress in 100 s", "Wilson"):
+    for needle in ("## Test results", "## Table I", "8 h", "6 h", "27.89", "26.56", "beyond the paper", f"progress in {episode_s:g} s", "Wilson"):
         assert needle in report
 
 
@@ -59,6 +59,12 @@ def test_quick_pipeline_locally(experiment_yaml, tmp_path):
     log = []
     run_experiment(experiment, methods, tmp_path / "out", quick=True, log=log.append)
     _check_outputs(tmp_path / "out")
+    # labelled with the quick settings, and no claim judged on 6 episodes of 8 s
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "A quick run (6 training episodes of 8 s, 2 test seeds)" in report
+    verdicts = [line.rsplit("|", 2)[-2].strip() for line in report.splitlines() if line.startswith("| ") and
+                "claim" not in line and "---" not in line and line.count("|") == 4]
+    assert verdicts and set(verdicts) == {"not judged (quick run)"}
     # the reference and every method met the very same test seeds
     seeds = {m: list(pd.read_csv(p / "episodes.csv")["seed"]) for m, p in (
         ("reference", tmp_path / "out/reference/eval_paper"), ("dqn", tmp_path / "out/runs/dqn_seed0/eval_paper"))}

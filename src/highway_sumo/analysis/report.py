@@ -295,9 +295,12 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
                                         (results.metric == metric)].iloc[0].to_dict()
     methods = ["reference", *plan.methods]
     n_test = plan.test_episodes * len(plan.seeds)
+    episode_s = plan.env.simulation.episode_s
     lines = [
         f"# {plan.experiment.name}: the study of Liao et al. on SUMO{' (quick run)' if plan.quick else ''}",
         "",
+        *([f"A quick run ({plan.episodes} training episodes of {episode_s:g} s, {plan.test_episodes} test seeds): "
+           "it shows the pipeline works, not what the paper claims; no claim is judged.", ""] if plan.quick else []),
         f"Machine: {machine_description()}. Methods: {', '.join(methods)}; training seeds {list(plan.seeds)}, "
         f"{plan.episodes} training episodes each; {plan.test_episodes} held-out test seeds (>= 1e9), the same for "
         "every method and for the reference model, which drives them once.",
@@ -312,7 +315,7 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
     ]
     for sc in SCENARIOS:
         lines += [f"## Test results: {SCENARIO_TITLES[sc]}", "",
-                  "| method | progress in 100 s (m) | collision rate | normalised return | speed, collision-free "
+                  f"| method | progress in {episode_s:g} s (m) | collision rate | normalised return | speed, collision-free "
                   "episodes (m/s) | mean speed, all episodes (m/s) | progress per seed (m) |",
                   "| --- | --- | --- | --- | --- | --- | --- |"]
         for m in methods:
@@ -345,7 +348,7 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
                         "not shown (the seeds overlap)")))
     for m in plan.methods:
         for metric, claim in (("normalised_return", "earns a higher test reward than the reference model (Fig. 5, 11)"),
-                              ("distance", "makes more progress in 100 s than the reference model"),
+                              ("distance", f"makes more progress in {episode_s:g} s than the reference model"),
                               (SAFE_SPEED, "drives faster than the reference model (collision-free episodes)")):
             a, b = get("paper", m, metric), get("paper", "reference", metric)
             claims.append((f"{m} {claim}", f"{m} {_fmt(a)} vs reference {_fmt(b)}", _verdict(a, b)))
@@ -369,6 +372,8 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
         claims.append((f"beyond the paper: {m} earns more than the reference model in denser, slower traffic",
                        f"{m} {_fmt(a)} vs reference {_fmt(b)}; collision rate "
                        f"{_fmt_rate(get('adaptability', m, 'collision'))}", _verdict(a, b)))
+    if plan.quick:  # 20 short episodes can neither confirm nor refute a claim about 2000 long ones
+        claims = [(c, w, "not judged (quick run)") for c, w, _ in claims]
     lines += ["| claim | what we measured | verdict |", "| --- | --- | --- |"]
     lines += [f"| {c} | {w} | {v} |" for c, w, v in claims]
     beyond = [m for m in plan.methods if m not in PAPER_TABLE_I]
