@@ -26,3 +26,13 @@ def test_no_import_runs_up_a_layer():
                 if target.startswith("highway_sumo.") and _layer(target) > own:
                     upward.append(f"{name} imports {target}")
     assert not upward, upward
+
+
+def test_the_simulation_strategies_do_not_import_the_simulation():
+    """Traffic sources and ego drivers see the simulation through sim/view.py: no import circle."""
+    importers = []
+    for path in (PACKAGE / "sim").glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module == "highway_sumo.sim.simulation":
+                importers.append(path.name)
+    assert importers == []

@@ -11,27 +11,26 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import EgoLowLevel
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID
 from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.view import SimulationView
 from highway_sumo.sim.traffic import decision_period_steps
 
-if TYPE_CHECKING:
-    from highway_sumo.sim.simulation import HighwaySimulation
 
 
 class EgoDriver(Protocol):
     needs_snapshot: bool  # whether control() reads the traffic snapshot
 
-    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         """The target lane and the acceleration for the next simulation step."""
 
 
-def leaders_accel(mobil: Mobil, snap: TrafficSnapshot, sim: "HighwaySimulation") -> float:
+def leaders_accel(mobil: Mobil, snap: TrafficSnapshot, sim: SimulationView) -> float:
     """IDM's acceleration for the ego behind the nearer leader of the lanes it occupies (both while
     it changes lane), with the ego's desired speed (its top speed) as v0."""
     ego = snap.by_id[EGO_ID]
@@ -47,7 +46,7 @@ class AgentDriver:
         self.keeps_distance = config.ego.longitudinal_safety == "idm"
         self.needs_snapshot = self.keeps_distance
 
-    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         accel = self.low.speed_accel(speed, sim.target_speed)
         if self.keeps_distance:
             accel = self.low.clip_accel(min(accel, leaders_accel(self.mobil, snap, sim)))
@@ -62,7 +61,7 @@ class ReferenceDriver:
         self.low = low
         self.decision_period = decision_period_steps(config)
 
-    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         ego = snap.by_id[EGO_ID]
         accel = leaders_accel(self.mobil, snap, sim)
         target_lane = ego.lane
@@ -89,7 +88,7 @@ class CompetentDriver:
         self.cruise_speed = 0.0
         self.hazard_step: int | None = None
 
-    def control(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         if sim.step_index == 0:  # a new episode
             self.cruise_speed, self.hazard_step = speed, None
         ego = snap.by_id[EGO_ID]

@@ -20,7 +20,9 @@ from highway_sumo.errors import ConfigError
 from highway_sumo.sim.fcd import read_fcd
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
 from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.view import SimulationView
 
 
 @dataclass(frozen=True)
@@ -90,7 +92,7 @@ class RecordedTraffic:
     def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
         pass
 
-    def steer(self, sim, snap):
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         self.apply(sim.traci, sim.step_index, set(sim.traci.vehicle.getIDList()))
         return snap
 

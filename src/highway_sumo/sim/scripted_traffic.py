@@ -10,17 +10,13 @@ SUMO's IDM, which brakes for whatever is ahead of it. Both change lanes only whe
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from highway_sumo.config import ActorConfig, EnvConfig
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
-
-if TYPE_CHECKING:
-    from highway_sumo.sim.simulation import HighwaySimulation
+from highway_sumo.sim.view import SimulationView
 
 
 class _ActorState:
@@ -59,7 +55,7 @@ class ScriptedTraffic:
             else:  # IDM's v0, set after insertion (SUMO refuses to insert a car faster than its maximum)
                 vehicle.setMaxSpeed(car.id, car.desired_speed)
 
-    def steer(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """Fire the events that are due at this step and move each scripted speed one step on."""
         v, now = sim.traci.vehicle, sim.time + 1e-9
         present = set(v.getIDList())

@@ -10,7 +10,7 @@ Two sources behind one interface (:class:`TrafficSource`):
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -19,12 +19,11 @@ from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.scripted_traffic import ScriptedTraffic
 from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.view import SimulationView
 from highway_sumo.sim.traffic import (
     LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, EgoStart, SpawnedVehicle, plan_traffic,
 )
 
-if TYPE_CHECKING:  # only for annotations: the simulation owns its source
-    from highway_sumo.sim.simulation import HighwaySimulation
 
 
 class TrafficSource(Protocol):
@@ -37,7 +36,7 @@ class TrafficSource(Protocol):
     def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
         """After the step that put every car on the road at t = 0."""
 
-    def steer(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """Commands for the cars before each simulation step; returns the snapshot, taken if it needed one."""
 
 
@@ -61,7 +60,7 @@ class PlannedTraffic:
             vehicle.setMaxSpeed(car.id, car.desired_speed)
         self.schedule = DecisionSchedule(self.config, traffic) if self.reactive_mobil else None
 
-    def steer(self, sim: "HighwaySimulation", snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """MOBIL decisions of the cars whose turn it is (and that are not changing lane already)."""
         deciders = self.schedule.deciders(sim.step_index) if self.schedule else []
         deciders = [d for d in deciders if d not in sim.maneuvers]
