@@ -1,4 +1,4 @@
-# Dueling DQN with the paper's hyperparameters (section III.D); keys documented in src/highway_sumo/config.py.
+# Dueling DQN with the paper's hyperparameters (section III.D); keys documented in src/highway_sumo/config/.
 name: ddqn
 env:
   config: ../env/paper.yaml

@@ -1,4 +1,4 @@
-# DQN with the paper's hyperparameters (section III.D); keys documented in src/highway_sumo/config.py.
+# DQN with the paper's hyperparameters (section III.D); keys documented in src/highway_sumo/config/.
 name: dqn
 env:
   config: ../env/paper.yaml

@@ -1,5 +1,5 @@
 # The paper scenario (Liao et al., sections II and III.D), the environment's default.
-# Every key is documented in src/highway_sumo/config.py; a test keeps this file equal to those defaults.
+# Every key is documented in src/highway_sumo/config/; a test keeps this file equal to those defaults.
 sumo:
   backend: libsumo          # or traci: a SUMO program per env, several envs in one process
 road:

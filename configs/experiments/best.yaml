@@ -1,5 +1,5 @@
 # The headline of issue 8: the best configuration, 3 training seeds x 50 held-out test seeds, with the
-# reference model on the same seeds (keys in src/highway_sumo/config.py).
+# reference model on the same seeds (keys in src/highway_sumo/config/).
 name: best
 methods:
   ddqn_best: ../agent/ddqn_best.yaml

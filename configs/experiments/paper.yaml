@@ -1,6 +1,6 @@
 # The study of the paper on the faithful scenario: both agents with the paper protocol for several
 # seeds, evaluated with the reference model on the same held-out test seeds (keys in
-# src/highway_sumo/config.py). The best configuration has its own study: best.yaml.
+# src/highway_sumo/config/). The best configuration has its own study: best.yaml.
 name: paper
 methods:
   dqn: ../agent/dqn.yaml

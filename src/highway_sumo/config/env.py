@@ -1,70 +1,22 @@
-"""Typed, validated configuration of the highway scenario.
+"""The env config: the highway scenario (road, simulation, traffic, ego, observation, reward, SUMO).
 
 Every model parameter lives here. The defaults are the paper scenario (Liao et al., section II and
 III.D); ``configs/env/paper.yaml`` spells the same values out and a test keeps the two identical.
-Unknown keys and out-of-range values raise one :class:`ConfigError` that names the key.
 """
 
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
-from typing import Annotated, Any, Literal, Mapping, get_args
+from typing import Any, Literal, Mapping
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
+from highway_sumo.config.loader import (
+    Bool, Int, Section, _merge, _range_ok, config_path, format_validation_error, load_yaml,
+)
 from highway_sumo.errors import ConfigError
-from highway_sumo.seeds import MAX_RUN_SEED
-
-
-
-# Counts and switches take no look-alikes: `true` is not 1, 3.5 is not 3, "yes" is not true.
-Int = Annotated[int, Strict()]
-Bool = Annotated[bool, Strict()]
-PositiveInt = Annotated[int, Strict(), Field(gt=0)]
-RunSeed = Annotated[int, Strict(), Field(ge=0, lt=MAX_RUN_SEED)]
-
-
-def _takes_float(annotation: Any) -> bool:
-    """Whether a field's type is a float (alone, optional, or inside a tuple/list/dict) and not a bool."""
-    if annotation is float:
-        return True
-    args = get_args(annotation)
-    return bool(args) and bool not in args and any(_takes_float(a) for a in args if a is not type(None))
-
-
-def _bools_in(value: Any) -> bool:
-    if isinstance(value, bool):
-        return True
-    if isinstance(value, (list, tuple)):
-        return any(_bools_in(v) for v in value)
-    if isinstance(value, dict):
-        return any(_bools_in(v) for v in value.values())
-    return False
-
-
-class Section(BaseModel):
-    """A config section: unknown keys, non-finite numbers and `true` where a number goes are refused."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _no_bools_for_numbers(cls, data: Any) -> Any:
-        # pydantic's lax mode reads `true` as 1.0 for a float; counts are already Strict ints.
-        if isinstance(data, dict):
-            for name, field in cls.model_fields.items():
-                if name in data and _takes_float(field.annotation) and _bools_in(data[name]):
-                    raise ValueError(f"{name}: expected a number, got {data[name]!r}")
-        return data
-
-
-def _range_ok(lo_hi: tuple[float, float], name: str) -> None:
-    lo, hi = lo_hi
-    if lo > hi:
-        raise ValueError(f"{name}: lower bound {lo} is above upper bound {hi}")
 
 
 class RoadConfig(Section):
@@ -523,6 +475,8 @@ class EnvConfig(Section):
 # What belongs to the agent rather than to the scenario: what it sees and how its actions act (the
 # speed grid and the lower level's safety checks), and the reward shaping that only its training
 # uses. Everything else of an EnvConfig is the scenario.
+
+
 AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps", "ego.lane_change_safety", "ego.longitudinal_safety")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
@@ -551,34 +505,6 @@ def scenario_of(config: EnvConfig) -> dict[str, Any]:
     return data
 
 
-def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """Deep-merge ``overrides`` into ``base``; a dotted key ``"a.b"`` addresses ``base["a"]["b"]``."""
-    out = dict(base)
-    for key, value in overrides.items():
-        head, _, rest = key.partition(".")
-        if rest:
-            value = {rest: value}
-        if isinstance(value, Mapping) and isinstance(out.get(head), Mapping):
-            out[head] = _merge(out[head], value)
-        else:
-            out[head] = value
-    return out
-
-
-def format_validation_error(err: ValidationError, source: str) -> str:
-    lines = []
-    for e in err.errors():
-        key = ".".join(str(p) for p in e["loc"]) or "(top level)"
-        msg = e["msg"].removeprefix("Value error, ")
-        field, sep, rest = msg.partition(": ")
-        if sep and field.isidentifier() and e["type"] == "value_error":  # "delta: ..." raised by a section
-            key, msg = (f"{key}.{field}" if e["loc"] else field), rest
-        if e["type"] == "extra_forbidden":
-            msg = "unknown key"
-        lines.append(f"{key}: {msg}")
-    return f"invalid configuration ({source}): " + "; ".join(lines)
-
-
 def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides", **overrides: Any) -> EnvConfig:
     """Build an EnvConfig from a nested mapping plus keyword overrides (nested dicts or dotted keys)."""
     merged = _merge(dict(data or {}), overrides)
@@ -586,67 +512,6 @@ def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides"
         return EnvConfig.model_validate(merged)
     except ValidationError as err:
         raise ConfigError(format_validation_error(err, source)) from None
-
-
-# The configs shipped with the package (in the source tree, a link to the repository's configs/).
-PACKAGED_CONFIGS = Path(__file__).resolve().parent / "configs"
-
-
-def config_path(name: str | Path, kind: str) -> Path:
-    """A config file: a path as given, or the name of a shipped one of ``kind`` (``agent``, ``env``,
-    ``experiments``): ``ddqn`` is ``configs/agent/ddqn.yaml`` of the package, from any folder."""
-    path = Path(name)
-    if path.exists() or path.suffix in (".yaml", ".yml"):
-        return path
-    shipped = PACKAGED_CONFIGS / kind / f"{name}.yaml"
-    if shipped.exists():
-        return shipped
-    names = sorted(p.relative_to(PACKAGED_CONFIGS / kind).with_suffix("").as_posix()
-                   for p in (PACKAGED_CONFIGS / kind).rglob("*.yaml"))
-    raise ConfigError(f"{name!r} is neither a config file nor a shipped {kind} config ({', '.join(names)})")
-
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """yaml.safe_load, except that a key given twice in one mapping is an error, not the last one winning."""
-
-    def construct_mapping(self, node, deep=False):
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice",
-                                                        key_node.start_mark)
-            seen.add(key)
-        return super().construct_mapping(node, deep=deep)
-
-
-def parse_yaml(text: str, source: str) -> Any:
-    """YAML text as Python values; an error names ``source`` and the line, never a bare parser traceback
-    (unsafe tags such as ``!!python/object`` are refused, not executed)."""
-    try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" line {mark.line + 1}, column {mark.column + 1}:" if mark else ""
-        problem = getattr(err, "problem", None) or str(err)
-        raise ConfigError(f"{source}:{where} is not valid YAML: {problem}") from None
-
-
-def load_yaml(path: str | Path) -> dict[str, Any]:
-    """Read a YAML mapping, with errors naming the file (and line, where YAML says it)."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise ConfigError(f"cannot read config file {path}: {err.strerror}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{path} is not a YAML text file (it is not UTF-8 text)") from None
-    data = parse_yaml(text, str(path))
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of sections at the top level")
-    return data
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
@@ -658,274 +523,3 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
         make_config(data, source=source)
         source = f"overrides of {path.name} ({', '.join(overrides)})"
     return make_config(data, source=source, **overrides)
-
-
-# ============================================================================ agents and training
-
-
-class NetworkConfig(Section):
-    """Q-network: a shared trunk, then one head (mlp) or value + advantage streams (dueling)."""
-
-    kind: Literal["mlp", "dueling"] = "dueling"
-    trunk: tuple[PositiveInt, ...] = Field((256, 128), description="hidden units of the shared layers")
-    stream_units: Int = Field(128, ge=1, description="units of the value and advantage streams (and the mlp head)")
-    aggregation: Literal["max", "mean"] = Field(
-        "max", description="dueling: Q = V + A - max A (paper eq. 19) or - mean A (Wang et al.)"
-    )
-
-    @model_validator(mode="after")
-    def _some_layers(self) -> "NetworkConfig":
-        if not self.trunk:
-            raise ValueError("trunk: give at least one hidden layer, e.g. [256, 128]")
-        return self
-
-
-class DqnConfig(Section):
-    gamma: float = Field(0.8, gt=0, le=1)
-    learning_rate: float = Field(
-        5e-4, gt=0, description="Adam step size; the paper's 0.2 is a tabular Q-learning rate, not an optimiser's"
-    )
-    batch_size: Int = Field(64, ge=1)
-    buffer_size: Int = Field(15000, ge=1)
-    warmup_frames: Int = Field(256, ge=0, description="frames collected before the first update")
-    updates_per_frame: float = Field(1.0, gt=0)
-    loss: Literal["l2", "smooth_l1"] = "l2"
-    double_dqn: Bool = False
-    target_update: Literal["hard", "soft"] = "hard"
-    hard_update_period: Int = Field(50, ge=1, description="updates between target-network copies")
-    soft_update_tau: float = Field(0.005, gt=0, le=1)
-    grad_clip_norm: float | None = Field(10.0, gt=0)
-    epsilon_start: float = Field(1.0, ge=0, le=1)
-    epsilon_end: float = Field(0.05, ge=0, le=1)
-    epsilon_schedule: Literal["exponential", "linear"] = Field(
-        "exponential", description="exponential: eps_end + (eps_start - eps_end) exp(-t / epsilon_anneal_frames), "
-        "rl-agents' EpsilonGreedy, whose tau = 6000 the paper's values match; linear: eps_end reached at frame "
-        "epsilon_anneal_frames (torchrl's EGreedyModule)"
-    )
-    epsilon_anneal_frames: Int = Field(6000, ge=1, description="exponential: time constant tau; linear: length")
-    mask_actions: Bool = Field(
-        False, description="exploration and the greedy choice consider only the meaningful actions of "
-        "info['action_mask'] (a meaningless one acts as IDLE anyway)"
-    )
-    prioritized_replay: Bool = False
-    priority_alpha: float = Field(0.6, ge=0)
-    priority_beta: float = Field(0.4, ge=0)
-    n_step: Int = Field(1, ge=1, description="n-step returns (torchrl MultiStep); 1 = plain TD(0)")
-    compile: Bool = Field(
-        False, description="torch.compile the DQN loss: 1.2-1.7x the updates per second after a compile of ~20-40 s "
-        "(needs a C compiler); the results differ from eager mode in the last floating-point digits"
-    )
-    fused_adam: Bool = Field(
-        False, description="Adam's fused kernel (several times faster a step than the default foreach one, "
-        "whose results equal the single-tensor loop's bit for bit); its results differ in the last digits"
-    )
-
-    @model_validator(mode="after")
-    def _epsilon_falls(self) -> "DqnConfig":
-        if self.epsilon_end > self.epsilon_start:
-            raise ValueError(f"epsilon_end ({self.epsilon_end}) must not exceed epsilon_start ({self.epsilon_start})")
-        if self.buffer_size < self.batch_size:  # every update would sample a batch from fewer transitions
-            raise ValueError(f"buffer_size ({self.buffer_size}) must be at least batch_size ({self.batch_size})")
-        return self
-
-
-class ValidationConfig(Section):
-    """Model selection on validation seeds (disjoint from training and test seeds, see seeds.py), as
-    Stable-Baselines3's EvalCallback keeps a best model: every ``every_episodes`` the greedy network is
-    kept as a candidate; after training each candidate drives ``episodes`` validation episodes and
-    ``model.pt`` becomes, of the candidates that collide in at most ``collision_rate_limit`` of them,
-    the one with the highest mean normalised return (eq. 27); where none is that safe, the one with
-    the fewest collisions (then the highest return); with ``ensemble`` > 1, the mean of the best few.
-    With ``scenario_samples``, the candidates also drive critical-scenario samples, and those within
-    the collision limit rank by fewest failed samples first.
-    The last network stays in ``model_last.pt``."""
-
-    episodes: Int = Field(0, ge=0, description="validation episodes per candidate; 0 = off (model.pt is the last "
-                          "network)")
-    every_episodes: Int = Field(100, ge=1, description="training episodes between candidates (the last network is "
-                                "one too)")
-    collision_rate_limit: float = Field(
-        0.0, ge=0, le=1, description="candidates colliding in at most this share of the validation episodes compete "
-        "on return; 0: only collision-free ones (with none, the fewest collisions win)")
-    ensemble: Int = Field(1, ge=1, description="model.pt averages the Q-values of this many of the best candidates "
-                          "(ranked as above: within the limit by return, then by fewest collisions); 1: the best one")
-    check_episodes: Int = Field(0, ge=0, description="the chosen model then drives this many further validation "
-                                "episodes, not those it was chosen on: an estimate free of the selection's optimism "
-                                "(train_summary.json, model_validation.json); 0 = none")
-    scenarios: tuple[str, ...] = Field((), description="critical scenarios (configs/scenarios/) each candidate also "
-                                       "drives, scenario_samples samples of each (validation sample indices, seeds.py)")
-    scenario_samples: Int = Field(0, ge=0, description="samples per scenario; candidates within the collision limit "
-                                  "then rank by fewest failed samples before return; 0 = random traffic only")
-
-    @model_validator(mode="after")
-    def _scenarios_named(self) -> "ValidationConfig":
-        if self.scenario_samples > 0 and not self.scenarios:
-            raise ValueError("scenario_samples > 0 needs at least one scenario in scenarios")
-        return self
-
-
-class ScenarioMixConfig(Section):
-    """Training on random traffic mixed with sampled critical scenarios (configs/scenarios/): each
-    training episode is, with probability ``share`` (drawn from its seed), a sample of one of
-    ``scenarios`` (chosen from the seed too), of a sample index outside those ``highway-sumo scenarios``
-    tests (seeds.py: 3e9 + the episode's seed)."""
-
-    share: float = Field(0.0, ge=0, le=1, description="the share of training episodes that are critical "
-                         "scenarios; 0 = random traffic only")
-    scenarios: tuple[str, ...] = Field((), description="shipped scenario names (or YAML paths) to draw from")
-
-    @model_validator(mode="after")
-    def _named(self) -> "ScenarioMixConfig":
-        if self.share > 0 and not self.scenarios:
-            raise ValueError("share > 0 needs at least one scenario in scenarios")
-        return self
-
-
-class TrainingConfig(Section):
-    episodes: Int = Field(2000, ge=1)
-    seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
-    workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
-    frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
-    collection: Literal["sync", "async"] = Field(
-        "sync", description="sync: collect, then learn, one after the other (reproducible bit for bit); async: the "
-        "environments run in a collector process while this one learns, the policy's weights sent after each "
-        "batch's updates (faster on two or more cores, not reproducible: which weights act depends on timing)"
-    )
-    checkpoint_every_episodes: Int = Field(100, ge=1)
-    checkpoint_every_s: float = Field(
-        60.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "
-        "at most this much training"
-    )
-    torch_threads: Int = Field(1, ge=1)
-    device: str = Field(
-        "cpu", pattern=r"^(cpu|auto|cuda(:\d+)?)$", description="where the networks, the replay buffer and the "
-        "gradient steps live: cpu, cuda, cuda:N, or auto (cuda when torch finds one, else cpu); the environments "
-        "always run on the CPU"
-    )
-    validation: ValidationConfig = ValidationConfig()
-    scenario_mix: ScenarioMixConfig = ScenarioMixConfig()
-    loggers: tuple[Literal["csv", "tensorboard", "wandb"], ...] = Field(
-        ("csv",), description="torchrl loggers of each episode's scalars, in RUN/logs, beside metrics.csv"
-    )
-
-
-class EvaluationConfig(Section):
-    episodes: Int = Field(50, ge=1)
-
-
-class EnvSource(Section):
-    config: str | None = Field(None, description="env YAML, relative to this file; null = the paper scenario")
-    overrides: dict[str, Any] = Field(default_factory=dict)
-
-
-class AgentConfig(Section):
-    name: str = "ddqn"
-    env: EnvSource = EnvSource()
-    network: NetworkConfig = NetworkConfig()
-    dqn: DqnConfig = DqnConfig()
-    training: TrainingConfig = TrainingConfig()
-    evaluation: EvaluationConfig = EvaluationConfig()
-
-
-def _config_ref(ref: str, folder: Path, kind: str) -> Path:
-    """A config that a YAML in ``folder`` names: a path relative to it, or a shipped name (``base: ddqn``)."""
-    relative = folder / ref
-    return relative if relative.exists() or relative.suffix in (".yaml", ".yml") else config_path(ref, kind)
-
-
-def _agent_yaml(path: Path, top_dir: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
-    """An agent YAML with its ``base:`` chain merged under it (``base`` relative to the file naming it).
-    An ``env.config`` set in a base file is rewritten relative to ``top_dir``, the folder of the YAML loaded."""
-    data = load_yaml(path)
-    env = data.get("env")
-    if isinstance(env, dict) and isinstance(env.get("config"), str):
-        data["env"] = dict(env, config=os.path.relpath(_config_ref(env["config"], path.parent, "env"), top_dir))
-    base = data.pop("base", None)
-    if base is None:
-        return data
-    base_path = _config_ref(str(base), path.parent, "agent").resolve()
-    if base_path in seen:
-        raise ConfigError(f"{path}: base {base} includes itself")
-    return _merge(_agent_yaml(base_path, top_dir, (*seen, base_path)), data)
-
-
-def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, EnvConfig]:
-    """An agent YAML (which may name a ``base:`` YAML it changes) and the env config it names
-    (resolved relative to the YAML that names it). ``path`` may be a shipped name (``ddqn``)."""
-    path = config_path(path, "agent")
-    data = _merge(_agent_yaml(path.resolve(), path.resolve().parent), overrides)
-    try:
-        agent = AgentConfig.model_validate(data)
-    except ValidationError as err:
-        raise ConfigError(format_validation_error(err, str(path))) from None
-    env_path = None if agent.env.config is None else (path.parent / agent.env.config)
-    env = load_config(env_path, **agent.env.overrides)
-    return agent, env
-
-
-# ============================================================================ the study (issue: experiment)
-class QuickConfig(Section):
-    """``--quick``: the same pipeline, scaled down to minutes."""
-
-    episodes: Int = Field(20, ge=1)
-    seeds: tuple[RunSeed, ...] = Field((0,), min_length=1)
-    test_episodes: Int = Field(3, ge=2)
-    episode_s: float = Field(15.0, gt=0)
-
-
-class ExperimentConfig(Section):
-    name: str = "paper"
-    methods: dict[str, str] = Field(
-        default_factory=lambda: {"dqn": "../agent/dqn.yaml", "ddqn": "../agent/ddqn.yaml"},
-        description="method name -> agent YAML (relative to this file)",
-    )
-    seeds: tuple[RunSeed, ...] = Field((0, 1, 2), min_length=1, description="training seeds per method")
-    test_episodes: Int = Field(50, ge=2, description="held-out test seeds, the same for every method")
-    adaptability: dict[str, Any] = Field(
-        default_factory=lambda: {"traffic": {"vehicles": 40, "density": 1.5, "initial_speed_mps": [17.0, 21.0]}},
-        description="env overrides of the similar but unseen scenario (section IV.C)",
-    )
-    parallel_jobs: Int = Field(2, ge=1, description="independent runs at once (processes, or Ray tasks)")
-    reference_curve_episodes: Int = Field(
-        200, ge=1, description="training seeds the reference model drives per run seed, for the reference level in "
-        "Fig. 5-7 (it does not learn: a few hundred episodes give its level)"
-    )
-    quick: QuickConfig = QuickConfig()
-
-    @model_validator(mode="after")
-    def _methods(self) -> "ExperimentConfig":
-        if not self.methods:
-            raise ValueError("methods must name at least one agent config")
-        if "reference" in self.methods:
-            raise ValueError("'reference' is built in; do not list it under methods")
-        for seeds, key in ((self.seeds, "seeds"), (self.quick.seeds, "quick.seeds")):
-            if len(set(seeds)) != len(seeds):
-                raise ValueError(f"{key}: a training seed is given twice ({list(seeds)})")
-        return self
-
-
-def updated_experiment(experiment: ExperimentConfig, source: str, **updates: Any) -> ExperimentConfig:
-    """``experiment`` with top-level keys replaced, validated again (model_copy would not check them)."""
-    try:
-        return ExperimentConfig.model_validate({**experiment.model_dump(), **updates})
-    except ValidationError as err:
-        raise ConfigError(format_validation_error(err, source)) from None
-
-
-def experiment_with_seeds(experiment: ExperimentConfig, seeds: list[int]) -> ExperimentConfig:
-    """``--seeds``: these training seeds, with and without ``--quick`` (quick.seeds is replaced too)."""
-    quick = {**experiment.quick.model_dump(), "seeds": seeds}
-    return updated_experiment(experiment, "--seeds", seeds=seeds, quick=quick)
-
-
-def load_experiment_config(path: str | Path) -> tuple[ExperimentConfig, dict[str, tuple[AgentConfig, EnvConfig]]]:
-    """The experiment YAML (or a shipped name: ``paper``) and, per method, its agent and env configs."""
-    path = config_path(path, "experiments")
-    try:
-        experiment = ExperimentConfig.model_validate(load_yaml(path))
-    except ValidationError as err:
-        raise ConfigError(format_validation_error(err, str(path))) from None
-    methods = {name: load_agent_config(path.parent / agent) for name, agent in experiment.methods.items()}
-    for _, env in methods.values():  # the adaptability scenario must be one, before any training starts
-        make_config(env.model_dump(mode="json"), source=f"{path}: adaptability", **experiment.adaptability)
-    return experiment, methods
