@@ -68,7 +68,7 @@ def test_a_bad_actions_file_is_named_before_anything_is_written(make_env, tmp_pa
 
 
 def test_the_animation_is_bounded_in_frames(make_env, tmp_path, monkeypatch):
-    import highway_sumo.analysis.figures as figures
+    import highway_sumo.analysis.episode_figures as figures
 
     _episode(make_env, tmp_path, [MetaAction.IDLE] * 4, traffic={"vehicles": 4})
     monkeypatch.setattr(figures, "MAX_FRAMES", 8)

@@ -111,7 +111,7 @@ def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
 
 
 def test_stops_colliding_is_the_episode_after_the_last_collision():
-    from highway_sumo.analysis.report import stops_colliding
+    from highway_sumo.analysis.claims import stops_colliding
 
     assert stops_colliding(pd.DataFrame({"collision": [True, False, True, False, False]})) == 3
     assert stops_colliding(pd.DataFrame({"collision": [False, False]})) == 0

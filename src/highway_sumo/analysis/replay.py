@@ -90,7 +90,7 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
            title: str | None = None, progress: bool = False) -> tuple[dict, Path]:
     """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``.
     Every input is read and checked, and the output proved writable, before anything is written."""
-    from highway_sumo.analysis.figures import animate_episode, space_time_diagram
+    from highway_sumo.analysis.episode_figures import animate_episode, space_time_diagram
     from highway_sumo.files import ensure_writable
     from highway_sumo.training.run_files import write_json
 
