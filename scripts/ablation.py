@@ -8,6 +8,19 @@ over seeds and episodes otherwise) and the training wall time per seed.
     python scripts/ablation.py --row "paper ddqn=runs/ddqn_seed0" \\
         --row "ddqn_best=runs/ddqn_best_seed0,runs/ddqn_best_seed1" --out docs/results/ablation
 
+A round can instead be one manifest beside its table, so that every row can be rerun from nothing:
+
+    python scripts/ablation.py --manifest docs/results/ablation/round_unsafe_lane_change_cost.yaml
+
+    runs: runs/ablation            # where the run folders go (RUNS/NAME_seedS)
+    test_episodes: 50
+    rows:
+      - label: ddqn_best + unsafe-lane-change cost 0.1, 1000 ep
+        config: configs/ddqn_best_unsafe_lane_change_cost_0.1.yaml   # relative to the manifest, or a shipped name
+        seeds: [0]
+
+Each row's runs are trained first where they are not finished (a checkpointed one is resumed).
+
 ``--append`` keeps the rows already in OUT (whose run folders may be gone) and adds the new ones.
 A row's runs may name a network file other than model.pt: ``RUN:model_last.pt`` (evaluated into
 RUN/eval_paper_model_last).
@@ -21,9 +34,12 @@ from pathlib import Path
 
 import pandas as pd
 
+from highway_sumo.config import config_path, load_agent_config, load_yaml
+from highway_sumo.errors import ConfigError, HighwaySumoError
 from highway_sumo.evaluation.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
 from highway_sumo.training.run_files import RunFolder, atomic_write_text
 from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise
+from highway_sumo.training.train import train
 
 COLUMNS = {"distance": "progress (m)", "collision": "collision rate", "normalised_return": "normalised return",
            SAFE_SPEED: "speed, collision-free (m/s)"}
@@ -35,6 +51,32 @@ def episodes_of(run: str, test_episodes: int, reference_dir: Path) -> pd.DataFra
     if not (out / "evaluation.json").exists():
         evaluate(folder, episodes=test_episodes, out_dir=out, model=model or None)
     return pd.read_csv(out / "episodes.csv")
+
+
+def manifest_rows(path: Path) -> tuple[list[tuple[str, list[str]]], int]:
+    """The rows of a round's manifest, every run trained where it is not finished; and its test episodes."""
+    data = load_yaml(path)
+    unknown = set(data) - {"runs", "test_episodes", "rows"}
+    if unknown or not isinstance(data.get("rows"), list) or not data["rows"]:
+        raise ConfigError(f"{path}: a manifest has runs, test_episodes and a non-empty list of rows"
+                          + (f" (unknown: {sorted(unknown)})" if unknown else ""))
+    runs_dir = Path(data.get("runs", "runs/ablation"))
+    rows = []
+    for k, row in enumerate(data["rows"]):
+        if not isinstance(row, dict) or set(row) != {"label", "config", "seeds"} or not row["seeds"]:
+            raise ConfigError(f"{path}: rows[{k}] needs exactly label, config and seeds (a non-empty list)")
+        config = path.parent / str(row["config"])
+        config = config if config.exists() else config_path(str(row["config"]), "agent")
+        folders = []
+        for seed in row["seeds"]:
+            agent, env = load_agent_config(config, **{"training.seed": seed})
+            folder = RunFolder(runs_dir / f"{agent.name}_seed{seed}")
+            if folder.state != "finished":
+                print(f"training {agent.name} seed {seed} into {folder.root}", flush=True)
+                train(agent, env, folder.root, resume=folder.state == "checkpointed")
+            folders.append(str(folder.root))
+        rows.append((str(row["label"]), folders))
+    return rows, int(data.get("test_episodes", 50))
 
 
 def training_wall_time(run: str) -> float:
@@ -52,15 +94,25 @@ def cell(row: dict, metric: str) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--row", action="append", required=True, metavar="LABEL=RUN[,RUN...]")
-    parser.add_argument("--test-episodes", type=int, default=50)
-    parser.add_argument("--out", default="docs/results/ablation")
+    parser.add_argument("--row", action="append", default=[], metavar="LABEL=RUN[,RUN...]")
+    parser.add_argument("--manifest", default=None, help="a round's manifest (rows of label, config, seeds): "
+                        "trains what is missing, then the table")
+    parser.add_argument("--test-episodes", type=int, default=None, help="default: the manifest's, else 50")
+    parser.add_argument("--out", default=None, help="default: the manifest's folder, else docs/results/ablation")
     parser.add_argument("--append", action="store_true", help="keep the rows already in OUT, add these")
     args = parser.parse_args()
-    out = Path(args.out)
+    if not args.row and not args.manifest:
+        parser.error("give --row LABEL=RUN[,RUN...] or --manifest FILE")
+    try:
+        planned, manifest_episodes = manifest_rows(Path(args.manifest)) if args.manifest else ([], 50)
+    except HighwaySumoError as err:
+        parser.exit(2, f"ablation.py: error: {err}\n")
+    test_episodes = args.test_episodes or manifest_episodes
+    out = Path(args.out or (Path(args.manifest).parent if args.manifest else "docs/results/ablation"))
     out.mkdir(parents=True, exist_ok=True)
 
     rows, records = ([] if args.append else [("reference", [REFERENCE])]), []
+    rows += planned
     for spec in args.row:
         label, _, runs = spec.partition("=")
         rows.append((label, runs.split(",")))
@@ -70,7 +122,7 @@ def main() -> None:
         lines = (out / "ablation_table.md").read_text().splitlines()
         records = pd.read_csv(out / "ablation.csv").to_dict("records")
     for label, runs in rows:
-        per_seed = [episodes_of(r, args.test_episodes, out / "reference_eval") for r in runs]
+        per_seed = [episodes_of(r, test_episodes, out / "reference_eval") for r in runs]
         table = summarise(per_seed, SUMMARY_METRICS).set_index("metric")
         walls = [] if runs == [REFERENCE] else [training_wall_time(r) for r in runs]
         seeds = "-" if runs == [REFERENCE] else ", ".join(

@@ -38,3 +38,33 @@ def test_critical_table(tmp_path):
     assert set(families["row"]) == {"reference", "best"} and len(families) == 14
     assert pd.read_csv(out / "paper.csv")["episodes"].tolist() == [2, 2]
     assert (run / "evaluation_development" / "episodes.csv").exists() and "## Critical scenarios" in proc.stdout
+
+
+def test_an_ablation_manifest_trains_what_is_missing_then_tabulates(agent_yaml, tmp_path):
+    config = agent_yaml()
+    manifest = tmp_path / "round.yaml"
+    manifest.write_text(f"runs: {tmp_path / 'runs'}\ntest_episodes: 2\nrows:\n"
+                        f"  - label: smoke\n    config: {config.name}\n    seeds: [3]\n")
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert (tmp_path / "runs" / "smoke_seed3" / "train_summary.json").exists()
+    table = (tmp_path / "ablation_table.md").read_text()
+    assert "| reference |" in table and "| smoke | 3 |" in table
+    again = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+                           capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0 and "training smoke" not in again.stdout  # finished runs are reused
+    manifest.write_text("rows: []\n")
+    bad = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "non-empty list of rows" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_every_shipped_ablation_manifest_names_configs_that_load():
+    from highway_sumo.config import load_agent_config, load_yaml
+
+    manifests = sorted((SCRIPTS.parent / "docs" / "results" / "ablation").glob("round_*.yaml"))
+    assert manifests
+    for manifest in manifests:
+        for row in load_yaml(manifest)["rows"]:
+            load_agent_config(manifest.parent / row["config"])
