@@ -22,8 +22,6 @@ def stops_colliding(table: pd.DataFrame) -> int | None:
     return None if last == len(table) else last
 
 
-
-
 def stops_per_method(curves: dict[str, list[pd.DataFrame]]) -> dict[str, list[int | None]]:
     """Per method, per seed: the training episode after which it stops colliding (Fig. 7)."""
     return {method: [stops_colliding(t) for t in tables] for method, tables in curves.items()}

@@ -51,7 +51,7 @@ def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str) 
 
 
 def curve_figure(curves, path: Path, panels: list[tuple[str, str]], title: str,
-                  methods: list[str] | None = None) -> Path:
+                 methods: list[str] | None = None) -> Path:
     fig, axes = plt.subplots(len(panels), 1, figsize=(9, 3.4 * len(panels)), sharex=True, squeeze=False)
     for ax, (column, ylabel) in zip(axes[:, 0], panels):
         for method in methods or curves:
