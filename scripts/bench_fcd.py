@@ -34,14 +34,7 @@ def record(path: Path, seconds: float, per_lane: int) -> None:
     env.close()
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=700.0)
-    parser.add_argument("--vehicles-per-lane", type=int, default=24)
-    parser.add_argument("--keep", default=None, help="write the files here instead of a temporary folder")
-    args = parser.parse_args()
-    folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="fcd_bench_"))
-    folder.mkdir(parents=True, exist_ok=True)
+def bench(folder: Path, args: argparse.Namespace) -> None:
     rates = {}
     for fmt in ("xml", "csv", "parquet"):
         path = folder / f"fcd.{fmt}"
@@ -56,6 +49,21 @@ def main() -> None:
         print(f"{fmt:8s} {len(frame):9d} rows  {path.stat().st_size / 1e6:7.1f} MB  {elapsed:6.2f} s  "
               f"{rates[fmt]:10.0f} rows/s")
     print(f"parquet / xml = {rates['parquet'] / rates['xml']:.1f}x, csv / xml = {rates['csv'] / rates['xml']:.1f}x")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=700.0)
+    parser.add_argument("--vehicles-per-lane", type=int, default=24)
+    parser.add_argument("--keep", default=None, help="write the files here instead of a temporary folder")
+    args = parser.parse_args()
+    if args.keep:
+        folder = Path(args.keep)
+        folder.mkdir(parents=True, exist_ok=True)
+        bench(folder, args)
+    else:
+        with tempfile.TemporaryDirectory(prefix="fcd_bench_") as tmp:  # gone afterwards: files of ~100 MB
+            bench(Path(tmp), args)
 
 
 if __name__ == "__main__":

@@ -24,8 +24,10 @@ def make_env():
 
 @pytest.fixture(autouse=True)
 def _private_cache(tmp_path_factory, monkeypatch):
-    """Nets built on the fly go to a per-session cache, not the user's."""
+    """Nets built on the fly go to a per-session cache, not the user's; Stable-Baselines3's logger
+    folders (SB3-DATE, in /tmp by default) go to the session's temporary folder too."""
     monkeypatch.setenv("HIGHWAY_SUMO_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
+    monkeypatch.setenv("SB3_LOGDIR", str(tmp_path_factory.getbasetemp() / "sb3"))
 
 
 # A small agent and a short scenario, so that training tests take seconds.
