@@ -31,6 +31,14 @@ MAX_FRAMES = 600  # an animation holds at most this many frames (~160 MB): 120 s
 LANE_COLOURS = ["tab:green", "tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 
 
+def save_figure(fig, path: Path) -> Path:
+    """A figure into ``path`` (its format from the suffix), written whole (a full disk leaves no 0-byte
+    file), then closed."""
+    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
+    plt.close(fig)
+    return path
+
+
 def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
                        collision: float | None = None, title: str | None = None) -> Path:
     ego = fcd[fcd["id"] == EGO_ID].sort_values("time")
@@ -64,8 +72,7 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
     ax_speed.set_ylabel("ego speed (m/s)")
     ax_lane.set_xlabel("time (s)")
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 

@@ -16,11 +16,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from highway_sumo.analysis.episode_figures import save_figure  # noqa: E402
 from highway_sumo.analysis.replay import replay  # noqa: E402
 from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.reward import Reward  # noqa: E402
 from highway_sumo.evaluation.evaluate import SCENARIOS  # noqa: E402
-from highway_sumo.files import atomic_write_with  # noqa: E402
 
 ROLLING = 50
 SCENARIO_TITLES = {"paper": "paper scenario, held-out seeds (section IV.C)",
@@ -62,8 +62,7 @@ def curve_figure(curves, path: Path, panels: list[tuple[str, str]], title: str,
     axes[-1, 0].set_xlabel("training episode")
     axes[0, 0].set_title(title + f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)", fontsize=9)
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 
@@ -80,8 +79,7 @@ def fig7(curves, stops: dict, path: Path) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 
@@ -102,8 +100,7 @@ def fig8(plan, path: Path) -> Path:
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("policy step (s)")
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 
@@ -140,8 +137,7 @@ def fig10(plan, path: Path) -> Path:
         ax.legend(fontsize=7)
     axes[0, 0].set_ylabel("accumulated normalised reward")
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 
@@ -162,8 +158,7 @@ def fig11(results: pd.DataFrame, path: Path) -> Path:
                  fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write_with(path, lambda f: fig.savefig(f, format=path.suffix[1:], dpi=110))
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 

@@ -231,6 +231,11 @@ class TrafficConfig(Section):
                     raise ValueError(f"{name} must not be negative")
         return self
 
+    def placement_offset_m(self, speed: float, lanes: int) -> float:
+        """placement highway_env: the front-to-front offset of a car at ``speed`` from the car placed
+        before it, before the spacing_jitter draw (sim/traffic.py)."""
+        return (self.spacing_base_m + self.spacing_per_speed_s * speed) * (math.exp(-5.0 / 40.0 * lanes) / self.density)
+
 
 class EgoConfig(Section):
     driver: Literal["agent", "reference", "competent"] = Field(
@@ -416,8 +421,7 @@ class EnvConfig(Section):
         t = self.traffic
         if t.source != "idm_mobil" or t.placement != "highway_env" or t.safe_start or t.vehicles == 0:
             return
-        lane_factor = math.exp(-5.0 / 40.0 * self.road.lanes) / t.density
-        smallest = (t.spacing_base_m + t.spacing_per_speed_s * t.initial_speed_mps[0]) * lane_factor * t.spacing_jitter[0]
+        smallest = t.placement_offset_m(t.initial_speed_mps[0], self.road.lanes) * t.spacing_jitter[0]
         if smallest <= self.vehicle.length_m:
             raise ValueError(f"traffic: with safe_start false, two cars may start {smallest:.1f} m apart, front to "
                              f"front, less than a car's length ({self.vehicle.length_m:g} m): they would overlap; "

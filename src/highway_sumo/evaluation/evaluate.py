@@ -73,7 +73,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     file (default model.pt). With ``confirmatory`` the seeds come from the confirmatory range (seeds.py),
     the tables go to ``evaluation_confirmatory`` by default, and the evaluation is recorded in
     ``ledger``. Returns the summary and the folder."""
-    env_config_arg = env_config
+    label = _scenario_label(env_config, env_overrides)  # of the scenario asked for, before it is resolved
     spec = PolicySpec.parse(policy, model)
     loaded = load_policy(spec)
     trained_in = loaded.env_config
@@ -96,8 +96,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     out = Path(out_dir) if out_dir else loaded.default_out
     if not out_dir:  # each scenario its own default folder: another one never replaces these tables
-        out = out.with_name(out.name + _scenario_label(env_config_arg, env_overrides)
-                            + ("_confirmatory" if confirmatory else ""))
+        out = out.with_name(out.name + label + ("_confirmatory" if confirmatory else ""))
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.

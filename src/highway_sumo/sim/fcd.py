@@ -38,13 +38,16 @@ def _lane_index(lanes: pd.Series) -> pd.Series:
     return pd.to_numeric(index, errors="coerce").astype("Int64")
 
 
+def _tail(path: Path, size: int) -> bytes:
+    """The last ``size`` bytes of the file (all of it if shorter)."""
+    with open(path, "rb") as f:
+        f.seek(max(0, path.stat().st_size - size))
+        return f.read()
+
+
 def _check_xml_whole(path: Path, rows: int) -> None:
     """The XML must end with its closing tag and hold as many vehicle elements as were parsed."""
-    with open(path, "rb") as f:
-        f.seek(0, 2)
-        size = f.tell()
-        f.seek(max(0, size - 256))
-        tail = f.read().decode("utf8", errors="replace").rstrip()
+    tail = _tail(path, 256).decode("utf8", errors="replace").rstrip()
     if not tail.endswith("</fcd-export>"):
         raise FcdError(f"{path}: truncated: the file does not end with </fcd-export> "
                        f"(it ends with {tail[-60:]!r})")
@@ -122,11 +125,7 @@ def looks_whole(path: Path) -> bool:
     """Whether SUMO finished writing the FCD file at ``path`` (cheap: its last bytes): XML ends with its
     closing tag, Parquet with its footer magic, CSV with a line break. A full disk or a kill cuts it."""
     try:
-        with open(path, "rb") as f:
-            f.seek(0, 2)
-            size = f.tell()
-            f.seek(max(0, size - 64))
-            tail = f.read()
+        tail = _tail(path, 64)
     except OSError:
         return False
     if path.suffix == ".parquet":
@@ -144,11 +143,8 @@ def _read_table(path: Path) -> pd.DataFrame:
             frame = pd.read_csv(path, sep=";")
     except Exception as err:  # pyarrow and the CSV parser raise many types for a damaged file
         raise FcdError(f"{path}: not a readable FCD table: {err}") from None
-    if path.suffix == ".csv":
-        with open(path, "rb") as f:
-            f.seek(max(0, path.stat().st_size - 1))
-            if f.read(1) not in (b"\n", b""):
-                raise FcdError(f"{path}: looks cut mid-row: it does not end with a line break, as SUMO's rows do")
+    if path.suffix == ".csv" and _tail(path, 1) not in (b"\n", b""):
+        raise FcdError(f"{path}: looks cut mid-row: it does not end with a line break, as SUMO's rows do")
     missing = [c for c in ("timestep_time", "vehicle_id", "vehicle_x", "vehicle_pos") if c not in frame.columns]
     if missing:
         raise FcdError(f"{path}: not an FCD table: columns {missing} are missing")

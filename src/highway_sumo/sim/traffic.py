@@ -8,7 +8,6 @@ spread over ``decision_slots`` staggered groups, so decisions do not all fall on
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,14 +60,13 @@ def _place_like_highway_env(config: EnvConfig, rng: np.random.Generator, ego: Eg
     """
     traffic, lanes, length = config.traffic, config.road.lanes, config.vehicle.length_m
     idm = Idm(config)
-    lane_factor = math.exp(-5.0 / 40.0 * lanes) / traffic.density
     # per lane, the last vehicle placed there: (front position, speed, desired speed)
     last_in_lane: dict[int, tuple[float, float, float]] = {ego.lane: (ego.position, ego.speed, config.ego.max_speed_mps)}
     front, vehicles = ego.position, []
     for k in range(traffic.vehicles):
         lane = int(rng.integers(lanes))
         speed = rng.uniform(*traffic.initial_speed_mps)
-        offset = (traffic.spacing_base_m + traffic.spacing_per_speed_s * speed) * lane_factor
+        offset = traffic.placement_offset_m(speed, lanes)
         front = front + offset * rng.uniform(*traffic.spacing_jitter)
         desired = speed if traffic.desired_speed_mps is None else rng.uniform(*traffic.desired_speed_mps)
         slot = int(rng.integers(config.mobil.decision_slots))
