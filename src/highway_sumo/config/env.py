@@ -374,6 +374,21 @@ class RewardConfig(Section):
         "a lane change that MOBIL's safety criterion (3) would refuse, or after which the ego would brake harder "
         "than mobil.b_safe behind its new leader (a cost to learn from, not a rule: the lane change still happens)"
     )
+    ttc_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: each step loses ttc_weight * max(0, 1 - TTC / "
+        "ttc_threshold_s), TTC the time to collision with the leader in the ego's lane at the step's end "
+        "(inf while not closing in)"
+    )
+    ttc_threshold_s: float = Field(3.0, gt=0, description="time to collision below which the TTC term acts")
+    forced_braking_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: each m/s2 by which the braking the ego forces "
+        "on a vehicle it moved in front of (sim/safety.py, as the scenario criterion measures it) exceeds "
+        "forced_braking_threshold_mps2 costs this much, once, in the step where the episode's worst grows; "
+        "measures safety during training"
+    )
+    forced_braking_threshold_mps2: float = Field(
+        3.0, ge=0, description="forced braking above which the forced-braking term acts (UN R157 5.2.5: 3 m/s2)"
+    )
 
 
 class SumoConfig(Section):
@@ -484,7 +499,9 @@ class EnvConfig(Section):
 AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps", "ego.lane_change_safety", "ego.longitudinal_safety")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
-                      "reward.lane_change_cost", "reward.unsafe_lane_change_cost")
+                      "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",
+                      "reward.ttc_threshold_s", "reward.forced_braking_weight",
+                      "reward.forced_braking_threshold_mps2")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

@@ -72,7 +72,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
         self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output,
                                                                gui=render_mode == "human",
-                                                               measure_safety=measure_safety)
+                                                               measure_safety=measure_safety,
+                                                               measure_forced_braking=self.reward_model.needs_safety_measures)
+        self._forced_braking_excess = 0.0  # the episode's so far, for reward.forced_braking_weight
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
@@ -100,6 +102,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
+        self._forced_braking_excess = 0.0
         self._read_unsafe_lanes()
         obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
         return obs, self._info(None, AdvanceResult(), None)
@@ -131,8 +134,12 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             length = self.config.vehicle.length_m
             started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
             unsafe = started and self.upper.lane in risky_lanes  # the lane it set out for
+            growth = 0.0
+            if self.reward_model.needs_safety_measures:
+                excess = self.reward_model.forced_braking_excess(sim.safety.record.forced_braking_mps2)
+                growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
             shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
-                                                        started, unsafe)
+                                                        started, unsafe, table.ego_time_to_collision(length), growth)
             reward -= shaping
         remaining = self.config.simulation.max_policy_steps - self._policy_steps
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
@@ -243,7 +250,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                 "lane": 0.0 if terms is None else terms.lane,
             },
         }
-        if sim.safety is not None:
+        if sim.safety is not None and not sim.safety.forced_braking_only:
             info["safety"] = sim.safety.record.as_dict()  # since reset
         return info
 

@@ -24,7 +24,11 @@ summed, stays eq. (27) alone, so shaped and unshaped agents compare on the paper
 change that cuts in front of a close, fast car costs), ``lane_change_cost`` is taken from each
 step whose action starts a lane change, and ``unsafe_lane_change_cost`` from each step whose action
 starts one that is unsafe (MOBIL's criterion 3, or the ego's own braking behind its new leader).
-The sum of the four is ``info["shaping"]``.
+``ttc_weight`` takes up to that much from each step as the time to collision with the leader falls
+below ``ttc_threshold_s`` (the headway terms see a close car, this one a fast-closing one), and
+``forced_braking_weight`` charges each m/s2 by which the braking the ego forces on a vehicle it moved
+in front of exceeds ``forced_braking_threshold_mps2``, as the critical scenarios measure it
+(sim/safety.py), once, where the episode's worst grows. The sum of the six is ``info["shaping"]``.
 """
 
 from __future__ import annotations
@@ -73,7 +77,12 @@ class Reward:
     def shaped(self) -> bool:
         w = self.weights
         return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
-                or w.unsafe_lane_change_cost > 0)
+                or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0)
+
+    @property
+    def needs_safety_measures(self) -> bool:
+        """Whether the forced-braking term needs sim/safety.py's measure of the braking forced on others."""
+        return self.weights.forced_braking_weight > 0
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below
@@ -82,14 +91,22 @@ class Reward:
         weight = w.headway_weight if weight is None else weight
         return weight * max(0.0, 1.0 - time_gap_s / w.headway_threshold_s)
 
+    def forced_braking_excess(self, forced_braking_mps2: float) -> float:
+        """How far (m/s2) a forced braking lies above ``forced_braking_threshold_mps2``."""
+        return max(0.0, forced_braking_mps2 - self.weights.forced_braking_threshold_mps2)
+
     def shaping_penalty(self, leader_gap_s: float, follower_gap_s: float, lane_change_started: bool,
-                        unsafe_lane_change: bool = False) -> float:
-        """The training-only terms beyond eq. (27), to subtract from the step reward."""
+                        unsafe_lane_change: bool = False, ttc_s: float = float("inf"),
+                        forced_braking_growth_mps2: float = 0.0) -> float:
+        """The training-only terms beyond eq. (27), to subtract from the step reward;
+        ``forced_braking_growth_mps2``: how much the episode's forced-braking excess grew in this step."""
         w = self.weights
         return (self.headway_penalty(leader_gap_s)
                 + self.headway_penalty(follower_gap_s, w.follower_headway_weight)
                 + w.lane_change_cost * float(lane_change_started)
-                + w.unsafe_lane_change_cost * float(lane_change_started and unsafe_lane_change))
+                + w.unsafe_lane_change_cost * float(lane_change_started and unsafe_lane_change)
+                + w.ttc_weight * max(0.0, 1.0 - ttc_s / w.ttc_threshold_s)
+                + w.forced_braking_weight * forced_braking_growth_mps2)
 
     def arrival_bonus(self, step_reward: float, remaining_steps: int) -> float:
         if not self.weights.credit_remaining_on_arrival:

@@ -48,8 +48,10 @@ def collision_fault(kind: str, ego_is_collider: bool, ego_changed_lane: bool, pa
 
 
 class SafetyMonitor:
-    def __init__(self, config: EnvConfig, idm: Idm):
+    def __init__(self, config: EnvConfig, idm: Idm, forced_braking_only: bool = False):
+        """``forced_braking_only``: measure the braking forced on others alone (a training cost)."""
         self.idm = idm
+        self.forced_braking_only = forced_braking_only
         self.dt = config.simulation.step_s
         self.window_steps = round(config.safety_metrics.forced_braking_window_s / self.dt)
         self.fault_steps = round(config.safety_metrics.fault_window_s / self.dt)
@@ -65,6 +67,9 @@ class SafetyMonitor:
         ``ego_target_lane`` the lane the ego is moving to (None: it keeps its lane), ``ego_lane_changes``
         the (start step, target lane) of each lane change the ego began."""
         r, ego = self.record, snap.by_id[EGO_ID]
+        if self.forced_braking_only:
+            self._observe_forced_braking(snap, step, vehicle, ego, ego_lane_changes)
+            return
         if self._last_speed is not None:
             r.ego_max_braking_mps2 = max(r.ego_max_braking_mps2, (self._last_speed - ego.speed) / self.dt)
         self._last_speed = ego.speed
@@ -80,6 +85,15 @@ class SafetyMonitor:
             closing = ego.speed - leader.speed
             if closing > 0:
                 r.min_ttc_s = min(r.min_ttc_s, gap / closing)
+        self._observe_forced_braking(snap, step, vehicle, ego, ego_lane_changes)
+
+    def in_window(self, step: int, ego_lane_changes: list[tuple[int, int]]) -> bool:
+        """Whether an ego lane change began within the forced-braking window before ``step``."""
+        return any(step - start <= self.window_steps for start, _ in ego_lane_changes)
+
+    def _observe_forced_braking(self, snap: TrafficSnapshot, step: int, vehicle, ego: VehicleState,
+                                ego_lane_changes: list[tuple[int, int]]) -> None:
+        r = self.record
         for start, lane in ego_lane_changes:
             if step - start > self.window_steps:
                 continue

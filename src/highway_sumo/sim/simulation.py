@@ -67,6 +67,18 @@ class VehicleTable:
         gap = float(self.x[1:][ahead].min()) - vehicle_length - float(self.x[0])
         return max(gap, 0.0) / max(float(self.vx[0]), 0.1)
 
+    def ego_time_to_collision(self, vehicle_length: float) -> float:
+        """Bumper gap to the nearest leader in the ego's lane over the speed the ego closes in on it
+        with (inf: none, or not closing in)."""
+        ahead = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])) + 1
+        if ahead.size == 0:
+            return math.inf
+        nearest = ahead[np.argmin(self.x[ahead])]
+        closing = float(self.vx[0]) - float(self.vx[nearest])
+        if closing <= 0:
+            return math.inf
+        return max(float(self.x[nearest]) - vehicle_length - float(self.x[0]), 0.0) / closing
+
     def follower_time_gap(self, vehicle_length: float) -> float:
         """Bumper gap from the nearest follower in the ego's lane to the ego, over the follower's
         speed (inf: none)."""
@@ -80,14 +92,18 @@ class VehicleTable:
 
 class HighwaySimulation:
     def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False,
-                 measure_safety: bool = False):
+                 measure_safety: bool = False, measure_forced_braking: bool = False):
+        """``measure_safety``: every measure of sim/safety.py at every step; ``measure_forced_braking``
+        (training's reward.forced_braking_weight): only the braking forced on others, read only in the
+        window after an ego lane change."""
         self.config = config
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).
-        self.safety = SafetyMonitor(config, self.idm) if measure_safety else None
+        self.safety = (SafetyMonitor(config, self.idm, forced_braking_only=not measure_safety)
+                       if measure_safety or measure_forced_braking else None)
         self.mobil = Mobil(config, self.idm)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
@@ -298,6 +314,8 @@ class HighwaySimulation:
     def _measure_safety(self, collision: Collision | None) -> None:
         changing = self.maneuvers.get(EGO_ID)
         ego_changes = self.lane_change_starts.get(EGO_ID, [])
+        if self.safety.forced_braking_only and not self.safety.in_window(self.step_index, ego_changes):
+            return  # nothing to read: the snapshot is what costs
         self.safety.observe(self.snapshot(), self.step_index, self.traci.vehicle,
                             changing.to_lane if changing else None, ego_changes)
         if collision is not None:
