@@ -132,3 +132,40 @@ def test_unsafe_lane_change_cost_is_taken_only_for_an_unsafe_start(make_env):
     empty.reset(seed=0)
     _, _, _, _, safe = empty.step(MetaAction.LANE_LEFT)
     assert safe["action"] == MetaAction.LANE_LEFT and safe["shaping"] == 0.0
+
+
+def test_time_to_collision_is_to_the_leader_closed_in_on():
+    from highway_sumo.sim.simulation import VehicleTable
+    # ego at 100 m, 25 m/s, lane 1; leader in lane 1 at 140 m, 15 m/s; a slower car in lane 0 nearer.
+    table = VehicleTable(ids=["ego", "a", "b"], x=np.array([100.0, 140.0, 110.0]), lateral=np.zeros(3),
+                         vx=np.array([25.0, 15.0, 5.0]), vy=np.zeros(3), lane=np.array([1, 1, 0]))
+    assert table.ego_time_to_collision(5.0) == pytest.approx((140 - 5 - 100) / 10)
+    pulling_away = VehicleTable(ids=["ego", "a"], x=np.array([100.0, 140.0]), lateral=np.zeros(2),
+                                vx=np.array([25.0, 30.0]), vy=np.zeros(2), lane=np.array([1, 1]))
+    assert pulling_away.ego_time_to_collision(5.0) == float("inf")
+    r = Reward(make_config(reward={"ttc_weight": 0.5, "ttc_threshold_s": 3.0}))
+    assert r.shaping_penalty(float("inf"), float("inf"), False, ttc_s=1.5) == pytest.approx(0.25)
+    assert r.shaping_penalty(float("inf"), float("inf"), False, ttc_s=3.5) == 0.0
+
+
+def test_forced_braking_cost_charges_the_worst_excess_once():
+    # fast_approach sample 3: a car much faster comes from behind in the left lane; moving in front
+    # of it at t = 2 s makes it brake at SUMO's emergency 9 m/s2, 6 above the 3 m/s2 threshold.
+    from highway_sumo.env.highway_env import HighwaySumoEnv
+    from highway_sumo.env.scenarios import load_scenario, sample, scenario_config
+    concrete = sample(load_scenario("fast_approach"), 3)
+    shaping, measured = [], {}
+    for weight, full in ((2.0, False), (0.0, True)):
+        env = HighwaySumoEnv(scenario_config(EnvConfig(), concrete, **{"reward.forced_braking_weight": weight}),
+                             measure_safety=full)
+        env.reset(seed=concrete.seed)
+        for t in range(5):
+            _, _, _, _, info = env.step(MetaAction.LANE_LEFT if t == 2 else MetaAction.IDLE)
+            if weight:
+                shaping.append(info["shaping"])
+                assert "safety" not in info  # the cost's own measure stays out of info
+        measured[full] = env.sim.safety.record.forced_braking_mps2
+        env.close()
+    assert measured[True] > 3.0 and measured[False] == pytest.approx(measured[True])  # as the scenarios judge it
+    assert shaping[:2] == [0.0, 0.0] and shaping[3:] == [0.0, 0.0]
+    assert shaping[2] == pytest.approx(2.0 * (measured[True] - 3.0))
