@@ -56,12 +56,15 @@ ego:
   speed_time_constant_s: 0.6
   accel_limit: 5.0          # eq. (21)
 observation:
+  type: kinematics          # or occupancy_grid, time_to_collision (highway-env's)
   vehicles: 5
   features: [presence, x, y, vx, vy]
   perception_m: 200.0
   x_scale_m: 100.0
   v_scale_mps: 20.0
   absolute_differences: false
+action:
+  type: meta                # the five meta-actions; or continuous, discrete (highway-env's)
 reward:                     # eq. (27)
   collision_weight: 1.0
   speed_weight: 0.1

@@ -9,9 +9,11 @@ import gymnasium as gym
 __version__ = "0.1.0"
 
 ENV_ID = "HighwaySumo-v0"
-# id -> shipped env config: denser, slower traffic; the per-lane observation; SUMO's LC2013 traffic.
+# id -> shipped env config: denser, slower traffic; the per-lane observation; SUMO's LC2013 traffic;
+# highway-env's OccupancyGrid and TimeToCollision observations and its ContinuousAction.
 VARIANTS = {ENV_ID: "paper", "HighwaySumo-dense-v0": "dense", "HighwaySumo-lanes-v0": "lanes",
-            "HighwaySumo-lc2013-v0": "lc2013"}
+            "HighwaySumo-lc2013-v0": "lc2013", "HighwaySumo-grid-v0": "occupancy_grid",
+            "HighwaySumo-ttc-v0": "time_to_collision", "HighwaySumo-continuous-v0": "continuous"}
 
 for _id, _config in VARIANTS.items():
     if _id not in gym.registry:

@@ -29,6 +29,9 @@ def test_registered_variants_use_their_shipped_configs():
     assert made["HighwaySumo-dense-v0"].traffic.vehicles == 40
     assert made["HighwaySumo-lanes-v0"].observation.layout == "lanes"
     assert made["HighwaySumo-lc2013-v0"].mobil.model == "lc2013"
+    assert made["HighwaySumo-grid-v0"].observation.type == "occupancy_grid"
+    assert made["HighwaySumo-ttc-v0"].observation.type == "time_to_collision"
+    assert made["HighwaySumo-continuous-v0"].action.type == "continuous"
     # The study's "adaptability" scenario and the registered dense variant are one scenario.
     experiment, _ = load_experiment_config("paper")
     dense = load_config(**experiment.adaptability)

@@ -17,6 +17,7 @@ from torchrl.envs.gym_like import default_info_dict_reader
 
 from highway_sumo.agents.dqn import ACTION_MASK_KEY
 from highway_sumo.config import EnvConfig, ScenarioMixConfig
+from highway_sumo.errors import ConfigError
 from highway_sumo.env.actions import N_ACTIONS
 from highway_sumo.env.observation import Observer
 from highway_sumo.seeds import training_seed
@@ -86,4 +87,8 @@ def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int
 
 def env_spaces(env_config: EnvConfig):
     """The observation shape and the torchrl action spec of an env config (no SUMO started)."""
+    if env_config.observation.type != "kinematics" or env_config.action.type != "meta":
+        raise ConfigError(f"observation.type {env_config.observation.type} / action.type {env_config.action.type}: "
+                          "the DQN trainer learns from kinematics observations and meta-actions; the other types "
+                          "are for agents of your own (e.g. Stable-Baselines3 on HighwaySumoEnv)")
     return Observer(env_config).shape, Categorical(N_ACTIONS, dtype=torch.int64)

@@ -313,10 +313,31 @@ class SafetyMetricsConfig(Section):
 
 
 ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate"]
+GridFeature = Literal["presence", "vx", "vy", "on_road"]
 
 
 class ObservationConfig(Section):
-    """Rows: the ego, then its neighbours (see env/observation.py)."""
+    """What the agent sees: ``type`` kinematics (rows: the ego, then its neighbours; env/observation.py),
+    or highway-env's occupancy_grid or time_to_collision (env/grid_observations.py)."""
+
+    type: Literal["kinematics", "occupancy_grid", "time_to_collision"] = Field(
+        "kinematics", description="kinematics: a row per vehicle (layout, vehicles, features, the scales below); "
+        "occupancy_grid: highway-env's OccupancyGrid, grid_features on a grid around the ego; "
+        "time_to_collision: highway-env's TimeToCollision, speeds x lanes x horizon"
+    )
+    grid_features: tuple[GridFeature, ...] = Field(
+        ("presence", "vx", "vy", "on_road"), description="occupancy_grid: the layers, highway-env's default"
+    )
+    grid_size_m: tuple[tuple[float, float], tuple[float, float]] = Field(
+        ((-27.5, 27.5), (-27.5, 27.5)), description="occupancy_grid: [[back, front], [left, right]] of the grid "
+        "around the ego, m (highway-env: along the road, then across it, positive to the right)"
+    )
+    grid_step_m: tuple[float, float] = Field((5.0, 5.0), description="occupancy_grid: a cell's length and width, m")
+    grid_v_scale_mps: float = Field(
+        80.0, gt=0, description="occupancy_grid: relative speeds are divided by this, then clipped to [-1, 1] "
+        "(highway-env's range: twice its 40 m/s top speed)"
+    )
+    ttc_horizon_s: float = Field(10.0, gt=0, description="time_to_collision: how far ahead in time the grid looks")
 
     layout: Literal["nearest", "lanes"] = Field(
         "nearest", description="nearest: the N nearest by |dx|; lanes: leader and follower in each of the "
@@ -342,6 +363,39 @@ class ObservationConfig(Section):
     def _features(self) -> "ObservationConfig":
         if not self.features or len(set(self.features)) != len(self.features):
             raise ValueError("features must be a non-empty list without repeats")
+        if not self.grid_features or len(set(self.grid_features)) != len(self.grid_features):
+            raise ValueError("grid_features must be a non-empty list without repeats")
+        for (low, high), step, axis in zip(self.grid_size_m, self.grid_step_m, ("along", "across")):
+            if step <= 0 or high - low < step:
+                raise ValueError(f"grid_size_m/grid_step_m: the grid {axis} the road ({low:g} to {high:g} m) must "
+                                 f"hold at least one cell of {step:g} m (a step > 0)")
+        return self
+
+
+class ActionConfig(Section):
+    """How the agent drives the ego (env/action_types.py): highway-env's DiscreteMetaAction (meta, the
+    paper's), ContinuousAction or DiscreteAction."""
+
+    type: Literal["meta", "continuous", "discrete"] = Field(
+        "meta", description="meta: the five meta-actions through the hierarchical controller; continuous: an "
+        "acceleration (and with lateral a lane-change intent) in [-1, 1]; discrete: those quantised"
+    )
+    longitudinal: Bool = Field(True, description="continuous/discrete: an acceleration axis")
+    lateral: Bool = Field(False, description="continuous/discrete: a lane-change axis: above 1/3 starts a change "
+                          "to the left, below -1/3 to the right (SUMO's lane change, as the meta-actions)")
+    acceleration_range_mps2: tuple[float, float] = Field(
+        (-5.0, 5.0), description="continuous/discrete: the acceleration that -1 and 1 ask for (the ego's "
+        "ego.accel_limit still bounds it)"
+    )
+    actions_per_axis: Int = Field(3, ge=2, le=21, description="discrete: values per axis, evenly from -1 to 1")
+
+    @model_validator(mode="after")
+    def _axes(self) -> "ActionConfig":
+        if self.type != "meta" and not (self.longitudinal or self.lateral):
+            raise ValueError("longitudinal and lateral are both false: the action would control nothing")
+        low, high = self.acceleration_range_mps2
+        if not low < high:
+            raise ValueError("acceleration_range_mps2 must be [low, high] with low < high")
         return self
 
 
@@ -413,6 +467,7 @@ class EnvConfig(Section):
     competent_driver: CompetentDriverConfig = CompetentDriverConfig()
     safety_metrics: SafetyMetricsConfig = SafetyMetricsConfig()
     observation: ObservationConfig = ObservationConfig()
+    action: ActionConfig = ActionConfig()
     reward: RewardConfig = RewardConfig()
 
     @model_validator(mode="after")
@@ -426,6 +481,10 @@ class EnvConfig(Section):
             raise ValueError("idm.d0_m measured centre to centre must be at least vehicle.length_m")
         if self.ego.max_speed_mps > self.road.speed_limit_mps:
             raise ValueError("ego.max_speed_mps exceeds road.speed_limit_mps")
+        if self.observation.type == "time_to_collision" and \
+                self.observation.ttc_horizon_s < self.simulation.policy_period_s:
+            raise ValueError("observation.ttc_horizon_s is shorter than one policy period "
+                             "(simulation.policy_period_s): the grid would have no time cell")
         self._check_spacing()
         self._check_actors()
         return self
@@ -496,7 +555,8 @@ class EnvConfig(Section):
 # uses. Everything else of an EnvConfig is the scenario.
 
 
-AGENT_VIEW_KEYS = ("observation", "ego.target_speeds_mps", "ego.lane_change_safety", "ego.longitudinal_safety")
+AGENT_VIEW_KEYS = ("observation", "action", "ego.target_speeds_mps", "ego.lane_change_safety",
+                   "ego.longitudinal_safety")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",

@@ -7,7 +7,11 @@ terminates on an ego collision or arrival, and is truncated after ``episode_s`` 
 With ``ego.driver: reference`` the paper's reference model (IDM + MOBIL, same parameters as the
 traffic) drives the ego and the action passed to ``step`` is ignored; ``info["action"]`` then
 records the meta-action that matches what the reference did, so both compare one to one. The same
-holds for ``ego.driver: competent`` (UN R157's careful and competent driver, sim/ego_driver.py).
+holds for ``ego.driver: competent`` (UN R157's careful and competent driver, sim/ego_driver.py),
+and for highway-env's acceleration actions (``action.type`` continuous or discrete,
+env/action_types.py). ``observation.type`` picks highway-env's Kinematics-like rows (the default),
+OccupancyGrid or TimeToCollision (env/observation.py). As in highway-env,
+``env.unwrapped.configure({...})`` changes the configuration, validated, from the next reset.
 """
 
 from __future__ import annotations
@@ -21,8 +25,9 @@ import numpy as np
 
 from highway_sumo.config import EnvConfig, load_config, make_config
 from highway_sumo.errors import ConfigError
-from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
-from highway_sumo.env.observation import Observer
+from highway_sumo.env.action_types import AccelerationActions
+from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, nearest_speed_index
+from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer
 from highway_sumo.env.reward import Reward, RewardTerms
 from highway_sumo.sim.session import display_available
@@ -46,6 +51,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         """``measure_safety``: measure a critical scenario's criteria at every simulation step
         (sim/safety.py) into ``info["safety"]``; off by default, since it reads every vehicle each step."""
         EzPickle.__init__(self, config, fcd_output, render_mode, measure_safety, **overrides)
+        self._setup(config, fcd_output, render_mode, measure_safety, overrides)
+
+    def _setup(self, config, fcd_output, render_mode, measure_safety: bool, overrides: dict) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' (a top-down frame), "
                               "'human' (sumo-gui, through TraCI) or None")
@@ -60,9 +68,11 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         # Chosen once: a built-in driver (the reference model, the competent driver) drives and the
         # actions are ignored, or the meta-actions drive.
         self.built_in_driver = config.ego.driver != "agent"
-        self.observer = Observer(config)
+        self.observer = make_observer(config)
         self.observation_space = self.observer.space
-        self.action_space = gym.spaces.Discrete(N_ACTIONS)
+        # None: the meta-actions (env/actions.py); else highway-env's acceleration actions
+        self.accel_actions = AccelerationActions(config) if config.action.type != "meta" else None
+        self.action_space = self.accel_actions.space if self.accel_actions else gym.spaces.Discrete(N_ACTIONS)
         self.reward_model = Reward(config)
         self.renderer = FrameRenderer(config)
         # "human" is listed where sumo-gui can open a window (tools like check_env try every listed mode).
@@ -75,6 +85,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                                                                measure_safety=measure_safety,
                                                                measure_forced_braking=self.reward_model.needs_safety_measures)
         self._forced_braking_excess = 0.0  # the episode's so far, for reward.forced_braking_weight
+        self._construction = (fcd_output, measure_safety)  # what configure() builds again with
         self._policy_steps = 0
         self._episode_seed = -1
         self._running = False  # an episode is under way: reset succeeded and it has not ended
@@ -85,6 +96,19 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._risky_lanes: frozenset[int] = frozenset()
 
     # --------------------------------------------------------------------------------- api
+    def configure(self, config: dict) -> None:
+        """highway-env's ``env.unwrapped.configure(dict)``: merge ``config`` (nested sections or dotted
+        keys of this env's config) into the configuration, validated like every config; it takes effect
+        from the next ``reset()``, which an episode under way needs now. The spaces change with it."""
+        if not isinstance(config, dict):
+            raise ConfigError(f"configure({config!r}): give a dict of config keys, e.g. "
+                              "{'observation': {'type': 'occupancy_grid'}}")
+        merged = make_config(self.config.model_dump(mode="json"), source="configure(...)", **config)
+        fcd_output, measure_safety = self._construction
+        self.close()
+        EzPickle.__init__(self, merged, fcd_output, self.render_mode, measure_safety)
+        self._setup(merged, fcd_output, self.render_mode, measure_safety, {})
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if options is not None and not isinstance(options, dict):
             raise ConfigError(f"reset(options={options!r}): options must be a dict (this env takes none)")
@@ -104,18 +128,23 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._policy_steps = 0
         self._forced_braking_excess = 0.0
         self._read_unsafe_lanes()
-        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start)
+        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start, self._speed_index())
         return obs, self._info(None, AdvanceResult(), None)
 
     def step(self, action):
         sim = self._simulation()
-        action = self._action_index(action)
+        command = self.accel_actions.decode(action) if self.accel_actions else None
+        action = self._action_index(action) if command is None else None
         if not self._running:
             raise RuntimeError("no episode is running: call reset() first (after the end of an episode, or a "
                                "failed reset)")
         speed_before = sim.ego_speed()
         risky_lanes = self._risky_lanes  # as they were when the action was chosen
         if self.built_in_driver:
+            executed = None
+        elif command is not None:  # an acceleration action: its lane intent goes through the upper level
+            self.upper.apply(command.lane_action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
+            sim.set_ego_targets(self.upper.lane, self.upper.target_speed, command.acceleration)
             executed = None
         else:
             executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
@@ -147,7 +176,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         truncated = not terminated and remaining <= 0
         self._running = not (terminated or truncated)
         self._read_unsafe_lanes()
-        obs = self.observer.observe(table, sim.ego_start)
+        obs = self.observer.observe(table, sim.ego_start, self._speed_index())
         info = self._info(executed, result, terms, arrival_bonus, shaping)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 
@@ -175,6 +204,13 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                              f"({', '.join(m.name for m in MetaAction)})")
         return int(value.reshape(()))
 
+    def _speed_index(self) -> int:
+        """The ego's target-speed index (the TTC grid's middle row): the meta-actions' own, else the grid
+        speed nearest to the ego's."""
+        if self.built_in_driver or self.accel_actions:
+            return nearest_speed_index(self.config.ego.target_speeds_mps, self._simulation().ego_speed())
+        return self.upper.speed_index
+
     def _simulation(self) -> HighwaySimulation:
         if self.sim is None:
             raise RuntimeError("the environment is closed")
@@ -199,8 +235,12 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._unsafe_lanes = {"none": frozenset(), "mobil": refused_by_mobil, "mobil_and_ego": unsafe}[safety]
 
     def action_mask(self) -> np.ndarray:
-        """Which of the five meta-actions would do something now (the others act as IDLE)."""
+        """Which of the five meta-actions would do something now (the others act as IDLE); with an
+        acceleration action type every action counts (all True: one per discrete action, or per axis)."""
         sim = self._simulation_after_reset("action_mask")
+        if self.accel_actions:
+            space = self.action_space
+            return np.ones(space.n if isinstance(space, gym.spaces.Discrete) else space.shape, dtype=bool)
         if self.built_in_driver:
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()

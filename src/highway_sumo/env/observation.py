@@ -1,4 +1,7 @@
-"""The observation: a fixed-shape float32 array, one row per vehicle, one column per feature.
+"""The observation: ``observation.type`` kinematics (below, the default), or highway-env's
+occupancy_grid and time_to_collision (env/grid_observations.py); :func:`make_observer` picks it.
+
+Kinematics: a fixed-shape float32 array, one row per vehicle, one column per feature.
 
 Row 0 is the ego, in absolute terms: presence 1, x = distance travelled / road length,
 y = lateral position / road width between lane centres (0 = centre of the rightmost lane,
@@ -24,6 +27,7 @@ import numpy as np
 from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
 from highway_sumo.sim.simulation import VehicleTable
 
 
@@ -41,7 +45,8 @@ class Observer:
         self.width = max(road.lane_width_m * (road.lanes - 1), road.lane_width_m)
         self.space = spaces.Box(low=-1.0, high=1.0, shape=self.shape, dtype=np.float32)
 
-    def observe(self, table: VehicleTable, ego_start: float) -> np.ndarray:
+    def observe(self, table: VehicleTable, ego_start: float, speed_index: int = 0) -> np.ndarray:
+        """The rows of ``table`` (``speed_index``, the ego's target-speed index, is for the TTC grid)."""
         cfg, obs = self.config, self.config.observation
         out = np.zeros(self.shape, dtype=np.float32)
         v_max = cfg.ego.max_speed_mps
@@ -109,3 +114,11 @@ class Observer:
                 cand = np.flatnonzero(mask)
                 slots.append(int(cand[np.argmin(np.abs(dx[cand]))]) + 1 if len(cand) else None)
         return slots
+
+
+def make_observer(config: EnvConfig):
+    """The observer of ``observation.type``: each has ``shape``, ``space`` and ``observe(table,
+    ego_start, speed_index)``."""
+    kinds = {"kinematics": Observer, "occupancy_grid": OccupancyGridObserver,
+             "time_to_collision": TimeToCollisionObserver}
+    return kinds[config.observation.type](config)

@@ -1,8 +1,9 @@
 """Who chooses the ego's target lane and acceleration at each simulation step, chosen once.
 
 - :class:`AgentDriver`: the targets the meta-actions set (env/actions.py), tracked by the lower
-  level's P control on speed (sim/ego.py); with ``ego.longitudinal_safety: idm`` never harder than
-  IDM would accelerate behind the ego's leaders (beyond the paper);
+  level's P control on speed (sim/ego.py), or an acceleration action's acceleration
+  (env/action_types.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
+  accelerate behind the ego's leaders (beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
   traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes);
 - :class:`CompetentDriver`: UN R157's careful and competent human driver (``competent_driver``):
@@ -47,7 +48,10 @@ class AgentDriver:
         self.needs_snapshot = self.keeps_distance
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
-        accel = self.low.speed_accel(speed, sim.target_speed)
+        if sim.target_accel is not None:  # an acceleration action (env/action_types.py)
+            accel = self.low.clip_accel(sim.target_accel)
+        else:
+            accel = self.low.speed_accel(speed, sim.target_speed)
         if self.keeps_distance:
             accel = self.low.clip_accel(min(accel, leaders_accel(self.mobil, snap, sim)))
         return sim.target_lane, accel

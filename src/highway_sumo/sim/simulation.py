@@ -127,6 +127,7 @@ class HighwaySimulation:
         self.traffic_plan: list[SpawnedVehicle] = []
         self.target_lane = 0
         self.target_speed = 0.0
+        self.target_accel: float | None = None
         self.ego_start = 0.0
         self.ego_speed_sum = 0.0  # over simulation steps since reset, for the time-averaged speed
         if self.safety is not None:
@@ -267,8 +268,9 @@ class HighwaySimulation:
         )
 
     # ----------------------------------------------------------------------------- control
-    def set_ego_targets(self, target_lane: int, target_speed: float) -> None:
-        self.target_lane, self.target_speed = target_lane, target_speed
+    def set_ego_targets(self, target_lane: int, target_speed: float, target_accel: float | None = None) -> None:
+        """The upper level's targets; ``target_accel`` (an acceleration action) replaces the speed control."""
+        self.target_lane, self.target_speed, self.target_accel = target_lane, target_speed, target_accel
 
     def start_lane_change(self, vid: str, from_lane: int, to_lane: int, duration_s: float | None = None) -> None:
         """A lane change of ``duration_s`` (default ``simulation.lane_change_duration_s``; another needs the

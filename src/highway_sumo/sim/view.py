@@ -20,6 +20,7 @@ class SimulationView(Protocol):
     maneuvers: dict[str, LaneChange]  # the lane changes under way, by vehicle
     target_lane: int  # the ego's, as the upper level set it
     target_speed: float
+    target_accel: float | None  # an acceleration action's, which replaces the speed control; None: none
 
     @property
     def traci(self) -> Any:
