@@ -68,3 +68,13 @@ def test_every_shipped_ablation_manifest_names_configs_that_load():
     for manifest in manifests:
         for row in load_yaml(manifest)["rows"]:
             load_agent_config(manifest.parent / row["config"])
+
+
+def test_bench_recipe_times_each_stage(agent_yaml, tmp_path):
+    config = agent_yaml(training={"validation": {"episodes": 2, "every_episodes": 3, "check_episodes": 1,
+                                                 "workers": 2}})
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "bench_recipe.py"), "--config", str(config), "--seed", "3",
+                           "--out", str(tmp_path / "run")], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "training" in proc.stdout and "model selection" in proc.stdout and "peak RSS" in proc.stdout
+    assert (tmp_path / "run" / "model_validation.json").exists()

@@ -32,3 +32,4 @@ training:
     collision_rate_limit: 0.01
     ensemble: 5                # averaged with the next four of that ranking (their mean Q-values act)
     check_episodes: 100        # then model.pt drives 100 further validation seeds (model_validation.json)
+    workers: 2                 # candidates scored in two processes (the same scores as one)

@@ -106,7 +106,8 @@ def _cmd_select(args: argparse.Namespace) -> None:
     selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
                              ensemble=args.ensemble, check_episodes=args.check_episodes,
                              scenario_samples=args.scenario_samples,
-                             scenarios=tuple(args.scenario) if args.scenario else None, progress=not args.no_progress)
+                             scenarios=tuple(args.scenario) if args.scenario else None, workers=args.workers,
+                             progress=not args.no_progress)
     print(selection.scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     networks = ", ".join(str(e) for e in selection.episodes)
     what = f"the network of episode {networks}" if len(selection.episodes) == 1 else \
@@ -214,6 +215,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "training.validation.scenarios each candidate drives (default: training.validation.scenario_samples)")
     p.add_argument("--scenario", action="append", default=None, help="a critical scenario the candidates drive "
                    "(repeatable; default: training.validation.scenarios)")
+    p.add_argument("--workers", type=int, default=None, help="processes scoring candidates side by side, the same "
+                   "scores for any number (default: training.validation.workers)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_select)
 

@@ -49,7 +49,14 @@ def test_selection_keeps_training_as_it_was_and_picks_the_best_candidate(agent_y
     # selected again with other episodes: model_last.pt still holds the last network
     select_model(run, episodes=2)
     assert run.last_model.read_bytes() == plain.model.read_bytes()
-    assert pd.read_csv(run.validation)["validation_episodes"].eq(2).all()
+    serial = pd.read_csv(run.validation)
+    assert serial["validation_episodes"].eq(2).all()
+
+    # scored in two worker processes (each its own SUMO): the very same numbers and choice
+    run.validation.unlink()
+    select_model(run, episodes=2, workers=2)
+    assert pd.read_csv(run.validation).equals(serial)
+    assert run.read_config()[0].training.validation.workers == 1  # the workers are not a setting of model.pt
 
 
 def test_an_ensemble_acts_on_the_mean_q_values_and_is_checked_on_further_seeds(agent_yaml, tmp_path):

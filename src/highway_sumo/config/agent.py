@@ -110,6 +110,8 @@ class ValidationConfig(Section):
                                        "drives, scenario_samples samples of each (validation sample indices, seeds.py)")
     scenario_samples: Int = Field(0, ge=0, description="samples per scenario; candidates within the collision limit "
                                   "then rank by fewest failed samples before return; 0 = random traffic only")
+    workers: Int = Field(1, ge=1, le=64, description="processes that score candidates side by side (each its own "
+                         "SUMO); the scores are the same for any number")
 
     @model_validator(mode="after")
     def _scenarios_named(self) -> "ValidationConfig":

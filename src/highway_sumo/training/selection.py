@@ -13,14 +13,17 @@ every candidate's scores in ``validation.csv`` (reused by a later selection on a
 selection with other settings than the run's writes them into its ``config.yaml``. With
 ``scenario_samples``, every candidate also drives that many samples of each of ``scenarios`` (the
 validation sample indices of seeds.py), and those within the collision limit rank by fewest failed
-samples before return.
+samples before return. With ``workers`` > 1 the candidates are scored in that many processes
+(spawned, each its own SUMO and one torch thread), with the same numbers as one.
 The test seeds never take part, so a held-out evaluation of the chosen model stays held out.
 """
 
 from __future__ import annotations
 
 import json
+import multiprocessing
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -51,7 +54,7 @@ class Selection:
 def select_model(run: RunFolder, episodes: int | None = None, collision_rate_limit: float | None = None,
                  ensemble: int | None = None, check_episodes: int | None = None,
                  scenario_samples: int | None = None, scenarios: tuple[str, ...] | None = None,
-                 progress: bool = False) -> Selection:
+                 workers: int | None = None, progress: bool = False) -> Selection:
     """Score every candidate of ``run`` on ``episodes`` validation seeds and make the best one within
     ``collision_rate_limit`` (the mean of the best ``ensemble``) ``model.pt``; every argument left
     None is the run's ``training.validation``."""
@@ -64,6 +67,9 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     check_episodes = validation.check_episodes if check_episodes is None else check_episodes
     scenario_samples = validation.scenario_samples if scenario_samples is None else scenario_samples
     scenarios = validation.scenarios if scenarios is None else tuple(scenarios)
+    workers = validation.workers if workers is None else workers
+    if workers < 1:
+        raise RunFolderError(f"--workers {workers}: at least one process scores the candidates")
     if scenario_samples < 0 or (scenario_samples > 0 and not scenarios):
         raise RunFolderError(f"--scenario-samples {scenario_samples}: at least 0, and above 0 only with scenarios to "
                              "drive (--scenario, or training.validation.scenarios of the run)")
@@ -81,10 +87,8 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
                              "above 0 to keep them")
     t0 = time.perf_counter()
-    with HighwaySumoEnv(env_config) as env:
-        scores = _candidate_scores(run, env, candidates, episodes, progress)
-    # after the random-traffic env is closed: each scenario sample is an env of its own (libsumo: one at a time)
-    scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, env_config, progress)
+    scores = _candidate_scores(run, candidates, episodes, workers, progress)
+    scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, workers, progress)
     chosen = ranked_candidates(scores, limit)[:ensemble]
     scores["selected"] = scores.index.isin(chosen)
     # the last candidate is the last network: kept whatever model.pt held before (a repeated selection)
@@ -104,7 +108,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
     used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
                                          "check_episodes": check_episodes, "scenario_samples": scenario_samples,
-                                         "scenarios": scenarios})
+                                         "scenarios": scenarios})  # workers: no bearing on model.pt
     _record(run, agent_config, env_config, selection, used, time.perf_counter() - t0)
     return selection
 
@@ -132,7 +136,48 @@ def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int]) -> dict:
             "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean())}
 
 
-def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path], episodes: int,
+def _random_traffic_score(root: Path, candidate: Path, episodes: int) -> dict:
+    """One candidate on the first ``episodes`` validation seeds (in a worker process or this one)."""
+    run = RunFolder(root)
+    _, env_config = run.read_config()
+    with HighwaySumoEnv(env_config) as env:
+        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes))
+
+
+def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], samples: int) -> int:
+    """How many of the validation samples of ``scenarios`` one candidate fails."""
+    run = RunFolder(root)
+    _, env_config = run.read_config()
+    act = greedy_policy(run, candidate)
+    concretes = [sample(s, VALIDATION_SAMPLE_BASE + k) for s in load_scenarios(list(scenarios)) for k in range(samples)]
+    return sum(not play_sample(act, c, env_config)["passed"] for c in concretes)
+
+
+def _one_torch_thread() -> None:
+    import torch
+    torch.set_num_threads(1)  # the workers share the cores; a small network gains nothing from more
+
+
+def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_candidate: int) -> list:
+    """``task(*a)`` for each tuple of ``arguments``, in order: here, or in ``workers`` spawned processes
+    (libsumo runs one simulation a process, so each worker drives its own SUMO)."""
+    if workers == 1 or len(arguments) == 1:
+        results = []
+        for a in arguments:
+            results.append(task(*a))
+            bar.update(per_candidate)
+        return results
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_one_torch_thread) as pool:
+        futures = [pool.submit(task, *a) for a in arguments]
+        results = []
+        for future in futures:
+            results.append(future.result())
+            bar.update(per_candidate)
+        return results
+
+
+def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int,
                       progress: bool) -> pd.DataFrame:
     """Each candidate's scores on the first ``episodes`` validation seeds; those of ``validation.csv``
     where it scored the same candidates on as many (a candidate's file never changes, SUMO is
@@ -142,19 +187,15 @@ def _candidate_scores(run: RunFolder, env: HighwaySumoEnv, candidates: list[Path
         saved = pd.read_csv(run.validation)
         if list(saved["episode"]) == numbers and saved["validation_episodes"].eq(episodes).all():
             return saved.drop(columns=["selected", "scenario_samples", "scenario_failures"], errors="ignore")
-    seeds = validation_seeds(episodes)
-    rows = []
     with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
               dynamic_ncols=True) as bar:
-        for number, path in zip(numbers, candidates):
-            act = greedy_policy(run, path)
-            rows.append({"episode": number, **_score(env, act, seeds)})
-            bar.update(episodes)
-    return pd.DataFrame(rows)
+        scores = _per_candidate(_random_traffic_score, [(run.root, path, episodes) for path in candidates],
+                                workers, bar, episodes)
+    return pd.DataFrame([{"episode": number, **score} for number, score in zip(numbers, scores)])
 
 
 def _scenario_scores(run: RunFolder, scores: pd.DataFrame, candidates: list[Path], scenarios: tuple[str, ...],
-                     samples: int, env_config: EnvConfig, progress: bool) -> pd.DataFrame:
+                     samples: int, workers: int, progress: bool) -> pd.DataFrame:
     """``scores`` with each candidate's failed critical-scenario samples (``samples`` of each of
     ``scenarios``, from the validation sample indices), judged as ``highway-sumo scenarios`` judges
     them; those of ``validation.csv`` where it holds them for as many samples."""
@@ -165,15 +206,12 @@ def _scenario_scores(run: RunFolder, scores: pd.DataFrame, candidates: list[Path
         if "scenario_samples" in saved and list(saved["episode"]) == list(scores["episode"]) and \
                 saved["scenario_samples"].eq(samples * len(scenarios)).all():
             return scores.assign(scenario_samples=saved["scenario_samples"], scenario_failures=saved["scenario_failures"])
-    concretes = [sample(s, VALIDATION_SAMPLE_BASE + k) for s in load_scenarios(list(scenarios)) for k in range(samples)]
-    failures = []
-    with tqdm(total=len(candidates) * len(concretes), desc="validate candidates in scenarios", unit="ep",
+    per_candidate = samples * len(load_scenarios(list(scenarios)))
+    with tqdm(total=len(candidates) * per_candidate, desc="validate candidates in scenarios", unit="ep",
               disable=not progress, dynamic_ncols=True) as bar:
-        for path in candidates:
-            act = greedy_policy(run, path)
-            failures.append(sum(not play_sample(act, c, env_config)["passed"] for c in concretes))
-            bar.update(len(concretes))
-    return scores.assign(scenario_samples=len(concretes), scenario_failures=failures)
+        failures = _per_candidate(_scenario_failures, [(run.root, path, scenarios, samples) for path in candidates],
+                                  workers, bar, per_candidate)
+    return scores.assign(scenario_samples=per_candidate, scenario_failures=failures)
 
 
 def _write_ensemble(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, members: list[Path]) -> None:
