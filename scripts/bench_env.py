@@ -5,9 +5,13 @@ Prints policy steps per second, for a random policy and for IDLE (long, fixed ep
   2. bare libsumo stepping the same scenario (the same net, vehicle types and spawned traffic,
      no control, no MOBIL, no observation), with the very episode lengths of run 1, so both pay
      for the same number of resets: the floor;
-  3. highway-env's highway-v0 configured like the paper, when highway-env is installed
+  3. the floor plus what any ego control through libsumo costs at every 20 Hz step (read the
+     ego's speed and lane, set its speed, read its speed, the collision count and its position:
+     the calls of sim/simulation.py's step loop, no MOBIL, no observation): the most an env
+     that steers the ego step by step from Python can reach;
+  4. highway-env's highway-v0 configured like the paper, when highway-env is installed
      (pip install -e '.[bench]');
-and the ratios. Targets: >= 150x highway-env and >= 0.5x the floor.
+and the ratios. Targets: >= 150x highway-env and >= 0.9x the floor (issue 22).
 
     python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20] [--policies random idle]
 """
@@ -53,8 +57,9 @@ def bench_ours(config, seconds: float, seed: int, policy: str) -> tuple[float, l
     return steps / elapsed, lengths
 
 
-def bench_bare_libsumo(config, lengths: list[int], seed: int) -> float:
-    """The same scenario in SUMO alone: load, add the same vehicles, step; nothing else."""
+def bench_bare_libsumo(config, lengths: list[int], seed: int, ego_control: bool = False) -> float:
+    """The same scenario in SUMO alone: load, add the same vehicles, step; nothing else (with
+    ``ego_control``, the per-step libsumo calls that steering the ego from Python needs)."""
     traci = import_libsumo()
     files = scenario_files(config)
     per_action = config.simulation.steps_per_action
@@ -70,8 +75,20 @@ def bench_bare_libsumo(config, lengths: list[int], seed: int) -> float:
             traci.vehicle.setMaxSpeed(car.id, car.desired_speed)
         traci.vehicle.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(config.ego_start_lane),
                           departPos=f"{ego_start:.6f}", departSpeed="24")
-        for _ in range(1 + n * per_action):
+        traci.simulationStep()
+        if ego_control:
+            traci.vehicle.setSpeedMode(EGO_ID, 0)
+        for _ in range(n * per_action):
+            if ego_control:
+                v = traci.vehicle
+                speed = v.getSpeed(EGO_ID)
+                v.getLaneIndex(EGO_ID)
+                v.setSpeed(EGO_ID, speed)
             traci.simulationStep()
+            if ego_control:
+                v.getSpeed(EGO_ID)
+                traci.simulation.getCollidingVehiclesNumber()
+                v.getLanePosition(EGO_ID)
     elapsed = time.perf_counter() - start
     traci.close()
     return sum(lengths) / elapsed
@@ -121,11 +138,14 @@ def main() -> None:
     for policy in args.policies:
         ours, lengths = bench_ours(config, args.seconds, args.seed, policy)
         floor = bench_bare_libsumo(config, lengths, args.seed)
+        control = bench_bare_libsumo(config, lengths, args.seed, ego_control=True)
         henv = bench_highway_env(config, args.highway_env_seconds, args.seed, policy)
 
         print(f"policy {policy}: {len(lengths)} episodes, mean length {np.mean(lengths):.1f} policy steps")
         print(f"  HighwaySumo-v0        {ours:10.1f} policy steps/s")
-        print(f"  bare libsumo (floor)  {floor:10.1f} policy steps/s   ours/floor = {ours / floor:.2f}  (target >= 0.5)")
+        print(f"  bare libsumo (floor)  {floor:10.1f} policy steps/s   ours/floor = {ours / floor:.2f}  (target >= 0.9)")
+        print(f"  floor + ego control   {control:10.1f} policy steps/s   its /floor = {control / floor:.2f}  "
+              "(the most a per-step Python ego control reaches)")
         if henv is None:
             print("  highway-env           not installed (pip install -e '.[bench]')")
         else:

@@ -88,8 +88,7 @@ class Reward:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below
         ``headway_threshold_s`` (inf = no such car)."""
         w = self.weights
-        weight = w.headway_weight if weight is None else weight
-        return weight * max(0.0, 1.0 - time_gap_s / w.headway_threshold_s)
+        return _shortfall(time_gap_s, w.headway_threshold_s) * (w.headway_weight if weight is None else weight)
 
     def forced_braking_excess(self, forced_braking_mps2: float) -> float:
         """How far (m/s2) a forced braking lies above ``forced_braking_threshold_mps2``."""
@@ -105,10 +104,15 @@ class Reward:
                 + self.headway_penalty(follower_gap_s, w.follower_headway_weight)
                 + w.lane_change_cost * float(lane_change_started)
                 + w.unsafe_lane_change_cost * float(lane_change_started and unsafe_lane_change)
-                + w.ttc_weight * max(0.0, 1.0 - ttc_s / w.ttc_threshold_s)
+                + w.ttc_weight * _shortfall(ttc_s, w.ttc_threshold_s)
                 + w.forced_braking_weight * forced_braking_growth_mps2)
 
     def arrival_bonus(self, step_reward: float, remaining_steps: int) -> float:
         if not self.weights.credit_remaining_on_arrival:
             return 0.0
         return step_reward * remaining_steps
+
+
+def _shortfall(seconds: float, threshold_s: float) -> float:
+    """0 at or above ``threshold_s`` (and for inf: no such car), rising linearly to 1 at 0 s."""
+    return max(0.0, 1.0 - seconds / threshold_s)
