@@ -11,8 +11,8 @@ from highway_sumo.config.loader import (
 from highway_sumo.config.env import (
     RoadConfig, SimulationConfig, VehicleConfig, IdmConfig, MobilConfig, SpeedChange, LaneChangeEvent,
     ActorConfig, TrafficConfig, EgoConfig, CompetentDriverConfig, SafetyMetricsConfig, ObservationFeature,
-    ObservationConfig, ActionConfig, RewardConfig, SumoConfig, EnvConfig, AGENT_VIEW_KEYS, RUNTIME_KEYS, TRAINING_ONLY_KEYS,
-    config_value, scenario_of, make_config, load_config,
+    ObservationConfig, ActionConfig, RewardConfig, SumoConfig, EnvConfig, AGENT_VIEW_KEYS, RUNTIME_KEYS,
+    TRAINING_ONLY_KEYS, config_value, scenario_of, make_config, load_config,
 )
 from highway_sumo.config.agent import (
     NetworkConfig, DqnConfig, ValidationConfig, ScenarioMixConfig, TrainingConfig, EvaluationConfig, EnvSource,

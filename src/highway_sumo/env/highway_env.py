@@ -80,10 +80,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.metadata = {**self.metadata, "render_modes": modes, "render_fps": 1.0 / config.simulation.policy_period_s}
         self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
         # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
-        self.sim: HighwaySimulation | None = HighwaySimulation(config, fcd_output=fcd_output,
-                                                               gui=render_mode == "human",
-                                                               measure_safety=measure_safety,
-                                                               measure_forced_braking=self.reward_model.needs_safety_measures)
+        self.sim: HighwaySimulation | None = HighwaySimulation(
+            config, fcd_output=fcd_output, gui=render_mode == "human", measure_safety=measure_safety,
+            measure_forced_braking=self.reward_model.needs_safety_measures)
         self._forced_braking_excess = 0.0  # the episode's so far, for reward.forced_braking_weight
         self._construction = (fcd_output, measure_safety)  # what configure() builds again with
         self._policy_steps = 0
