@@ -361,10 +361,10 @@ class ObservationConfig(Section):
 
     @model_validator(mode="after")
     def _features(self) -> "ObservationConfig":
-        if not self.features or len(set(self.features)) != len(self.features):
-            raise ValueError("features must be a non-empty list without repeats")
-        if not self.grid_features or len(set(self.grid_features)) != len(self.grid_features):
-            raise ValueError("grid_features must be a non-empty list without repeats")
+        for key in ("features", "grid_features"):
+            values = getattr(self, key)
+            if not values or len(set(values)) != len(values):
+                raise ValueError(f"{key} must be a non-empty list without repeats")
         for (low, high), step, axis in zip(self.grid_size_m, self.grid_step_m, ("along", "across")):
             if step <= 0 or high - low < step:
                 raise ValueError(f"grid_size_m/grid_step_m: the grid {axis} the road ({low:g} to {high:g} m) must "

@@ -59,25 +59,29 @@ class VehicleTable:
     vy: np.ndarray
     lane: np.ndarray
 
+    def _ego_leader(self) -> int | None:
+        """The row of the nearest vehicle ahead of the ego in its lane (None: nobody)."""
+        ahead = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])) + 1
+        return int(ahead[np.argmin(self.x[ahead])]) if ahead.size else None
+
     def ego_time_gap(self, vehicle_length: float) -> float:
         """Bumper gap to the nearest leader in the ego's lane over the ego's speed (inf: none)."""
-        ahead = (self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])
-        if not ahead.any():
+        leader = self._ego_leader()
+        if leader is None:
             return math.inf
-        gap = float(self.x[1:][ahead].min()) - vehicle_length - float(self.x[0])
+        gap = float(self.x[leader]) - vehicle_length - float(self.x[0])
         return max(gap, 0.0) / max(float(self.vx[0]), 0.1)
 
     def ego_time_to_collision(self, vehicle_length: float) -> float:
         """Bumper gap to the nearest leader in the ego's lane over the speed the ego closes in on it
         with (inf: none, or not closing in)."""
-        ahead = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])) + 1
-        if ahead.size == 0:
+        leader = self._ego_leader()
+        if leader is None:
             return math.inf
-        nearest = ahead[np.argmin(self.x[ahead])]
-        closing = float(self.vx[0]) - float(self.vx[nearest])
+        closing = float(self.vx[0]) - float(self.vx[leader])
         if closing <= 0:
             return math.inf
-        return max(float(self.x[nearest]) - vehicle_length - float(self.x[0]), 0.0) / closing
+        return max(float(self.x[leader]) - vehicle_length - float(self.x[0]), 0.0) / closing
 
     def follower_time_gap(self, vehicle_length: float) -> float:
         """Bumper gap from the nearest follower in the ego's lane to the ego, over the follower's
