@@ -1,6 +1,7 @@
 """The five meta-actions and the upper level that turns one into a target lane and speed.
 
-Lanes count as SUMO counts them: 0 is the rightmost, so LANE_LEFT raises the index. FASTER and
+Lanes are road lanes (sim/road_frame.py), counted as SUMO counts them: 0 is the rightmost, so
+LANE_LEFT raises the index. FASTER and
 SLOWER step along the target-speed grid. An action that cannot do anything (a lane change off the
 road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom, and with
 ``ego.lane_change_safety`` a lane change into an unsafe gap) acts as IDLE;
@@ -47,23 +48,25 @@ class UpperLevel:
         return self.grid[self.speed_index]
 
     def action_mask(self, changing_lane: bool, lane: int | None = None,
-                    unsafe_lanes: frozenset[int] = frozenset()) -> np.ndarray:
+                    unsafe_lanes: frozenset[int] = frozenset(), lane_bounds: tuple[int, int] | None = None) -> np.ndarray:
         """Meaningful actions with the ego in ``lane`` (default: the target lane held); a lane change
-        into one of ``unsafe_lanes`` is refused like one off the road."""
+        into one of ``unsafe_lanes``, or off the lanes ``lane_bounds`` (lowest, highest: those where the ego
+        is now; default all the road's), is refused."""
         lane = self.lane if lane is None else lane
+        low, high = (0, self.lanes - 1) if lane_bounds is None else lane_bounds
         mask = np.ones(N_ACTIONS, dtype=bool)
-        mask[MetaAction.LANE_LEFT] = not changing_lane and lane + 1 < self.lanes and lane + 1 not in unsafe_lanes
-        mask[MetaAction.LANE_RIGHT] = not changing_lane and lane > 0 and lane - 1 not in unsafe_lanes
+        mask[MetaAction.LANE_LEFT] = not changing_lane and lane + 1 <= high and lane + 1 not in unsafe_lanes
+        mask[MetaAction.LANE_RIGHT] = not changing_lane and lane - 1 >= low and lane - 1 not in unsafe_lanes
         mask[MetaAction.FASTER] = self.speed_index + 1 < len(self.grid)
         mask[MetaAction.SLOWER] = self.speed_index > 0
         return mask
 
     def apply(self, action: int, current_lane: int, changing_lane: bool,
-              unsafe_lanes: frozenset[int] = frozenset()) -> MetaAction:
+              unsafe_lanes: frozenset[int] = frozenset(), lane_bounds: tuple[int, int] | None = None) -> MetaAction:
         """Update the targets; returns the action actually executed (IDLE where it was meaningless)."""
         self.lane = current_lane if not changing_lane else self.lane
         action = MetaAction(action)
-        if not self.action_mask(changing_lane, unsafe_lanes=unsafe_lanes)[action]:
+        if not self.action_mask(changing_lane, unsafe_lanes=unsafe_lanes, lane_bounds=lane_bounds)[action]:
             return MetaAction.IDLE
         if action == MetaAction.LANE_LEFT:
             self.lane += 1

@@ -142,20 +142,22 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         if self.built_in_driver:
             executed = None
         elif command is not None:  # an acceleration action: its lane intent goes through the upper level
-            self.upper.apply(command.lane_action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
+            self.upper.apply(command.lane_action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes,
+                             sim.ego_lane_bounds())
             sim.set_ego_targets(self.upper.lane, self.upper.target_speed, command.acceleration)
             executed = None
         else:
-            executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes)
+            executed = self.upper.apply(action, sim.ego_lane(), sim.ego_changing_lane(), self._unsafe_lanes,
+                                        sim.ego_lane_bounds())
             sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         result = sim.advance(self.config.simulation.steps_per_action)
         self._policy_steps += 1
         if executed is None:
             executed = self._reference_action(result, speed_before, sim.ego_speed())
 
-        speed, lane = sim.ego_speed(), sim.ego_lane()
+        speed = sim.ego_speed()
         table = sim.vehicle_table()
-        terms = self.reward_model.terms(result.collision is not None, speed, lane)
+        terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_edge_lane())
         reward = self.reward_model.step_reward(terms)
         shaping = 0.0
         if self.reward_model.shaped:
@@ -244,7 +246,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             return np.ones(N_ACTIONS, dtype=bool)
         changing = sim.ego_changing_lane()
         return self.upper.action_mask(changing, lane=self.upper.lane if changing else sim.ego_lane(),
-                                      unsafe_lanes=self._unsafe_lanes)
+                                      unsafe_lanes=self._unsafe_lanes, lane_bounds=sim.ego_lane_bounds())
 
     def action_masks(self) -> np.ndarray:
         """sb3-contrib's MaskablePPO asks the env for ``action_masks()``: the same as ``action_mask``."""

@@ -24,9 +24,10 @@ from highway_sumo.sim.fcd import looks_whole
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.road_frame import StraightRoad
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import SumoSession, sumo_arguments
-from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
+from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.traffic_source import make_traffic_source
 
@@ -103,6 +104,7 @@ class HighwaySimulation:
         self.config = config
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
+        self.road = StraightRoad(config)  # positions and lanes in the road's own coordinates
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).
@@ -216,13 +218,22 @@ class HighwaySimulation:
         return self.step_index * self.dt
 
     def ego_lane(self) -> int:
-        return self.traci.vehicle.getLaneIndex(EGO_ID)
+        """The ego's road lane (0 = the road's rightmost)."""
+        return self.road.lane(self.traci.vehicle, EGO_ID)
+
+    def ego_edge_lane(self) -> int:
+        """The ego's lane counted on its own edge from the rightmost (the reward's lane term)."""
+        return self.road.edge_lane(self.traci.vehicle, EGO_ID)
+
+    def ego_lane_bounds(self) -> tuple[int, int]:
+        """The lowest and highest road lane where the ego is now."""
+        return self.road.lane_bounds(self.traci.vehicle, EGO_ID)
 
     def ego_speed(self) -> float:
         return self.traci.vehicle.getSpeed(EGO_ID)
 
     def ego_position(self) -> float:
-        return self.traci.vehicle.getLanePosition(EGO_ID)
+        return self.road.position(self.traci.vehicle, EGO_ID)
 
     def ego_distance(self) -> float:
         return self.ego_position() - self.ego_start
@@ -240,7 +251,8 @@ class HighwaySimulation:
         harder than b_safe behind its new leader."""
         snap = self.snapshot()
         ego = snap.by_id[EGO_ID]
-        targets = [t for t in (ego.lane - 1, ego.lane + 1) if 0 <= t < self.config.road.lanes]
+        low, high = self.ego_lane_bounds()
+        targets = [t for t in (ego.lane - 1, ego.lane + 1) if low <= t <= high]
         refused = frozenset(t for t in targets if not self.mobil.is_safe(snap, EGO_ID, t))
         ego_brakes = frozenset(
             t for t in targets
@@ -249,26 +261,18 @@ class HighwaySimulation:
         return refused, refused | ego_brakes
 
     def snapshot(self) -> TrafficSnapshot:
-        v = self.traci.vehicle
-        states = [
-            VehicleState(vid, v.getLaneIndex(vid), v.getLanePosition(vid), v.getSpeed(vid), self.desired_speed[vid])
-            for vid in v.getIDList()
-        ]
+        states = self.road.states(self.traci.vehicle, self.desired_speed)
         lanes = {vid: (m.from_lane, m.to_lane) for vid, m in self.maneuvers.items()}
-        return TrafficSnapshot(states, self.config.road.lanes, self.config.vehicle.length_m, lanes)
+        return TrafficSnapshot(states, self.road.lanes, self.config.vehicle.length_m, lanes)
 
     def vehicle_table(self) -> VehicleTable:
         v = self.traci.vehicle
-        ids = [EGO_ID] + [vid for vid in v.getIDList() if vid != EGO_ID]
-        lane0_y = -(self.config.road.lanes - 0.5) * self.config.road.lane_width_m  # netconvert's lane-0 centre
-        pos = np.array([v.getPosition(vid) for vid in ids], dtype=np.float64).reshape(-1, 2)
+        ids, x, lateral, lane = self.road.columns(v, [EGO_ID] + [vid for vid in v.getIDList() if vid != EGO_ID])
         return VehicleTable(
-            ids=ids,
-            x=np.array([v.getLanePosition(vid) for vid in ids]),
-            lateral=pos[:, 1] - lane0_y,
+            ids=ids, x=x, lateral=lateral,
             vx=np.array([v.getSpeed(vid) for vid in ids]),
             vy=np.array([v.getLateralSpeed(vid) for vid in ids]),
-            lane=np.array([v.getLaneIndex(vid) for vid in ids]),
+            lane=lane,
         )
 
     # ----------------------------------------------------------------------------- control
@@ -281,20 +285,20 @@ class HighwaySimulation:
         vehicle's lateral speed limit set to match, as scripted actors do)."""
         sim = self.config.simulation
         duration_s = sim.lane_change_duration_s if duration_s is None else duration_s
-        self.traci.vehicle.changeLane(vid, to_lane, duration_s)
+        self.road.change_lane(self.traci.vehicle, vid, to_lane, duration_s)
         self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.steps_of(duration_s))
         self.lane_change_starts.setdefault(vid, []).append((self.step_index, to_lane))
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
         v, out = self.traci.vehicle, AdvanceResult()
-        destination = self.config.road.destination
+        road, destination = self.road, self.road.destination
         for _ in range(steps):
             snap = self.snapshot() if self.driver.needs_snapshot else None
             snap = self.traffic.steer(self, snap)
             speed = v.getSpeed(EGO_ID)
             self.target_lane, accel = self.driver.control(self, snap, speed)
-            lane = v.getLaneIndex(EGO_ID)
+            lane = road.lane(v, EGO_ID)
             if self.target_lane != lane and EGO_ID not in self.maneuvers:
                 self.start_lane_change(EGO_ID, lane, self.target_lane)
                 out.lane_changes.append((lane, self.target_lane))
@@ -312,7 +316,7 @@ class HighwaySimulation:
                 self._measure_safety(out.collision)
             if out.collision is not None:
                 break
-            if v.getLanePosition(EGO_ID) >= destination:
+            if road.position(v, EGO_ID) >= destination:
                 out.arrived = True
                 break
         return out

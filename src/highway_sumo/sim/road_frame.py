@@ -1,0 +1,61 @@
+"""The road's own coordinates: where each vehicle is along the road and in which of its lanes.
+
+Everything above SUMO (snapshots for MOBIL, the observation, the reward, the ego's lane targets)
+works in these coordinates: a *position* is the front bumper's distance along the road and a
+*road lane* counts the road's lanes from the rightmost. :class:`StraightRoad` is the one-edge
+highway, where both are SUMO's own lane position and lane index. The road of a network
+(sim/network_road.py) maps every lane of the net onto them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.snapshot import VehicleState
+
+
+class StraightRoad:
+    """One straight edge: position = SUMO's lane position, road lane = SUMO's lane index."""
+
+    def __init__(self, config: EnvConfig):
+        self.lanes = config.road.lanes
+        self.length = config.road.length_m
+        self.destination = config.road.destination
+        self.lane_width = config.road.lane_width_m
+        self._lane0_y = -(self.lanes - 0.5) * self.lane_width  # netconvert's lane-0 centre
+
+    def states(self, v, desired_speed: dict[str, float]) -> list[VehicleState]:
+        """Every vehicle's lane, position, speed and desired speed (``v``: libsumo's vehicle domain)."""
+        return [VehicleState(vid, v.getLaneIndex(vid), v.getLanePosition(vid), v.getSpeed(vid), desired_speed[vid])
+                for vid in v.getIDList()]
+
+    def columns(self, v, ids: list[str]) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
+        """The ``ids`` on the road, their positions, lateral positions (from the centre of road lane 0,
+        positive to the left) and road lanes."""
+        pos = np.array([v.getPosition(vid) for vid in ids], dtype=np.float64).reshape(-1, 2)
+        return (ids, np.array([v.getLanePosition(vid) for vid in ids]), pos[:, 1] - self._lane0_y,
+                np.array([v.getLaneIndex(vid) for vid in ids]))
+
+    def lane(self, v, vid: str) -> int:
+        return v.getLaneIndex(vid)
+
+    def position(self, v, vid: str) -> float:
+        return v.getLanePosition(vid)
+
+    def edge_lane(self, v, vid: str) -> int:
+        """The lane counted on the vehicle's own edge from its rightmost (what the reward's lane term reads)."""
+        return v.getLaneIndex(vid)
+
+    def lane_bounds(self, v, vid: str) -> tuple[int, int]:
+        """The lowest and highest road lane where ``vid`` is now."""
+        return 0, self.lanes - 1
+
+    def change_lane(self, v, vid: str, road_lane: int, duration_s: float) -> None:
+        v.changeLane(vid, road_lane, duration_s)
+
+    def lane_end_ahead(self, v, vid: str) -> float:
+        """How far ahead ``vid``'s lane stops leading along its route (inf: it does not)."""
+        return math.inf
