@@ -77,9 +77,10 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
 
 
 def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFrame | None = None,
-                    fps: int = 5, progress: bool = False) -> Path:
+                    fps: int = 5, progress: bool = False, road=None) -> Path:
     """The env's own rgb_array frames (env/render.py, numpy) of the recorded cars, with time,
-    speed, lane and the meta-action written on top, saved as a GIF by Pillow."""
+    speed, lane and the meta-action written on top, saved as a GIF by Pillow. ``road``: a network's
+    road frame (analysis/replay.py's on_road), whose ramps are drawn; its cars sit on their lane's centre."""
     from PIL import Image, ImageDraw
     from tqdm import tqdm
 
@@ -94,8 +95,11 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
     steps = np.diff(lane_y.to_numpy()) / np.maximum(np.diff(lane_y.index.to_numpy()), 1)
     lane_width = float(np.median(steps)) if len(steps) else RoadConfig().lane_width_m
     lane0_y = float(np.median(lane_y.to_numpy() - lane_y.index.to_numpy() * lane_width))
+    if road is not None:
+        lane_width, lane0_y = road.lane_width, None
     renderer = FrameRenderer(make_config(road={"lanes": int(fcd["lane_index"].max()) + 1, "lane_width_m": lane_width},
-                                         vehicle={"length_m": footprint.length_m, "width_m": footprint.width_m}))
+                                         vehicle={"length_m": footprint.length_m, "width_m": footprint.width_m}),
+                             road)
     action_at = None
     if actions is not None and len(actions):
         action_at = actions.sort_values("step")[["step", "action"]].to_numpy()
@@ -106,7 +110,9 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
         now = by_time[t]
         order = np.argsort(now["id"].to_numpy() != EGO_ID, kind="stable")  # the ego first, as the env has it
         now = now.iloc[order]
-        table = VehicleTable(ids=now["id"].tolist(), x=now["x"].to_numpy(), lateral=now["y"].to_numpy() - lane0_y,
+        x, lateral = ((now["x"].to_numpy(), now["y"].to_numpy() - lane0_y) if road is None else
+                      (now["pos"].to_numpy(), now["lane_index"].to_numpy() * lane_width))
+        table = VehicleTable(ids=now["id"].tolist(), x=x, lateral=lateral,
                              vx=now["speed"].to_numpy(), vy=np.zeros(len(now)), lane=now["lane_index"].to_numpy())
         ego = now.iloc[0]
         label = f"t = {t:5.1f} s   {ego['speed']:5.1f} m/s   lane {int(ego['lane_index'])}"

@@ -1,6 +1,7 @@
 """Replaying an episode from its FCD alone: metrics, a space-time picture and an animation.
 
-Metrics (ego = the vehicle ``ego``): mean speed (time average over the samples after t = 0),
+A network's FCD is first mapped onto the road's coordinates (:func:`on_road`). Metrics (ego = the
+vehicle ``ego``): mean speed (time average over the samples after t = 0),
 distance, lane changes, time in each lane, minimum gap and time headway to the leader, minimum
 time-to-collision, harsh-braking time, and the time and partner of a collision, found as the first
 instant the ego's footprint overlaps another vehicle's.
@@ -17,6 +18,7 @@ import pandas as pd
 
 from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.network_road import NetworkRoad
 
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
 
@@ -58,6 +60,28 @@ def first_overlap(fcd: pd.DataFrame, footprint: Footprint) -> tuple[float, str] 
     return float(first["time"]), str(first["id"])
 
 
+def on_road(fcd: pd.DataFrame, fcd_path: Path) -> tuple[pd.DataFrame, NetworkRoad | None]:
+    """An FCD of a network in the road's coordinates (sim/network_road.py): ``pos`` the distance along the
+    ego's route and ``lane_index`` the road lane, so that the metrics and pictures read it as they read the
+    straight road's (whose FCD is returned as it is, with None). The net is the one SUMO names in the
+    FCD's header; the ego's route, the edges it drove. Rows off the road are dropped."""
+    edges = fcd["lane"].astype(str).str.rsplit("_", n=1).str[0]
+    if edges.nunique() <= 1:
+        return fcd, None
+    named = re.search(rb'<net-file value="([^"]+)"', fcd_path.read_bytes()[:4096])
+    if named is None:
+        raise FcdError(f"{fcd_path}: its vehicles drive several edges, but its header names no net-file to map them")
+    driven = edges[fcd["id"] == EGO_ID]
+    route = tuple(dict.fromkeys(e for e in driven if not e.startswith(":")))
+    road = NetworkRoad(Path(named.group(1).decode()), route)
+    lanes = fcd["lane"].astype(str).map(road.lanes_by_id)
+    kept = lanes.notna()
+    fcd, lanes = fcd[kept].copy(), lanes[kept]
+    fcd["pos"] = [where.offset for where in lanes] + fcd["pos"]
+    fcd["lane_index"] = [where.road_lane for where in lanes]
+    return fcd, road
+
+
 def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
     ego = fcd[fcd["id"] == EGO_ID].sort_values("time")
     dt = _sample_period(fcd)
@@ -95,7 +119,7 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     from highway_sumo.training.run_files import write_json
 
     fcd_path = Path(fcd_path)
-    fcd = read_fcd(fcd_path, require=EGO_ID)
+    fcd, road = on_road(read_fcd(fcd_path, require=EGO_ID), fcd_path)
     if actions and seed is None:  # evaluate names each episode's FCD fcd_SEED.xml
         named = re.fullmatch(r"fcd_(\d+)", fcd_path.stem)
         seed = int(named.group(1)) if named else None
@@ -105,7 +129,7 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
     space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"], title=title)
     if animate:
-        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress)
+        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress, road=road)
     return metrics, out
 
 

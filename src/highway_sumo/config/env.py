@@ -20,20 +20,55 @@ from highway_sumo.errors import ConfigError
 
 
 class RoadConfig(Section):
-    """A straight highway of one edge; SUMO lane 0 is the rightmost."""
+    """The road: the paper's straight highway of one edge (``network: straight``), a built-in network
+    made with netconvert (``merge``, ``lane_drop``, ``exit``: sim/road_networks.py) or a SUMO network of
+    your own (``file``: ``net_file`` and ``ego_route``). SUMO lane 0 is the rightmost."""
 
-    lanes: Int = Field(3, ge=1, le=8)
-    length_m: float = Field(5000.0, gt=100)
+    network: Literal["straight", "merge", "lane_drop", "exit", "file"] = Field(
+        "straight", description="straight: one edge of `lanes` lanes; merge: an on-ramp with an acceleration lane; "
+        "lane_drop: the rightmost lane ends; exit: a deceleration lane and an off-ramp; file: net_file"
+    )
+    net_file: str | None = Field(None, description="network file: a SUMO .net.xml (a path, or relative to the "
+                                 "working directory)")
+    ego_route: tuple[str, ...] = Field(
+        (), description="the ego's route, edge ids in driving order (network file: needed; built-in networks: "
+        "empty = along the main road; merge: [ramp, merge, main_out] makes the ego merge itself)"
+    )
+    lanes: Int = Field(3, ge=1, le=8, description="lanes of the straight road, or of a built-in network's main road")
+    length_m: float = Field(5000.0, gt=100, description="length of the straight road or a built-in main road")
     lane_width_m: float = Field(4.0, gt=2, le=6)
     speed_limit_mps: float = Field(50.0, gt=0, description="above every desired speed, so IDM's v0 rules")
     destination_m: float | None = Field(
-        None, gt=0, description="ego arrival position along the road; null = 50 m before its end"
+        None, gt=0, description="ego arrival position along the road (along its route on a network); null = 50 m "
+        "before its end"
+    )
+    junction_at_m: float = Field(600.0, gt=0, description="built-in networks: where the on-ramp joins, the lane "
+                                 "ends or the deceleration lane begins, along the main road")
+    auxiliary_lane_m: float = Field(250.0, gt=10, description="merge: the acceleration lane's length; exit: the "
+                                    "deceleration lane's")
+    ramp_length_m: float = Field(300.0, gt=10, description="merge, exit: the ramp's length")
+    lane_end_margin_m: float = Field(
+        5.0, gt=0, description="networks: the ego is stranded (the episode ends) this close to the end of a lane "
+        "that does not lead along its route: a merge, a lane drop or an exit missed"
     )
 
     @model_validator(mode="after")
     def _destination_on_road(self) -> "RoadConfig":
-        if self.destination_m is not None and self.destination_m > self.length_m:
+        if self.network == "straight" and self.destination_m is not None and self.destination_m > self.length_m:
             raise ValueError(f"destination_m {self.destination_m} lies beyond length_m {self.length_m}")
+        if self.network == "file" and (not self.net_file or not self.ego_route):
+            raise ValueError("network file needs net_file (a .net.xml) and ego_route (its edge ids, in driving order)")
+        if self.network != "file" and self.net_file:
+            raise ValueError(f"net_file belongs to network file (network is {self.network})")
+        if self.network in ("merge", "lane_drop", "exit"):
+            end = self.junction_at_m + (0.0 if self.network == "lane_drop" else self.auxiliary_lane_m)
+            if end > self.length_m - 100:
+                raise ValueError(f"network {self.network}: junction_at_m + auxiliary_lane_m ({end:g} m) must end 100 m "
+                                 f"before length_m ({self.length_m:g})")
+        if self.network == "lane_drop" and self.lanes < 2:
+            raise ValueError("network lane_drop needs lanes of at least 2 (one of them ends)")
+        if self.network == "straight" and self.ego_route:
+            raise ValueError("ego_route belongs to a network (the straight road has one edge)")
         return self
 
     @property
@@ -108,6 +143,19 @@ class MobilConfig(Section):
     decision_slots: Int = Field(
         4, ge=1, description="vehicles decide in this many staggered groups per period (fewer = faster)"
     )
+    b_safe_mandatory: float = Field(
+        4.0, gt=0, description="networks, the reference ego: the braking a strategic change may impose on its new "
+        "follower and on itself (MOBIL's safety criterion for a mandatory change; Kesting et al. 2007: 4 m/s2)"
+    )
+    strategic_lookahead_m: float = Field(
+        300.0, gt=0, description="networks, the reference ego: within this distance (per lane change needed) of the "
+        "end of a lane that does not lead along its route it changes toward one that does, where the safety "
+        "criterion allows (the traffic's own strategic changes are SUMO's LC2013)"
+    )
+    gap_seeking_decel_mps2: float = Field(
+        1.0, ge=0, description="networks, the reference ego: while a strategic change is not safe yet it brakes at "
+        "least this hard, to drop back from the car alongside"
+    )
 
 
 class SpeedChange(Section):
@@ -157,6 +205,16 @@ class ActorConfig(Section):
         return self
 
 
+class FlowConfig(Section):
+    """A stream of cars SUMO inserts on a network (``traffic.source: flows``), at random (exponential)
+    headways, driven by SUMO's IDM and its LC2013 lane changes."""
+
+    route: tuple[str, ...] = Field(min_length=1, description="edge ids in driving order")
+    vehicles_per_hour: float = Field(gt=0, le=10000)
+    depart_lane: str = Field("best", pattern=r"^(best|random|free|allowed|first|[0-9]+)$",
+                             description="SUMO departLane: best, random, free, allowed, first or a lane index")
+
+
 class TrafficConfig(Section):
     """Where the surrounding cars start (see sim/traffic.py) and how they drive.
 
@@ -167,11 +225,17 @@ class TrafficConfig(Section):
     the ego's front with ``vehicles_per_lane`` cars at random bumper gaps (``first_gap_m``, ``gap_m``).
     """
 
-    source: Literal["idm_mobil", "fcd", "scripted"] = Field(
+    source: Literal["idm_mobil", "fcd", "scripted", "flows"] = Field(
         "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
         "exactly (non-reactive log replay); scripted: the vehicles of actors, placed around the ego and "
-        "driven by their scripts (a critical scenario, see highway_sumo.env.scenarios)"
+        "driven by their scripts (a critical scenario, see highway_sumo.env.scenarios); flows: a network's "
+        "streams of cars (flows, routes_file), inserted by SUMO, changing lanes by SUMO's LC2013"
     )
+    flows: tuple[FlowConfig, ...] = Field((), description="source flows: the streams of cars")
+    routes_file: str | None = Field(None, description="source flows: a SUMO .rou.xml of your own (flows, "
+                                    "vehicles, routes; vType 'traffic' is ours: IDM with idm's parameters)")
+    warmup_s: float = Field(60.0, ge=0, description="source flows: the traffic runs this long before the ego "
+                            "enters, so that the road is filled")
     actors: tuple[ActorConfig, ...] = Field((), description="source scripted: the vehicles and their scripts")
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     placement: Literal["highway_env", "per_lane"] = Field(
@@ -215,6 +279,10 @@ class TrafficConfig(Section):
             raise ValueError("replay_fcd must name an FCD file when source is fcd")
         if self.actors and self.source != "scripted":
             raise ValueError("actors belong to source scripted")
+        if (self.flows or self.routes_file) and self.source != "flows":
+            raise ValueError("flows and routes_file belong to source flows")
+        if self.source == "flows" and not (self.flows or self.routes_file):
+            raise ValueError("source flows needs flows or a routes_file (see configs/env/merge.yaml)")
         ids = [a.id for a in self.actors]
         if len(set(ids)) != len(ids):
             raise ValueError("actors: two actors have the same id")
@@ -244,8 +312,12 @@ class EgoConfig(Section):
     )
     initial_speed_mps: tuple[float, float] = (23.0, 25.0)
     max_speed_mps: float = Field(40.0, gt=0)
-    start_lane: Int | None = Field(None, ge=0, description="SUMO lane index; null = the middle lane")
-    start_position_m: float = Field(50.0, ge=0)
+    start_lane: Int | None = Field(None, ge=0, description="SUMO lane index (on a network: of the first edge of "
+                                   "its route); null = the middle lane")
+    start_position_m: float = Field(50.0, ge=0, description="its back's distance from the start of the road (of "
+                                    "its route's first edge)")
+    start_clearance_m: float = Field(40.0, ge=0, description="networks: cars nearer than this to the ego's start in "
+                                     "its lane are taken off the road before it enters")
     preferred_lane: Int = Field(0, ge=0, description="SUMO lane index where L = 1 (0 = rightmost)")
     target_speeds_mps: tuple[float, ...] = Field(
         (10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0), description="FASTER/SLOWER step along this grid"
@@ -473,7 +545,12 @@ class EnvConfig(Section):
     @model_validator(mode="after")
     def _cross_checks(self) -> "EnvConfig":
         lanes = self.road.lanes
-        if self.ego.start_lane is not None and self.ego.start_lane >= lanes:
+        on_network = self.road.network != "straight"
+        if on_network != (self.traffic.source == "flows"):
+            raise ValueError("traffic.source flows and a road.network other than straight go together: a network's "
+                             "traffic comes from flows (the straight road's from idm_mobil, fcd or scripted); "
+                             f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
+        if not on_network and self.ego.start_lane is not None and self.ego.start_lane >= lanes:
             raise ValueError(f"ego.start_lane {self.ego.start_lane} does not exist on a {lanes}-lane road")
         if self.ego.preferred_lane >= lanes:
             raise ValueError(f"ego.preferred_lane {self.ego.preferred_lane} does not exist on a {lanes}-lane road")

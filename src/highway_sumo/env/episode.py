@@ -22,6 +22,7 @@ def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
         "collision_partner": last["collision_partner"],
         "collision_type": last["collision_type"],
         "arrived": bool(last["arrived"]),
+        "stranded": bool(last["stranded"]),  # a network's: at the end of a lane off its route
         "lane_changes": int(np.sum([i["lane_changes"] for i in infos[1:]])),
     }
 

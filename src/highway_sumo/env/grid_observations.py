@@ -26,12 +26,15 @@ import numpy as np
 from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.road_frame import StraightRoad, lanes_present
 from highway_sumo.sim.simulation import VehicleTable
 
 
 class OccupancyGridObserver:
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, road=None):
+        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's)."""
         self.config = config
+        self.road = road or StraightRoad(config)
         obs = config.observation
         self.size = np.asarray(obs.grid_size_m, dtype=np.float64)
         self.step = np.asarray(obs.grid_step_m, dtype=np.float64)
@@ -63,21 +66,23 @@ class OccupancyGridObserver:
         return grid
 
     def _fill_road(self, layer: np.ndarray, table: VehicleTable) -> None:
-        road = self.config.road
-        centres = np.arange(road.lanes) * road.lane_width_m  # lateral position of each lane's centre
-        _, rows = self.cell(np.zeros(road.lanes), -(centres - table.lateral[0]))
+        lanes = self.road.lanes
+        centres = np.arange(lanes) * self.config.road.lane_width_m  # lateral position of each lane's centre
+        _, rows = self.cell(np.zeros(lanes), -(centres - table.lateral[0]))
         starts = table.x[0] + self.size[0, 0] + np.arange(self.shape[1]) * self.step[0]  # each column's back
-        on_road = (starts + self.step[0] > 0) & (starts < road.length_m)
-        for j in rows[(rows >= 0) & (rows < self.shape[2])]:
-            layer[on_road, j] = 1.0
+        for lane, j in enumerate(rows):
+            if 0 <= j < self.shape[2]:
+                layer[lanes_present(self.road, lane, starts, starts + self.step[0]), j] = 1.0
 
 
 class TimeToCollisionObserver:
     SPEEDS = 3  # the target speed one step down, as it is, one step up
     LANES = 3  # left, own, right
 
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, road=None):
+        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's)."""
         self.config = config
+        self.lanes = (road or StraightRoad(config)).lanes
         self.period = config.simulation.policy_period_s
         self.cells = int(config.observation.ttc_horizon_s / self.period)  # >= 1 (EnvConfig checks)
         self.shape = (self.SPEEDS, self.LANES, self.cells)
@@ -86,7 +91,7 @@ class TimeToCollisionObserver:
     def full_grid(self, table: VehicleTable) -> np.ndarray:
         """highway-env's compute_ttc_grid: (target speeds, lanes counted from the left, time cells)."""
         speeds = self.config.ego.target_speeds_mps
-        lanes = self.config.road.lanes
+        lanes = self.lanes
         margin = self.config.vehicle.length_m  # half a car each
         grid = np.zeros((len(speeds), lanes, self.cells))
         for s, ego_speed in enumerate(speeds):

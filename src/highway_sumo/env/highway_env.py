@@ -2,7 +2,10 @@
 
 One ``step`` is one policy period (1 s): the meta-action sets the ego's targets, then the
 simulation runs at 20 Hz with the lower-level controller and MOBIL traffic. The episode
-terminates on an ego collision or arrival, and is truncated after ``episode_s`` (100 s).
+terminates on an ego collision or arrival, and is truncated after ``episode_s`` (100 s). On a
+network (``road.network``: a merge, a lane drop, an exit, a net of your own) it also terminates
+when the ego is stranded at the end of a lane that does not lead along its route
+(``info["stranded"]``): it then forfeits the rest of the episode, as after a collision.
 
 With ``ego.driver: reference`` the paper's reference model (IDM + MOBIL, same parameters as the
 traffic) drives the ego and the action passed to ``step`` is ignored; ``info["action"]`` then
@@ -29,7 +32,7 @@ from highway_sumo.env.action_types import AccelerationActions
 from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, nearest_speed_index
 from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer
-from highway_sumo.env.reward import Reward, RewardTerms
+from highway_sumo.env.reward import Reward, RewardTerms, needs_safety_measures
 from highway_sumo.sim.session import display_available
 from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 
@@ -68,21 +71,21 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         # Chosen once: a built-in driver (the reference model, the competent driver) drives and the
         # actions are ignored, or the meta-actions drive.
         self.built_in_driver = config.ego.driver != "agent"
-        self.observer = make_observer(config)
+        # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
+        self.sim: HighwaySimulation | None = HighwaySimulation(
+            config, fcd_output=fcd_output, gui=render_mode == "human", measure_safety=measure_safety,
+            measure_forced_braking=needs_safety_measures(config))
+        self.reward_model = Reward(config, self.sim.road.lanes)
+        self.observer = make_observer(config, self.sim.road)
         self.observation_space = self.observer.space
         # None: the meta-actions (env/actions.py); else highway-env's acceleration actions
         self.accel_actions = AccelerationActions(config) if config.action.type != "meta" else None
         self.action_space = self.accel_actions.space if self.accel_actions else gym.spaces.Discrete(N_ACTIONS)
-        self.reward_model = Reward(config)
-        self.renderer = FrameRenderer(config)
+        self.renderer = FrameRenderer(config, self.sim.road)
         # "human" is listed where sumo-gui can open a window (tools like check_env try every listed mode).
         modes = [m for m in self.metadata["render_modes"] if m != "human" or display_available()]
         self.metadata = {**self.metadata, "render_modes": modes, "render_fps": 1.0 / config.simulation.policy_period_s}
-        self.upper = UpperLevel(config.road.lanes, config.ego.target_speeds_mps)
-        # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
-        self.sim: HighwaySimulation | None = HighwaySimulation(
-            config, fcd_output=fcd_output, gui=render_mode == "human", measure_safety=measure_safety,
-            measure_forced_braking=self.reward_model.needs_safety_measures)
+        self.upper = UpperLevel(self.sim.road.lanes, config.ego.target_speeds_mps)
         self._forced_braking_excess = 0.0  # the episode's so far, for reward.forced_braking_weight
         self._construction = (fcd_output, measure_safety)  # what configure() builds again with
         self._policy_steps = 0
@@ -173,7 +176,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             reward -= shaping
         remaining = self.config.simulation.max_policy_steps - self._policy_steps
         arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
-        terminated = result.collision is not None or result.arrived
+        terminated = result.collision is not None or result.arrived or result.stranded
         truncated = not terminated and remaining <= 0
         self._running = not (terminated or truncated)
         self._read_unsafe_lanes()
@@ -281,6 +284,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             "collision_partner": c.partner if c else "",  # always a str: vector envs stack infos by type
             "collision_type": c.kind if c else "",
             "arrived": result.arrived,
+            "stranded": result.stranded,  # a network's: at the end of a lane off its route (a merge, exit missed)
             "lane_changes": len(result.lane_changes),
             "normalised_reward": 0.0 if terms is None else self.reward_model.normalised(terms),
             "arrival_bonus": arrival_bonus,

@@ -28,6 +28,7 @@ from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
+from highway_sumo.sim.road_frame import StraightRoad
 from highway_sumo.sim.simulation import VehicleTable
 
 
@@ -35,14 +36,16 @@ LANE_SLOTS = 6  # leader and follower in the left, own and right lanes
 
 
 class Observer:
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, road=None):
+        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's), whose
+        lanes ``y`` spans."""
         self.config = config
         obs = config.observation
         self.features = obs.features
         rows = LANE_SLOTS if obs.layout == "lanes" else obs.vehicles
         self.shape = (rows + 1, len(obs.features))
-        road = config.road
-        self.width = max(road.lane_width_m * (road.lanes - 1), road.lane_width_m)
+        lanes = (road or StraightRoad(config)).lanes
+        self.width = max(config.road.lane_width_m * (lanes - 1), config.road.lane_width_m)
         self.space = spaces.Box(low=-1.0, high=1.0, shape=self.shape, dtype=np.float32)
 
     def observe(self, table: VehicleTable, ego_start: float, speed_index: int = 0) -> np.ndarray:
@@ -116,9 +119,9 @@ class Observer:
         return slots
 
 
-def make_observer(config: EnvConfig):
-    """The observer of ``observation.type``: each has ``shape``, ``space`` and ``observe(table,
-    ego_start, speed_index)``."""
+def make_observer(config: EnvConfig, road=None):
+    """The observer of ``observation.type`` on ``road`` (the simulation's road frame): each has ``shape``,
+    ``space`` and ``observe(table, ego_start, speed_index)``."""
     kinds = {"kinematics": Observer, "occupancy_grid": OccupancyGridObserver,
              "time_to_collision": TimeToCollisionObserver}
-    return kinds[config.observation.type](config)
+    return kinds[config.observation.type](config, road)

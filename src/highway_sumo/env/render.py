@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.road_frame import StraightRoad, lanes_present
 from highway_sumo.sim.simulation import VehicleTable
 
 WIDTH_PX, HEIGHT_PX = 600, 150  # highway-env's default screen
@@ -21,11 +22,14 @@ CAR, EGO = (50, 200, 80), (255, 128, 0)
 
 
 class FrameRenderer:
-    def __init__(self, config: EnvConfig):
-        road = config.road
-        self.lanes, self.lane_width = road.lanes, road.lane_width_m
+    def __init__(self, config: EnvConfig, road=None):
+        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's): a lane is
+        drawn where it exists, so a ramp's lane appears beside the road and an ending lane ends."""
+        self.road = road or StraightRoad(config)
+        self.lanes, self.lane_width = self.road.lanes, config.road.lane_width_m
         self.length, self.width = config.vehicle.length_m, config.vehicle.width_m
-        self.road_px = int(round(road.lanes * road.lane_width_m * PX_PER_M))
+        self.lane_px = self.lane_width * PX_PER_M
+        self.road_px = int(round(self.lanes * self.lane_px))
         self.top = (HEIGHT_PX - self.road_px) // 2
 
     def _row(self, lateral_m: float) -> float:
@@ -36,12 +40,20 @@ class FrameRenderer:
     def frame(self, table: VehicleTable) -> np.ndarray:
         img = np.empty((HEIGHT_PX, WIDTH_PX, 3), dtype=np.uint8)
         img[:] = GRASS
-        img[self.top:self.top + self.road_px] = ROAD
         origin = float(table.x[0]) - EGO_AT * WIDTH_PX / PX_PER_M  # road position at column 0
-        dash = (np.arange(WIDTH_PX) / PX_PER_M + origin) % 12.0 < 6.0  # 6 m dashes every 12 m
-        for k in range(self.lanes + 1):
-            row = min(self.top + int(round(k * self.lane_width * PX_PER_M)), HEIGHT_PX - 1)
-            img[row, dash if 0 < k < self.lanes else slice(None)] = MARKING
+        columns = np.arange(WIDTH_PX) / PX_PER_M + origin  # each column's road position
+        # present[k]: the columns where road lane k exists (row k counted from the top: the leftmost lane)
+        present = [lanes_present(self.road, self.lanes - 1 - k, columns, columns + 1 / PX_PER_M)
+                   for k in range(self.lanes)]
+        for k in range(self.lanes):
+            top = self.top + int(round(k * self.lane_px))
+            img[top:self.top + int(round((k + 1) * self.lane_px)), present[k]] = ROAD
+        dash = columns % 12.0 < 6.0  # 6 m dashes every 12 m
+        none = np.zeros(WIDTH_PX, dtype=bool)
+        for k in range(self.lanes + 1):  # dashed between two lanes, solid at the road's edge
+            row = min(self.top + int(round(k * self.lane_px)), HEIGHT_PX - 1)
+            above, below = (present[k - 1] if k > 0 else none), (present[k] if k < self.lanes else none)
+            img[row, (above & below & dash) | (above ^ below)] = MARKING
         for i in range(len(table.ids) - 1, -1, -1):  # the ego (row 0) drawn last, on top
             front = (float(table.x[i]) - origin) * PX_PER_M
             left = int(round(front - self.length * PX_PER_M))

@@ -49,12 +49,22 @@ class RewardTerms:
         return self.collision + self.speed + self.lane
 
 
+def needs_safety_measures(config: EnvConfig) -> bool:
+    """Whether the forced-braking term needs sim/safety.py's measure of the braking forced on others."""
+    return config.reward.forced_braking_weight > 0
+
+
 class Reward:
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, lanes: int | None = None):
+        """``lanes``: the road's lanes in all (sim/road_frame.py; default ``road.lanes``), at least as many as
+        any edge has: the lane term counts lanes on the ego's own edge, and the worst step, which the
+        normalisation needs, is on the farthest lane of the widest."""
         self.weights = config.reward
         self.v_max = config.ego.max_speed_mps
         self.preferred_lane = config.ego.preferred_lane
-        farthest = max(self.preferred_lane, config.road.lanes - 1 - self.preferred_lane)
+        lanes = config.road.lanes if lanes is None else lanes
+        farthest = max(self.preferred_lane, lanes - 1 - self.preferred_lane)
+        self.needs_safety_measures = needs_safety_measures(config)
         w = self.weights
         self.worst = -(w.collision_weight + w.speed_weight * self.v_max**2 + w.lane_weight * farthest**2)
 
@@ -78,11 +88,6 @@ class Reward:
         w = self.weights
         return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
                 or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0)
-
-    @property
-    def needs_safety_measures(self) -> bool:
-        """Whether the forced-braking term needs sim/safety.py's measure of the braking forced on others."""
-        return self.weights.forced_braking_weight > 0
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below

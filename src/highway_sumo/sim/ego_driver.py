@@ -5,20 +5,24 @@
   (env/action_types.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
   accelerate behind the ego's leaders (beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
-  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes);
+  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes); on a network
+  also the strategic changes its route needs (toward a lane that leads on, within
+  ``mobil.strategic_lookahead_m`` of its lane's end, where MOBIL's safety criterion allows) and
+  IDM braking for the end of its lane as for a stopped car;
 - :class:`CompetentDriver`: UN R157's careful and competent human driver (``competent_driver``):
   its lane and start speed until a hazard ahead, then after a reaction time braking up to a limit.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Protocol
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import EgoLowLevel
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID
-from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.view import SimulationView
 from highway_sumo.sim.traffic import decision_period_steps
 
@@ -64,15 +68,63 @@ class ReferenceDriver:
         self.mobil = mobil
         self.low = low
         self.decision_period = decision_period_steps(config)
+        self.lookahead = config.mobil.strategic_lookahead_m
+        self.b_safe_mandatory = config.mobil.b_safe_mandatory
+        self.gap_seeking_decel = config.mobil.gap_seeking_decel_mps2
+        self.seeking_gap = False  # a strategic change it needs is not safe yet: it drops back to find a gap
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         ego = snap.by_id[EGO_ID]
         accel = leaders_accel(self.mobil, snap, sim)
+        if sim.step_index == 0:
+            self.seeking_gap = False
+        ends = sim.road.lane_ends(sim.traci.vehicle, EGO_ID) if sim.road.is_network else {}
+        lane_end, _ = ends.get(ego.lane, (math.inf, 0))
+        if lane_end < math.inf:  # the end of its lane is a stopped car to IDM
+            wall = VehicleState("lane end", ego.lane, ego.position + lane_end + snap.vehicle_length, 0.0, 0.0)
+            accel = min(accel, self.mobil.follow_accel(snap, ego, wall))
         target_lane = ego.lane
         if sim.step_index % self.decision_period == 0 and EGO_ID not in sim.maneuvers:
-            decided = self.mobil.decide(snap, EGO_ID)
+            decided = self._network_lane(snap, ends) if sim.road.is_network else self.mobil.decide(snap, EGO_ID)
             target_lane = ego.lane if decided is None else decided
+        if self.seeking_gap:
+            accel = min(accel, -self.gap_seeking_decel)
         return target_lane, self.low.clip_accel(accel)
+
+    def _network_lane(self, snap: TrafficSnapshot, ends: dict[int, tuple[float, int]]) -> int | None:
+        """On a network: a strategic change where its lane ends within the lookahead (per change it needs),
+        else MOBIL's choice among the lanes that do not, and never away from the lane its route needs
+        (None: stay). Where the strategic change is not safe yet, it drops back to find a gap, as LC2013
+        adapts its speed: a car alongside at its own speed would block it to the lane's end."""
+        lane = snap.by_id[EGO_ID].lane
+        end, needed = ends.get(lane, (math.inf, 0))
+        self.seeking_gap = False
+        if needed and end <= self.lookahead * abs(needed):
+            target = lane + (1 if needed > 0 else -1)
+            if target in ends and self._safe_for_both(snap, target):
+                return target
+            self.seeking_gap = True
+            return None
+        decided = self.mobil.decide(snap, EGO_ID)
+        if decided is None or decided not in ends or ends[decided][0] < math.inf:
+            return None  # no discretionary change into a lane that does not lead on along its route
+        if needed and (decided - lane) * needed < 0:
+            return None
+        return decided
+
+    def _safe_for_both(self, snap: TrafficSnapshot, target: int) -> bool:
+        """MOBIL's safety criterion (3) with the mandatory change's limit, for the new follower and for the
+        ego itself behind its new leader: a strategic change has no incentive term to keep it from cutting
+        in behind a slower car."""
+        ego = snap.by_id[EGO_ID]
+        limit = self.b_safe_mandatory
+        follower = snap.follower(target, ego.position, exclude=EGO_ID)
+        leader = snap.leader(target, ego.position, exclude=EGO_ID)
+        if (leader is not None and snap.gap(ego, leader) <= 0) or (follower is not None and snap.gap(follower, ego) <= 0):
+            return False  # it does not fit
+        if self.mobil.follow_accel(snap, follower, ego) < -limit:
+            return False
+        return self.mobil.follow_accel(snap, ego, leader) >= -limit
 
 
 class CompetentDriver:

@@ -20,11 +20,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from highway_sumo.config import EnvConfig, RoadConfig
-from highway_sumo.errors import SumoError
+from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.files import atomic_write_text, ensure_writable
+from highway_sumo.sim import road_networks
 
 EDGE_ID = "highway"
 ROUTE_ID = "highway_route"
+EGO_ROUTE_ID = "ego_route"  # a network's: the ego's route (the straight road's cars all share ROUTE_ID)
 TRAFFIC_TYPE = "traffic"
 EGO_TYPE = "ego"
 EGO_ID = "ego"
@@ -53,7 +55,9 @@ def sumo_binary(name: str) -> Path:
 
 
 def network_sources(road: RoadConfig) -> dict[str, str]:
-    """The plain-XML sources of the highway, by file name."""
+    """The plain-XML sources of the road (the straight highway, or a built-in network), by file name."""
+    if road.network != "straight":
+        return road_networks.network_sources(road, NET_BASENAME)
     nodes = (
         "<nodes>\n"
         '    <node id="start" x="0.00" y="0.00"/>\n'
@@ -90,8 +94,14 @@ def network_sources(road: RoadConfig) -> dict[str, str]:
     }
 
 
+def ego_route(road: RoadConfig) -> tuple[str, ...]:
+    """The ego's route on a network: ``road.ego_route``, or the built-in network's main route."""
+    return road.ego_route or road_networks.main_route(road.network)
+
+
 def routes_xml(config: EnvConfig) -> str:
-    """The vehicle types (IDM with the paper's parameters) and the one route."""
+    """The vehicle types (IDM with the paper's parameters) and the routes: the straight road's one, or
+    on a network the ego's and the traffic's flows."""
     idm, veh = config.idm, config.vehicle
     common = (
         f'carFollowModel="IDM" accel="{idm.a_max:g}" decel="{idm.b:g}" '
@@ -99,12 +109,36 @@ def routes_xml(config: EnvConfig) -> str:
         f'minGap="{config.min_gap_m:g}" delta="{idm.delta:g}" stepping="{config.simulation.step_s:g}" '
         f'length="{veh.length_m:g}" width="{veh.width_m:g}" speedDev="0" collisionMinGapFactor="0"'
     )
-    # Surrounding cars get their own desired speed per vehicle (vehicle.setMaxSpeed at reset).
+    ego = f'    <vType id="{EGO_TYPE}" {common} maxSpeed="{config.ego.max_speed_mps:g}" color="1,0.5,0"/>\n'
+    limit = config.road.speed_limit_mps
+    if config.road.network == "straight":
+        # Surrounding cars get their own desired speed per vehicle (vehicle.setMaxSpeed at reset).
+        return (
+            "<routes>\n"
+            f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" color="0.2,0.7,0.3"/>\n'
+            f"{ego}"
+            f'    <route id="{ROUTE_ID}" edges="{EDGE_ID}"/>\n'
+            "</routes>\n"
+        )
+    # A flow's cars draw their desired speed (IDM's v0) as a factor of the lane's limit: SUMO's own draw,
+    # from the episode's SUMO seed. SUMO has no uniform speed factor: a normal cut to the range, with the
+    # mean and spread of the uniform draw of the straight road's traffic.
+    t = config.traffic
+    low, high = t.desired_speed_mps or t.initial_speed_mps
+    flows = "".join(
+        f'    <flow id="flow{k}" type="{TRAFFIC_TYPE}" begin="0" end="1000000" period="exp({f.vehicles_per_hour / 3600:.6g})" '
+        f'departLane="{f.depart_lane}" departSpeed="desired">\n'
+        f'        <route edges="{" ".join(f.route)}"/>\n'
+        "    </flow>\n"
+        for k, f in enumerate(t.flows)
+    )
     return (
         "<routes>\n"
-        f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{config.road.speed_limit_mps:g}" color="0.2,0.7,0.3"/>\n'
-        f'    <vType id="{EGO_TYPE}" {common} maxSpeed="{config.ego.max_speed_mps:g}" color="1,0.5,0"/>\n'
-        f'    <route id="{ROUTE_ID}" edges="{EDGE_ID}"/>\n'
+        f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" speedFactor="normc({(low + high) / 2 / limit:.6g},{(high - low) / limit / 12 ** 0.5:.6g},{low / limit:.6g},{high / limit:.6g})" '
+        f'laneChangeModel="LC2013" color="0.2,0.7,0.3"/>\n'
+        f"{ego}"
+        f'    <route id="{EGO_ROUTE_ID}" edges="{" ".join(ego_route(config.road))}"/>\n'
+        f"{flows}"
         "</routes>\n"
     )
 
@@ -152,6 +186,8 @@ def _digest(*texts: str) -> str:
 
 
 def _committed_net_matches(road: RoadConfig) -> bool:
+    if road.network != "straight":
+        return False
     sources = network_sources(road)
     try:
         return all((REPO_NET_DIR / n).read_text() == t for n, t in sources.items()) and (
@@ -165,11 +201,27 @@ def _committed_net_matches(road: RoadConfig) -> bool:
 class ScenarioFiles:
     net: Path
     routes: Path
+    user_routes: Path | None = None  # traffic.routes_file, read after ours (it may use our vTypes)
+
+    @property
+    def route_files(self) -> str:
+        return ",".join(str(p) for p in (self.routes, self.user_routes) if p is not None)
+
+
+def _user_file(value: str, key: str) -> Path:
+    path = Path(value).expanduser().resolve()
+    if not path.is_file():
+        raise ConfigError(f"{key}: no such file {path}")
+    return path
 
 
 def scenario_files(config: EnvConfig) -> ScenarioFiles:
-    """The net and routes for ``config``: the committed net when the road is the paper's, else a cached build."""
-    if _committed_net_matches(config.road):
+    """The net and routes for ``config``: the committed net when the road is the paper's, a user's
+    ``road.net_file``, else a cached build."""
+    user_routes = _user_file(config.traffic.routes_file, "traffic.routes_file") if config.traffic.routes_file else None
+    if config.road.network == "file":
+        net = _user_file(config.road.net_file, "road.net_file")
+    elif _committed_net_matches(config.road):
         net = REPO_NET_DIR / f"{NET_BASENAME}.net.xml"
     else:
         folder = cache_dir() / "nets" / _digest(*network_sources(config.road).values())
@@ -180,7 +232,7 @@ def scenario_files(config: EnvConfig) -> ScenarioFiles:
     routes = cache_dir() / "routes" / f"{_digest(routes_text)}.rou.xml"
     if not routes.exists():
         atomic_write_text(routes, routes_text)
-    return ScenarioFiles(net=net, routes=routes)
+    return ScenarioFiles(net=net, routes=routes, user_routes=user_routes)
 
 
 def gui_config(step_s: float) -> str:

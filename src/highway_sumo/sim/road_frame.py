@@ -20,12 +20,17 @@ from highway_sumo.sim.snapshot import VehicleState
 class StraightRoad:
     """One straight edge: position = SUMO's lane position, road lane = SUMO's lane index."""
 
+    is_network = False
+
     def __init__(self, config: EnvConfig):
         self.lanes = config.road.lanes
         self.length = config.road.length_m
         self.destination = config.road.destination
         self.lane_width = config.road.lane_width_m
         self._lane0_y = -(self.lanes - 0.5) * self.lane_width  # netconvert's lane-0 centre
+        # road lane -> the stretches of road position where it exists (what the grid's on_road layer and
+        # the rendered frame show)
+        self.lane_spans = {k: [(0.0, self.length)] for k in range(self.lanes)}
 
     def states(self, v, desired_speed: dict[str, float]) -> list[VehicleState]:
         """Every vehicle's lane, position, speed and desired speed (``v``: libsumo's vehicle domain)."""
@@ -59,3 +64,11 @@ class StraightRoad:
     def lane_end_ahead(self, v, vid: str) -> float:
         """How far ahead ``vid``'s lane stops leading along its route (inf: it does not)."""
         return math.inf
+
+
+def lanes_present(road, lane: int, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """For each stretch ``starts[i]..ends[i]`` of road position, whether road lane ``lane`` exists on any of it."""
+    present = np.zeros(len(starts), dtype=bool)
+    for low, high in road.lane_spans.get(lane, []):
+        present |= (ends > low) & (starts < high)
+    return present

@@ -40,16 +40,20 @@ def import_libsumo() -> ModuleType:
 def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_output: Path | None) -> list[str]:
     """SUMO's command line (without the program name) for one episode.
 
-    Vehicles are placed exactly where the scenario says (insertion checks off; the spawn keeps
-    them apart), never teleported, and a collision is any overlap of two vehicles; SUMO only
+    Vehicles are placed exactly where the scenario says (on the straight road insertion checks off;
+    the spawn keeps them apart), never teleported, and a collision is any overlap of two vehicles; SUMO only
     reports it ("warn") and the environment ends the episode.
     """
     sim = config.simulation
     args = [
-        "-n", str(files.net), "-r", str(files.routes),
+        "-n", str(files.net), "-r", files.route_files,
         "--step-length", f"{sim.step_s:g}",
         "--lanechange.duration", f"{sim.lane_change_duration_s:g}",
-        "--insertion-checks", "none",
+        # The straight road's cars are placed apart already. A network's flows enter where SUMO finds room,
+        # each lane for itself (eager), and a car that found none in 5 s is dropped, so that a backlog at
+        # the road's start never blocks the ego's own entry.
+        *(["--insertion-checks", "none"] if config.road.network == "straight" else
+          ["--eager-insert", "true", "--max-depart-delay", "5"]),
         "--collision.action", "warn",
         "--collision.mingap-factor", "0",
         "--time-to-teleport", "-1",

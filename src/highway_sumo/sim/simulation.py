@@ -17,19 +17,25 @@ from pathlib import Path
 import numpy as np
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.errors import SumoError
+from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
 from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.fcd import looks_whole
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
-from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.network import (
+    EGO_ID, EGO_ROUTE_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, ego_route, scenario_files,
+)
+from highway_sumo.sim.network_road import NetworkRoad
 from highway_sumo.sim.road_frame import StraightRoad
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.traffic_source import make_traffic_source
+
+
+ENTRY_WAIT_S = 5.0  # a network's: how long the ego may wait for SUMO to find it room at its start
 
 
 @dataclass(frozen=True)
@@ -45,6 +51,7 @@ class AdvanceResult:
     steps: int = 0
     collision: Collision | None = None
     arrived: bool = False
+    stranded: bool = False  # a network's: the ego reached the end of a lane that does not lead along its route
     lane_changes: list[tuple[int, int]] = field(default_factory=list)  # (from, to) lanes
     accelerations: list[float] = field(default_factory=list)
 
@@ -104,7 +111,10 @@ class HighwaySimulation:
         self.config = config
         self.fcd_output = fcd_output
         self.files = scenario_files(config)
-        self.road = StraightRoad(config)  # positions and lanes in the road's own coordinates
+        # positions and lanes in the road's own coordinates
+        road = config.road
+        self.road = (StraightRoad(config) if road.network == "straight" else
+                     NetworkRoad(self.files.net, ego_route(road), road.lane_width_m, road.destination_m))
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).
@@ -131,6 +141,7 @@ class HighwaySimulation:
         # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
         self.lane_change_starts: dict[str, list[tuple[int, int]]] = {}
         self.traffic_plan: list[SpawnedVehicle] = []
+        self._ego_edge = ""  # a network's: the edge the ego was on after the last step
         self.target_lane = 0
         self.target_speed = 0.0
         self.target_accel: float | None = None
@@ -173,6 +184,9 @@ class HighwaySimulation:
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
+        if self.road.is_network:
+            self._enter_network(ego_speed)
+            return
         ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m, ego_speed)
         traffic, ego = self.traffic.start(rng, ego)
         self.ego_start = ego.position
@@ -198,6 +212,42 @@ class HighwaySimulation:
         self._check_all_inserted(traffic)
         self.traffic.inserted(v, traffic)
         self.target_lane, self.target_speed = ego.lane, ego.speed
+
+    def _enter_network(self, ego_speed: float) -> None:
+        """A network's episode: the flows run alone for traffic.warmup_s, then the ego enters at the start
+        of its route, where no car is nearer than ego.start_clearance_m in its lane."""
+        cfg, v = self.config, self.traci.vehicle
+        self.traffic.warm_up(self.traci)
+        first, lanes = self.road.route[0], self.road.first_edge_lanes
+        lane = cfg.ego.start_lane if cfg.ego.start_lane is not None else lanes // 2
+        if lane >= lanes:
+            raise ConfigError(f"ego.start_lane {lane} does not exist on edge {first!r}, the first of the ego's "
+                              f"route ({lanes} lane{'s' if lanes > 1 else ''})")
+        front = cfg.ego.start_position_m + cfg.vehicle.length_m
+        # It enters at its drawn speed, or slower where the traffic there is slower (SUMO's highest safe
+        # speed: "max", under a top speed lowered to the draw until it is in).
+        v.add(EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE, departLane=str(lane), departPos=f"{front:.6f}", departSpeed="max")
+        v.setMaxSpeed(EGO_ID, ego_speed)
+        self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
+        # SUMO lets it in where its checks pass; the cars taken off are gone from the next step on, and the
+        # flows go on entering behind it meanwhile.
+        for _ in range(round(ENTRY_WAIT_S / self.dt)):
+            for vid in v.getIDList():
+                if v.getLaneID(vid) == f"{first}_{lane}" and abs(v.getLanePosition(vid) - front) < cfg.ego.start_clearance_m:
+                    v.remove(vid)
+            self.traci.simulationStep()
+            if EGO_ID in v.getIDList():
+                break
+        else:
+            raise SumoError(f"SUMO did not let the ego enter edge {first!r} lane {lane} at {front:g} m within "
+                            f"{ENTRY_WAIT_S:g} s (no safe gap); raise ego.start_clearance_m")
+        v.setMaxSpeed(EGO_ID, cfg.ego.max_speed_mps)
+        ego_speed = v.getSpeed(EGO_ID)
+        v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
+        v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
+        self.ego_start = self.road.position(v, EGO_ID)
+        self._ego_edge = v.getRoadID(EGO_ID)
+        self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
         v = self.traci.vehicle
@@ -319,7 +369,24 @@ class HighwaySimulation:
             if road.position(v, EGO_ID) >= destination:
                 out.arrived = True
                 break
+            if road.is_network:
+                self._follow_edges(v)
+                if road.lane_end_ahead(v, EGO_ID) <= self.config.road.lane_end_margin_m:
+                    out.stranded = True
+                    break
         return out
+
+    def _follow_edges(self, v) -> None:
+        """A lane change under way names its lane in the numbering of the edge it began on: onto a new
+        edge, say it again in the new edge's (the road lane stays)."""
+        edge = v.getRoadID(EGO_ID)
+        if edge == self._ego_edge or edge.startswith(":"):
+            return
+        self._ego_edge = edge
+        change = self.maneuvers.get(EGO_ID)
+        if change is not None:
+            left_s = (change.end_step - self.step_index) * self.dt
+            self.road.change_lane(v, EGO_ID, change.to_lane, max(left_s, self.dt))
 
     def _measure_safety(self, collision: Collision | None) -> None:
         changing = self.maneuvers.get(EGO_ID)

@@ -1,11 +1,12 @@
 """Where the surrounding cars come from and who steers them: chosen once, when the simulation is built.
 
-Two sources behind one interface (:class:`TrafficSource`):
+The sources behind one interface (:class:`TrafficSource`):
 - :class:`PlannedTraffic`: cars drawn from the episode's random stream (sim/traffic.py), driven by
   SUMO's IDM, changing lanes by our MOBIL on its decision schedule (or by SUMO's LC2013);
 - ``RecordedTraffic`` (sim/recorded_traffic.py): the cars of a recorded FCD episode, told every
   recorded speed and lane change;
-- ``ScriptedTraffic`` (sim/scripted_traffic.py): the few actors of a critical scenario, each on its script.
+- ``ScriptedTraffic`` (sim/scripted_traffic.py): the few actors of a critical scenario, each on its script;
+- ``FlowTraffic`` (sim/flow_traffic.py): a network's flows, inserted and driven by SUMO.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Protocol
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.flow_traffic import FlowTraffic
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.recorded_traffic import RecordedTraffic
 from highway_sumo.sim.scripted_traffic import ScriptedTraffic
@@ -78,6 +80,8 @@ class PlannedTraffic:
 
 
 def make_traffic_source(config: EnvConfig, mobil: Mobil) -> TrafficSource:
+    if config.traffic.source == "flows":
+        return FlowTraffic(config)
     if config.traffic.source == "scripted":
         return ScriptedTraffic(config)
     if config.traffic.source == "fcd":

@@ -21,6 +21,7 @@ class SimulationView(Protocol):
     target_lane: int  # the ego's, as the upper level set it
     target_speed: float
     target_accel: float | None  # an acceleration action's, which replaces the speed control; None: none
+    road: Any  # the road's coordinates: sim/road_frame.py's StraightRoad or sim/network_road.py's NetworkRoad
 
     @property
     def traci(self) -> Any:

@@ -1,0 +1,75 @@
+"""Policies on the road networks (the merge, the merge from the ramp, the lane drop, the exit): one table.
+
+    python scripts/network_table.py --policy reference --policy models/best --episodes 50 \\
+        --out docs/results/networks
+
+Each policy drives each network's shipped config (``configs/env/NAME.yaml``) on the held-out test
+seeds from 1e9; a trained run keeps its own observation and controller there. Writes
+OUT/POLICY/NAME/ (evaluate's tables, reused when there), OUT/networks.csv and OUT/table.md: per
+policy and network the collision and stranded rates with their Wilson intervals, the arrivals, and
+the mean distance and normalised return with t-intervals over the episodes.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import pandas as pd
+
+from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.evaluation.statistics import t_interval, wilson_interval
+from highway_sumo.training.run_files import atomic_write_text
+
+NETWORKS = ("merge", "merge_from_ramp", "lane_drop", "exit")
+
+
+def episodes_of(policy: str, network: str, episodes: int, out: Path) -> pd.DataFrame:
+    folder = out / Path(policy).name / network
+    if not (folder / "episodes.csv").exists():
+        evaluate(policy, episodes=episodes, out_dir=folder, env_config=network, progress=True)
+    return pd.read_csv(folder / "episodes.csv")
+
+
+def rate(flags: pd.Series) -> str:
+    low, high = wilson_interval(int(flags.sum()), len(flags))
+    return f"{int(flags.sum())}/{len(flags)} [{low:.2f}, {high:.2f}]"
+
+
+def mean(values: pd.Series) -> str:
+    low, high = t_interval(values.to_numpy())
+    return f"{values.mean():.1f} [{low:.1f}, {high:.1f}]"
+
+
+def row(policy: str, network: str, table: pd.DataFrame) -> dict:
+    return {"policy": Path(policy).name, "network": network, "episodes": len(table),
+            "collisions": rate(table["collision"]), "stranded": rate(table["stranded"]),
+            "arrived": int(table["arrived"].sum()), "distance_m": mean(table["distance"]),
+            "normalised_return": mean(table["normalised_return"])}
+
+
+def markdown(table: pd.DataFrame) -> str:
+    lines = ["| " + " | ".join(table.columns) + " |", "|" + " --- |" * len(table.columns)]
+    lines += ["| " + " | ".join(str(v) for v in r) + " |" for r in table.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--policy", action="append", required=True,
+                        help="reference, idle, or a run folder (repeatable: one row group each)")
+    parser.add_argument("--network", action="append", choices=NETWORKS, help="default: all four")
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args()
+    rows = [row(policy, network, episodes_of(policy, network, args.episodes, args.out))
+            for policy in args.policy for network in (args.network or NETWORKS)]
+    table = pd.DataFrame(rows)
+    args.out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(args.out / "networks.csv", table.to_csv(index=False))
+    atomic_write_text(args.out / "table.md", markdown(table))
+    print(markdown(table))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,40 @@
+"""A network's traffic (``traffic.source: flows``): SUMO's own streams of cars, not ours to steer.
+
+The flows of ``traffic.flows`` (and a user's ``traffic.routes_file``) enter where SUMO finds room,
+drive by SUMO's IDM with the ``idm`` parameters, draw their desired speeds from SUMO's seed and
+change lanes by SUMO's LC2013, which plans the strategic changes a merge, a lane drop or an exit
+needs (our MOBIL decides only discretionary changes on parallel lanes: it would never leave an
+ending lane). Before the ego enters, the traffic runs ``warmup_s`` alone, so that the ego meets a
+road in its steady state, not an empty one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.view import SimulationView
+
+
+class FlowTraffic:
+    def __init__(self, config: EnvConfig):
+        self.warmup_steps = round(config.traffic.warmup_s / config.simulation.step_s)
+
+    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+        return [], ego  # SUMO inserts the cars: none is planned
+
+    def warm_up(self, traci) -> None:
+        """Run the traffic alone before the ego enters."""
+        for _ in range(self.warmup_steps):
+            traci.simulationStep()
+
+    def added(self, vehicle, car: SpawnedVehicle) -> None:
+        pass
+
+    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
+        pass
+
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+        return snap  # LC2013 and SUMO's IDM drive them
