@@ -107,7 +107,7 @@ def _cmd_select(args: argparse.Namespace) -> None:
                              ensemble=args.ensemble, check_episodes=args.check_episodes,
                              scenario_samples=args.scenario_samples,
                              scenarios=tuple(args.scenario) if args.scenario else None, workers=args.workers,
-                             progress=not args.no_progress)
+                             stop_hopeless=False if args.score_all else None, progress=not args.no_progress)
     print(selection.scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     networks = ", ".join(str(e) for e in selection.episodes)
     what = f"the network of episode {networks}" if len(selection.episodes) == 1 else \
@@ -217,6 +217,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(repeatable; default: training.validation.scenarios)")
     p.add_argument("--workers", type=int, default=None, help="processes scoring candidates side by side, the same "
                    "scores for any number (default: training.validation.workers)")
+    p.add_argument("--score-all", action="store_true", help="score every candidate in full, also those that can no "
+                   "longer be chosen (training.validation.stop_hopeless stops them; model.pt is the same)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_select)
 

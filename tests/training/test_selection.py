@@ -46,15 +46,15 @@ def test_selection_keeps_training_as_it_was_and_picks_the_best_candidate(agent_y
     assert last["collisions"] == sum(e["collision"] for e in episodes)
     assert last["normalised_return"] == pytest.approx(sum(e["normalised_return"] for e in episodes) / 3)
 
-    # selected again with other episodes: model_last.pt still holds the last network
-    select_model(run, episodes=2)
+    # selected again with other episodes, every candidate in full: model_last.pt still holds the last network
+    select_model(run, episodes=2, stop_hopeless=False)
     assert run.last_model.read_bytes() == plain.model.read_bytes()
     serial = pd.read_csv(run.validation)
-    assert serial["validation_episodes"].eq(2).all()
+    assert serial["validation_episodes"].eq(2).all() and not serial["stopped"].any()
 
     # scored in two worker processes (each its own SUMO): the very same numbers and choice
     run.validation.unlink()
-    select_model(run, episodes=2, workers=2)
+    select_model(run, episodes=2, workers=2, stop_hopeless=False)
     assert pd.read_csv(run.validation).equals(serial)
     assert run.read_config()[0].training.validation.workers == 1  # the workers are not a setting of model.pt
 
@@ -161,3 +161,23 @@ def test_candidates_are_scored_on_critical_scenarios_as_the_scenarios_command_ju
     agent_after, _ = run.read_config()
     assert agent_after.training.validation.scenarios == ("stopped_vehicle",)
     assert agent_after.training.validation.scenario_samples == 2
+
+
+def test_stopping_hopeless_candidates_chooses_the_same_model(agent_yaml, tmp_path):
+    """A candidate stops once it collided more often than the limit allows and than each of `ensemble`
+    candidates scored in full: model.pt is the one scoring all in full chooses, and so are the full rows."""
+    agent, env = load_agent_config(agent_yaml(
+        training={"episodes": 8, "validation": {"episodes": 6, "every_episodes": 2, "ensemble": 1}}))
+    run = train(agent, env, tmp_path / "run", progress=False)
+    chosen, hopeless = run.model.read_bytes(), pd.read_csv(run.validation)
+    run.validation.unlink()
+    select_model(run, stop_hopeless=False)
+    everything = pd.read_csv(run.validation)
+    assert run.model.read_bytes() == chosen
+    assert not everything["stopped"].any() and everything["validation_episodes"].eq(6).all()
+    full = ~hopeless["stopped"]
+    assert hopeless[full].drop(columns="selected").equals(everything[full].drop(columns="selected"))
+    stopped = hopeless[hopeless["stopped"]]
+    assert len(stopped) and (stopped["validation_episodes"] < 6).all()
+    # each stopped one collided more often than the limit (0 here) and than the best scored in full
+    assert (stopped["collisions"] > hopeless[full]["collisions"].min()).all()

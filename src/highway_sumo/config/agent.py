@@ -112,6 +112,11 @@ class ValidationConfig(Section):
                                   "then rank by fewest failed samples before return; 0 = random traffic only")
     workers: Int = Field(1, ge=1, le=64, description="processes that score candidates side by side (each its own "
                          "SUMO); the scores are the same for any number")
+    stop_hopeless: Bool = Field(
+        True, description="stop scoring a candidate once it cannot be one of model.pt's networks: it collided more "
+        "often than the limit allows and than each of `ensemble` fully scored candidates (which then all rank above "
+        "it). model.pt is the same as with every candidate scored in full; the stopped candidate's row of "
+        "validation.csv holds the episodes it drove (stopped: true)")
 
     @model_validator(mode="after")
     def _scenarios_named(self) -> "ValidationConfig":

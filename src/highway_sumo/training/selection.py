@@ -14,16 +14,21 @@ selection with other settings than the run's writes them into its ``config.yaml`
 ``scenario_samples``, every candidate also drives that many samples of each of ``scenarios`` (the
 validation sample indices of seeds.py), and those within the collision limit rank by fewest failed
 samples before return. With ``workers`` > 1 the candidates are scored in that many processes
-(spawned, each its own SUMO and one torch thread), with the same numbers as one.
+(spawned, each its own SUMO and one torch thread), with the same numbers as one. With
+``stop_hopeless`` (the default) the candidates are scored latest first, and a candidate stops as soon
+as it collided more often than the limit allows and than each of ``ensemble`` candidates already
+scored in full: those all rank above it whatever its remaining episodes hold, so ``model.pt`` is the
+network (or ensemble) that scoring every candidate in full would choose.
 The test seeds never take part, so a held-out evaluation of the chosen model stays held out.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -54,7 +59,7 @@ class Selection:
 def select_model(run: RunFolder, episodes: int | None = None, collision_rate_limit: float | None = None,
                  ensemble: int | None = None, check_episodes: int | None = None,
                  scenario_samples: int | None = None, scenarios: tuple[str, ...] | None = None,
-                 workers: int | None = None, progress: bool = False) -> Selection:
+                 workers: int | None = None, stop_hopeless: bool | None = None, progress: bool = False) -> Selection:
     """Score every candidate of ``run`` on ``episodes`` validation seeds and make the best one within
     ``collision_rate_limit`` (the mean of the best ``ensemble``) ``model.pt``; every argument left
     None is the run's ``training.validation``."""
@@ -68,6 +73,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     scenario_samples = validation.scenario_samples if scenario_samples is None else scenario_samples
     scenarios = validation.scenarios if scenarios is None else tuple(scenarios)
     workers = validation.workers if workers is None else workers
+    stop_hopeless = validation.stop_hopeless if stop_hopeless is None else stop_hopeless
     if workers < 1:
         raise RunFolderError(f"--workers {workers}: at least one process scores the candidates")
     if scenario_samples < 0 or (scenario_samples > 0 and not scenarios):
@@ -87,7 +93,9 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
                              "above 0 to keep them")
     t0 = time.perf_counter()
-    scores = _candidate_scores(run, candidates, episodes, workers, progress)
+    # a candidate that collides more often than this can never be within the limit
+    hopeless_above = limit * episodes if stop_hopeless else math.inf
+    scores = _candidate_scores(run, candidates, episodes, workers, progress, ensemble, hopeless_above)
     scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, workers, progress)
     chosen = ranked_candidates(scores, limit)[:ensemble]
     scores["selected"] = scores.index.isin(chosen)
@@ -103,7 +111,8 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     if check_episodes:
         seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
         with HighwaySumoEnv(env_config) as env:
-            check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}", **_score(env, greedy_policy(run), seeds)}
+            scored = _score(env, greedy_policy(run), seeds)
+        check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}", **{k: v for k, v in scored.items() if k != "stopped"}}
         write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
     used = validation.model_copy(update={"episodes": episodes, "collision_rate_limit": limit, "ensemble": ensemble,
@@ -128,20 +137,37 @@ def _record(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, se
         write_json(run.summary, summary)
 
 
-def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int]) -> dict:
-    """A policy's scores over the greedy episodes of ``seeds``."""
-    table = pd.DataFrame([run_episode(env, act, seed)[0] for seed in seeds])
+def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf) -> dict:
+    """A policy's scores over the greedy episodes of ``seeds``; it stops once it has collided more often
+    than ``stop_above`` (``stopped``: true, the scores of the episodes it drove)."""
+    rows = []
+    for seed in seeds:
+        rows.append(run_episode(env, act, seed)[0])
+        if sum(r["collision"] for r in rows) > max(stop_above, _hopeless_bound.value):
+            break
+    table = pd.DataFrame(rows)
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
             "normalised_return": float(table["normalised_return"].mean()),
-            "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean())}
+            "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean()),
+            "stopped": len(table) < len(seeds)}
 
 
-def _random_traffic_score(root: Path, candidate: Path, episodes: int) -> dict:
-    """One candidate on the first ``episodes`` validation seeds (in a worker process or this one)."""
+class _Bound:  # the in-process stand-in for a worker's shared multiprocessing.Value
+    value = math.inf
+
+
+# Collisions above which a candidate is hopeless: the ensemble-th fewest of the candidates scored in
+# full (inf until there are that many). Set by the selecting process; a worker's is shared with it.
+_hopeless_bound = _Bound()
+
+
+def _random_traffic_score(root: Path, candidate: Path, episodes: int, hopeless_above: float) -> dict:
+    """One candidate on the first ``episodes`` validation seeds (in a worker process or this one); it
+    stops where it is hopeless (above ``hopeless_above`` collisions and the shared bound)."""
     run = RunFolder(root)
     _, env_config = run.read_config()
     with HighwaySumoEnv(env_config) as env:
-        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes))
+        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes), hopeless_above)
 
 
 def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], samples: int) -> int:
@@ -153,45 +179,76 @@ def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], 
     return sum(not play_sample(act, c, env_config)["passed"] for c in concretes)
 
 
-def _one_torch_thread() -> None:
+def _start_worker(bound) -> None:
+    global _hopeless_bound
+    _hopeless_bound = bound
     import torch
     torch.set_num_threads(1)  # the workers share the cores; a small network gains nothing from more
 
 
-def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_candidate: int) -> list:
-    """``task(*a)`` for each tuple of ``arguments``, in order: here, or in ``workers`` spawned processes
-    (libsumo runs one simulation a process, so each worker drives its own SUMO)."""
+def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_candidate: int,
+                   finished=None) -> list:
+    """``task(*a)`` for each tuple of ``arguments``, results in order: here, or in ``workers`` spawned
+    processes (libsumo runs one simulation a process, so each worker drives its own SUMO).
+    ``finished(result)`` is told each result as it comes."""
+    global _hopeless_bound
     if workers == 1 or len(arguments) == 1:
         results = []
         for a in arguments:
             results.append(task(*a))
             bar.update(per_candidate)
+            if finished:
+                finished(results[-1])
         return results
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_one_torch_thread) as pool:
-        futures = [pool.submit(task, *a) for a in arguments]
-        results = []
-        for future in futures:
-            results.append(future.result())
-            bar.update(per_candidate)
-        return results
+    bound, own = context.Value("d", math.inf), _hopeless_bound
+    _hopeless_bound = bound  # finished() sets it here; the workers read it
+    try:
+        with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_start_worker,
+                                 initargs=(bound,)) as pool:
+            futures = {pool.submit(task, *a): k for k, a in enumerate(arguments)}
+            results = [None] * len(arguments)
+            for future in as_completed(futures):
+                results[futures[future]] = future.result()
+                bar.update(per_candidate)
+                if finished:
+                    finished(results[futures[future]])
+            return results
+    finally:
+        _hopeless_bound = own
 
 
-def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int,
-                      progress: bool) -> pd.DataFrame:
-    """Each candidate's scores on the first ``episodes`` validation seeds; those of ``validation.csv``
-    where it scored the same candidates on as many (a candidate's file never changes, SUMO is
-    deterministic: driving them again gives the same numbers)."""
+def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int, progress: bool,
+                      ensemble: int, hopeless_above: float) -> pd.DataFrame:
+    """Each candidate's scores on the first ``episodes`` validation seeds, latest first, a hopeless one
+    stopped (see the module docstring); those of ``validation.csv`` where it scored the same candidates
+    on as many in full (a candidate's file never changes, SUMO is deterministic: driving them again
+    gives the same numbers)."""
     numbers = [int(path.stem.split("_")[1]) for path in candidates]
     if run.validation.exists():
         saved = pd.read_csv(run.validation)
         if list(saved["episode"]) == numbers and saved["validation_episodes"].eq(episodes).all():
             return saved.drop(columns=["selected", "scenario_samples", "scenario_failures"], errors="ignore")
-    with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
-              dynamic_ncols=True) as bar:
-        scores = _per_candidate(_random_traffic_score, [(run.root, path, episodes) for path in candidates],
-                                workers, bar, episodes)
-    return pd.DataFrame([{"episode": number, **score} for number, score in zip(numbers, scores)])
+    in_full: list[int] = []
+
+    def finished(score: dict) -> None:
+        if not score["stopped"]:
+            in_full.append(score["collisions"])
+            if len(in_full) >= ensemble:
+                _hopeless_bound.value = sorted(in_full)[ensemble - 1]
+
+    latest_first = list(range(len(candidates)))[::-1]  # the later networks are mostly the better ones
+    _hopeless_bound.value = math.inf
+    try:
+        with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
+                  dynamic_ncols=True) as bar:
+            scores = _per_candidate(_random_traffic_score,
+                                    [(run.root, candidates[k], episodes, hopeless_above) for k in latest_first],
+                                    workers, bar, episodes, finished)
+    finally:
+        _hopeless_bound.value = math.inf
+    by_candidate = dict(zip(latest_first, scores))
+    return pd.DataFrame([{"episode": number, **by_candidate[k]} for k, number in enumerate(numbers)])
 
 
 def _scenario_scores(run: RunFolder, scores: pd.DataFrame, candidates: list[Path], scenarios: tuple[str, ...],
