@@ -58,7 +58,7 @@ def test_the_mask_and_lane_changes_follow_the_lanes_of_each_edge(make_env):
     mask = env.unwrapped.action_mask()
     assert mask[MetaAction.LANE_LEFT] and not mask[MetaAction.LANE_RIGHT]  # the acceleration lane is road lane 0
     _, _, _, _, info = env.step(MetaAction.LANE_LEFT)
-    assert info["lane"] == 1 and env.unwrapped.sim.ego_edge_lane() == 1
+    assert info["lane"] == 1 and env.unwrapped.sim.ego_lane_from_right() == 0  # the main road's rightmost
 
 
 def test_a_lane_change_across_an_edge_boundary_keeps_its_road_lane(make_env):
@@ -131,3 +131,16 @@ def test_the_shipped_network_configs_are_what_the_ids_load():
     assert load_config("merge_from_ramp").road.ego_route == ("ramp", "merge", "main_out")
     assert gym.spec("HighwaySumo-exit-v0").kwargs["config"] == "exit"
     assert gym.spec("HighwaySumo-lane-drop-v0").kwargs["config"] == "lane_drop"
+
+
+def test_the_lane_end_feature_sees_the_end_of_a_dropping_lane(make_env):
+    features = ["presence", "x", "y", "vx", "vy", "lane_end"]
+    env = make_env("lane_drop", ego={"start_lane": 0, "start_position_m": 300.0},
+                   observation={"layout": "lanes", "features": features}, traffic={"warmup_s": 0.0})
+    obs, _ = env.reset(seed=0)
+    front = env.unwrapped.sim.ego_position()
+    assert obs[0, -1] == pytest.approx((600.0 - front) / 500.0, abs=1e-4)  # the lane ends at 600 m
+    straight = make_env(None, observation={"features": features})
+    env.close()
+    obs, _ = straight.reset(seed=0)
+    assert obs[0, -1] == 1.0 and np.all(obs[1:, -1][obs[1:, 0] == 1] == 1.0)

@@ -384,7 +384,7 @@ class SafetyMetricsConfig(Section):
                                   "makes the one who changed lane the one at fault")
 
 
-ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate"]
+ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate", "lane_end"]
 GridFeature = Literal["presence", "vx", "vy", "on_road"]
 
 
@@ -428,6 +428,11 @@ class ObservationConfig(Section):
         1.0, gt=0, description="feature closing_rate: the speed at which the bumper gap to the vehicle shrinks "
         "divided by the gap (1 / time to collision, 0 while it opens) times this, clipped to [0, 1]; 1 while the "
         "two overlap side by side"
+    )
+    lane_end_scale_m: float = Field(
+        500.0, gt=0, description="feature lane_end (networks): how far ahead of the ego the lane of the row's vehicle "
+        "goes on along the ego's route, divided by this and clipped to [0, 1] (1: as far as the scale or beyond; "
+        "always 1 on the straight road)"
     )
     absolute_differences: Bool = Field(False, description="paper eq. (25)-(26): |dx| and |dv| instead of signed")
 

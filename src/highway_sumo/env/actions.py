@@ -47,8 +47,8 @@ class UpperLevel:
     def target_speed(self) -> float:
         return self.grid[self.speed_index]
 
-    def action_mask(self, changing_lane: bool, lane: int | None = None,
-                    unsafe_lanes: frozenset[int] = frozenset(), lane_bounds: tuple[int, int] | None = None) -> np.ndarray:
+    def action_mask(self, changing_lane: bool, lane: int | None = None, unsafe_lanes: frozenset[int] = frozenset(),
+                    lane_bounds: tuple[int, int] | None = None) -> np.ndarray:
         """Meaningful actions with the ego in ``lane`` (default: the target lane held); a lane change
         into one of ``unsafe_lanes``, or off the lanes ``lane_bounds`` (lowest, highest: those where the ego
         is now; default all the road's), is refused."""

@@ -160,7 +160,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
 
         speed = sim.ego_speed()
         table = sim.vehicle_table()
-        terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_edge_lane())
+        terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_lane_from_right())
         reward = self.reward_model.step_reward(terms)
         shaping = 0.0
         if self.reward_model.shaped:

@@ -18,7 +18,10 @@ The optional feature ``gap`` is the bumper-to-bumper distance along the road / `
 alongside (|dx| < 5 m) from one 20 m away by 0.15 only. The optional feature ``closing_rate``
 is 1 / time to collision along the road (the speed at which the bumper gap shrinks over the gap,
 0 while it opens, 1 while the two overlap) times ``closing_rate_scale_s``, clipped to [0, 1]: for
-a follower in the next lane, how hard a cut-in in front of it would be.
+a follower in the next lane, how hard a cut-in in front of it would be. The optional feature
+``lane_end`` (for networks) is how far ahead of the ego the row's vehicle's lane goes on along the
+ego's route, / ``lane_end_scale_m``, clipped to [0, 1]: the end of an acceleration lane, of a lane
+that drops, of the through lanes before an exit; 1 for a lane that goes on (and on the straight road).
 """
 
 from __future__ import annotations
@@ -61,6 +64,7 @@ class Observer:
             "vy": table.vy[0] / v_max,
             "gap": 0.0,
             "closing_rate": 0.0,
+            "lane_end": self._lane_end(table, np.asarray([0]))[0] if "lane_end" in self.features else 0.0,
         }
         out[0] = [ego[f] for f in self.features]
         slots = self._lane_slots(table) if obs.layout == "lanes" else self._nearest(table)
@@ -78,12 +82,18 @@ class Observer:
             "vy": (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
             "gap": gaps / obs.gap_scale_m,
             "closing_rate": self._closing_rates(dx, gaps, table.vx[idx] - table.vx[0]) * obs.closing_rate_scale_s,
+            "lane_end": self._lane_end(table, idx) if "lane_end" in self.features else 0.0,
         }
         if obs.absolute_differences:
             rel["x"], rel["vx"] = np.abs(rel["x"]), np.abs(rel["vx"])
         rows = np.stack([rel[f] for f in self.features], axis=1)
         out[1 + np.asarray(filled)] = np.clip(rows, -1.0, 1.0)
         return out
+
+    def _lane_end(self, table: VehicleTable, rows: np.ndarray) -> np.ndarray:
+        """The ``lane_end`` feature of ``rows``: how far their lanes go on ahead of the ego, scaled."""
+        ahead = np.array([table.lane_end.get(int(lane), np.inf) for lane in table.lane[rows]], dtype=np.float64)
+        return np.clip(ahead / self.config.observation.lane_end_scale_m, 0.0, 1.0)
 
     def _bumper_gaps(self, dx: np.ndarray) -> np.ndarray:
         """Bumper-to-bumper distance along the road to each vehicle (front positions ``dx`` apart),

@@ -120,7 +120,7 @@ class ReferenceDriver:
         limit = self.b_safe_mandatory
         follower = snap.follower(target, ego.position, exclude=EGO_ID)
         leader = snap.leader(target, ego.position, exclude=EGO_ID)
-        if (leader is not None and snap.gap(ego, leader) <= 0) or (follower is not None and snap.gap(follower, ego) <= 0):
+        if leader is not None and snap.gap(ego, leader) <= 0 or follower is not None and snap.gap(follower, ego) <= 0:
             return False  # it does not fit
         if self.mobil.follow_accel(snap, follower, ego) < -limit:
             return False

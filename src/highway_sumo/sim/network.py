@@ -70,23 +70,7 @@ def network_sources(road: RoadConfig) -> dict[str, str]:
         f'speed="{road.speed_limit_mps:.2f}" width="{road.lane_width_m:.2f}"/>\n'
         "</edges>\n"
     )
-    netccfg = (
-        "<netconvertConfiguration>\n"
-        "    <input>\n"
-        f'        <node-files value="{NET_BASENAME}.nod.xml"/>\n'
-        f'        <edge-files value="{NET_BASENAME}.edg.xml"/>\n'
-        "    </input>\n"
-        "    <output>\n"
-        f'        <output-file value="{NET_BASENAME}.net.xml"/>\n'
-        "    </output>\n"
-        "    <junctions>\n"
-        '        <no-turnarounds value="true"/>\n'
-        "    </junctions>\n"
-        "    <report>\n"
-        '        <no-warnings value="true"/>\n'
-        "    </report>\n"
-        "</netconvertConfiguration>\n"
-    )
+    netccfg = road_networks.netconvert_config(NET_BASENAME)
     return {
         f"{NET_BASENAME}.nod.xml": nodes,
         f"{NET_BASENAME}.edg.xml": edges,
@@ -126,15 +110,17 @@ def routes_xml(config: EnvConfig) -> str:
     t = config.traffic
     low, high = t.desired_speed_mps or t.initial_speed_mps
     flows = "".join(
-        f'    <flow id="flow{k}" type="{TRAFFIC_TYPE}" begin="0" end="1000000" period="exp({f.vehicles_per_hour / 3600:.6g})" '
-        f'departLane="{f.depart_lane}" departSpeed="desired">\n'
+        f'    <flow id="flow{k}" type="{TRAFFIC_TYPE}" begin="0" end="1000000" '
+        f'period="exp({f.vehicles_per_hour / 3600:.6g})" departLane="{f.depart_lane}" departSpeed="desired">\n'
         f'        <route edges="{" ".join(f.route)}"/>\n'
         "    </flow>\n"
         for k, f in enumerate(t.flows)
     )
+    mean, spread = (low + high) / 2 / limit, (high - low) / limit / 12 ** 0.5
+    factor = f"normc({mean:.6g},{spread:.6g},{low / limit:.6g},{high / limit:.6g})"
     return (
         "<routes>\n"
-        f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" speedFactor="normc({(low + high) / 2 / limit:.6g},{(high - low) / limit / 12 ** 0.5:.6g},{low / limit:.6g},{high / limit:.6g})" '
+        f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" speedFactor="{factor}" '
         f'laneChangeModel="LC2013" color="0.2,0.7,0.3"/>\n'
         f"{ego}"
         f'    <route id="{EGO_ROUTE_ID}" edges="{" ".join(ego_route(config.road))}"/>\n'

@@ -59,9 +59,9 @@ class NetworkRoad:
         self.lanes_by_id: dict[str, RoadLane] = {}
         for eid, s in shift.items():
             edge = net.getEdge(eid)
-            n = edge.getLaneNumber()
+            lowest, highest = s - low, s - low + edge.getLaneNumber() - 1
             for lane in edge.getLanes():
-                self.lanes_by_id[lane.getID()] = RoadLane(s - low + lane.getIndex(), offset[eid], s - low, s - low + n - 1)
+                self.lanes_by_id[lane.getID()] = RoadLane(lowest + lane.getIndex(), offset[eid], lowest, highest)
         self._place_internal_lanes(net, shift, offset, low)
         self.lanes = max(r.highest for r in self.lanes_by_id.values()) + 1
         self.lane_spans: dict[int, list[tuple[float, float]]] = {}
@@ -75,7 +75,6 @@ class NetworkRoad:
         self._route_end_offset = {e: self.length - offset[e] for e in self.route}
         first = net.getEdge(self.route[0])
         self.first_edge_lanes = first.getLaneNumber()
-        self.edge_lane_counts = {e: net.getEdge(e).getLaneNumber() for e in shift}
 
     # ----------------------------------------------------------------------------- the map
     def _check_route(self, net) -> None:
@@ -172,9 +171,12 @@ class NetworkRoad:
     def position(self, v, vid: str) -> float:
         return self._where(v, vid).offset + v.getLanePosition(vid)
 
-    def edge_lane(self, v, vid: str) -> int:
+    def lane_from_right(self, v, vid: str) -> int:
+        """The lane counted from the rightmost lane of its edge that leads on along its route (-1: in an
+        acceleration lane right of it); an edge whose every lane ends counts from its rightmost."""
         where = self._where(v, vid)
-        return where.road_lane - where.lowest
+        through = [k for k, (end, _) in self.lane_ends(v, vid).items() if end == math.inf]
+        return where.road_lane - (min(through) if through else where.lowest)
 
     def lane_bounds(self, v, vid: str) -> tuple[int, int]:
         where = self._where(v, vid)

@@ -50,8 +50,9 @@ class StraightRoad:
     def position(self, v, vid: str) -> float:
         return v.getLanePosition(vid)
 
-    def edge_lane(self, v, vid: str) -> int:
-        """The lane counted on the vehicle's own edge from its rightmost (what the reward's lane term reads)."""
+    def lane_from_right(self, v, vid: str) -> int:
+        """The lane counted from the rightmost lane of the vehicle's edge that leads on along its route
+        (what the reward's lane term reads): here SUMO's lane index."""
         return v.getLaneIndex(vid)
 
     def lane_bounds(self, v, vid: str) -> tuple[int, int]:

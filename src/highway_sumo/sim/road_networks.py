@@ -47,6 +47,30 @@ def _shifted(a: str, b: str, lanes: int, shift: int) -> list[tuple[str, str, int
     return [(a, b, i, i + shift) for i in range(lanes) if i + shift >= 0]
 
 
+def netconvert_config(basename: str, inputs: tuple[str, ...] = (), processing: tuple[str, ...] = ()) -> str:
+    """netconvert's configuration: nodes, edges and the ``inputs`` named (``connection-files``) from
+    ``basename``'s files, the ``processing`` options switched on, no turnarounds, no warnings."""
+    files = {"node-files": "nod", "edge-files": "edg", "connection-files": "con"}
+    rows = "".join(f'        <{key} value="{basename}.{files[key]}.xml"/>\n'
+                   for key in ["node-files", "edge-files", *inputs])
+    options = "".join(f'        <{key} value="true"/>\n' for key in processing)
+    return (
+        "<netconvertConfiguration>\n"
+        f"    <input>\n{rows}    </input>\n"
+        "    <output>\n"
+        f'        <output-file value="{basename}.net.xml"/>\n'
+        "    </output>\n"
+        + (f"    <processing>\n{options}    </processing>\n" if options else "")
+        + "    <junctions>\n"
+        '        <no-turnarounds value="true"/>\n'
+        "    </junctions>\n"
+        "    <report>\n"
+        '        <no-warnings value="true"/>\n'
+        "    </report>\n"
+        "</netconvertConfiguration>\n"
+    )
+
+
 def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     """The nodes, edges, connections and netconvert configuration of ``road.network``, by file name."""
     n, w, length, at = road.lanes, road.lane_width_m, road.length_m, road.junction_at_m
@@ -55,7 +79,8 @@ def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     if road.network == "merge":
         end = at + road.auxiliary_lane_m
         ramp_start = at - road.ramp_length_m * 0.7
-        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0), ("r0", ramp_start, ramp_y - side)]
+        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0),
+                 ("r0", ramp_start, ramp_y - side)]
         edges = (_edge("main_in", "n0", "n1", n, road) + _edge("merge", "n1", "n2", n + 1, road)
                  + _edge("main_out", "n2", "n3", n, road)
                  + _edge("ramp", "r0", "n1", 1, road, f"{ramp_start:.2f},{ramp_y - side:.2f} "
@@ -69,7 +94,8 @@ def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     elif road.network == "exit":
         end = at + road.auxiliary_lane_m
         ramp_end = end + road.ramp_length_m * 0.7
-        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0), ("x1", ramp_end, ramp_y - side)]
+        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0),
+                 ("x1", ramp_end, ramp_y - side)]
         edges = (_edge("approach", "n0", "n1", n, road) + _edge("decel", "n1", "n2", n + 1, road)
                  + _edge("main_out", "n2", "n3", n, road)
                  + _edge("exit", "n2", "x1", 1, road, f"{end:.2f},{ramp_y:.2f} "
@@ -79,28 +105,7 @@ def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     else:
         raise ValueError(f"no built-in network {road.network!r} (built in: {', '.join(BUILT_IN)})")
     node_rows = "".join(f'    <node id="{i}" x="{x:.2f}" y="{y:.2f}"/>\n' for i, x, y in nodes)
-    netccfg = (
-        "<netconvertConfiguration>\n"
-        "    <input>\n"
-        f'        <node-files value="{basename}.nod.xml"/>\n'
-        f'        <edge-files value="{basename}.edg.xml"/>\n'
-        f'        <connection-files value="{basename}.con.xml"/>\n'
-        "    </input>\n"
-        "    <output>\n"
-        f'        <output-file value="{basename}.net.xml"/>\n'
-        "    </output>\n"
-        "    <processing>\n"
-        '        <no-internal-links value="true"/>\n'
-        '        <offset.disable-normalization value="true"/>\n'
-        "    </processing>\n"
-        "    <junctions>\n"
-        '        <no-turnarounds value="true"/>\n'
-        "    </junctions>\n"
-        "    <report>\n"
-        '        <no-warnings value="true"/>\n'
-        "    </report>\n"
-        "</netconvertConfiguration>\n"
-    )
+    netccfg = netconvert_config(basename, ("connection-files",), ("no-internal-links", "offset.disable-normalization"))
     return {
         f"{basename}.nod.xml": f"<nodes>\n{node_rows}</nodes>\n",
         f"{basename}.edg.xml": f"<edges>\n{edges}</edges>\n",

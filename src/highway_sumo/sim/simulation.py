@@ -66,6 +66,9 @@ class VehicleTable:
     vx: np.ndarray
     vy: np.ndarray
     lane: np.ndarray
+    # a network's: for each road lane of the ego's edge, how far ahead of the ego it goes on along the
+    # ego's route (a lane not listed: as far as the route, or not beside the ego)
+    lane_end: dict[int, float] = field(default_factory=dict)
 
     def _ego_leader(self) -> int | None:
         """The row of the nearest vehicle ahead of the ego in its lane (None: nobody)."""
@@ -231,9 +234,10 @@ class HighwaySimulation:
         self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
         # SUMO lets it in where its checks pass; the cars taken off are gone from the next step on, and the
         # flows go on entering behind it meanwhile.
+        start_lane, clearance = f"{first}_{lane}", cfg.ego.start_clearance_m
         for _ in range(round(ENTRY_WAIT_S / self.dt)):
             for vid in v.getIDList():
-                if v.getLaneID(vid) == f"{first}_{lane}" and abs(v.getLanePosition(vid) - front) < cfg.ego.start_clearance_m:
+                if v.getLaneID(vid) == start_lane and abs(v.getLanePosition(vid) - front) < clearance:
                     v.remove(vid)
             self.traci.simulationStep()
             if EGO_ID in v.getIDList():
@@ -271,9 +275,10 @@ class HighwaySimulation:
         """The ego's road lane (0 = the road's rightmost)."""
         return self.road.lane(self.traci.vehicle, EGO_ID)
 
-    def ego_edge_lane(self) -> int:
-        """The ego's lane counted on its own edge from the rightmost (the reward's lane term)."""
-        return self.road.edge_lane(self.traci.vehicle, EGO_ID)
+    def ego_lane_from_right(self) -> int:
+        """The ego's lane counted from the rightmost lane of its edge that leads on along its route (the
+        reward's lane term; on the straight road SUMO's lane index)."""
+        return self.road.lane_from_right(self.traci.vehicle, EGO_ID)
 
     def ego_lane_bounds(self) -> tuple[int, int]:
         """The lowest and highest road lane where the ego is now."""
@@ -318,11 +323,13 @@ class HighwaySimulation:
     def vehicle_table(self) -> VehicleTable:
         v = self.traci.vehicle
         ids, x, lateral, lane = self.road.columns(v, [EGO_ID] + [vid for vid in v.getIDList() if vid != EGO_ID])
+        ends = ({k: end for k, (end, _) in self.road.lane_ends(v, EGO_ID).items() if end < math.inf}
+                if self.road.is_network else {})
         return VehicleTable(
             ids=ids, x=x, lateral=lateral,
             vx=np.array([v.getSpeed(vid) for vid in ids]),
             vy=np.array([v.getLateralSpeed(vid) for vid in ids]),
-            lane=lane,
+            lane=lane, lane_end=ends,
         )
 
     # ----------------------------------------------------------------------------- control
