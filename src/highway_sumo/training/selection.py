@@ -147,6 +147,7 @@ def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float
             break
     table = pd.DataFrame(rows)
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
+            "stranded": int(table["stranded"].sum()),  # a network's: ended at a lane's end off the route
             "normalised_return": float(table["normalised_return"].mean()),
             "distance": float(table["distance"].mean()), "lane_changes": float(table["lane_changes"].mean()),
             "stopped": len(table) < len(seeds)}
