@@ -15,6 +15,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
     ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
     ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
     ("soak.py", ["--resets", "4", "--every", "2"]),
+    ("peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
 ])
 def test_script_runs(script, args):
     proc = subprocess.run([sys.executable, str(SCRIPTS / script), *args], capture_output=True, text=True, timeout=300)
@@ -78,3 +79,15 @@ def test_bench_recipe_times_each_stage(agent_yaml, tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "training" in proc.stdout and "model selection" in proc.stdout and "peak RSS" in proc.stdout
     assert (tmp_path / "run" / "model_validation.json").exists()
+
+
+def test_network_table(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "networks"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "network_table.py"), "--policy", "reference", "--network", "exit",
+                           "--episodes", "2", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    table = pd.read_csv(out / "networks.csv")
+    assert table[["policy", "network", "episodes", "arrived"]].values.tolist() == [["reference", "exit", 2, 2]]
+    assert (out / "reference" / "exit" / "episodes.csv").exists() and "| reference | exit |" in proc.stdout
