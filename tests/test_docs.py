@@ -3,7 +3,8 @@
 - ``highway-sumo ...`` lines are parsed by the command line's own parser (placeholders such as
   ``[--seed S]`` are dropped and ``a|b`` alternatives take the first), and the shipped config names
   they use must exist;
-- ``python scripts/X.py`` lines name a script that exists and flags its ``--help`` lists;
+- ``python scripts/X.py`` lines name a script that exists and flags its ``--help`` lists (those after a
+  ``--`` belong to the command the script wraps);
 - the install-and-test line is the one CI runs (``.ci/run``);
 - the fcdReplay lines find SUMO's script where they say;
 - Python blocks run, in a fresh process in an empty folder (a block that defines test functions
@@ -85,7 +86,8 @@ def test_script_lines_name_scripts_and_flags_that_exist():
         words = _as_invoked(line)
         script = REPO / words[1]
         assert script.exists(), f"{page}: {words[1]} does not exist"
-        flags = [w for w in words[2:] if w.startswith("--")]
+        own = words[2:words.index("--")] if "--" in words else words[2:]  # after "--": a wrapped command's
+        flags = [w for w in own if w.startswith("--")]
         if flags:
             helped = subprocess.run([sys.executable, str(script), "--help"], capture_output=True, text=True,
                                     timeout=120, cwd=REPO)

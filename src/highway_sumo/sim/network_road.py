@@ -62,7 +62,7 @@ class NetworkRoad:
             lowest, highest = s - low, s - low + edge.getLaneNumber() - 1
             for lane in edge.getLanes():
                 self.lanes_by_id[lane.getID()] = RoadLane(lowest + lane.getIndex(), offset[eid], lowest, highest)
-        self._place_internal_lanes(net, shift, offset, low)
+        self._place_internal_lanes(net, offset)
         self.lanes = max(r.highest for r in self.lanes_by_id.values()) + 1
         self.lane_spans: dict[int, list[tuple[float, float]]] = {}
         for eid in shift:
@@ -125,11 +125,11 @@ class NetworkRoad:
                 queue.append(oid)
         return shift, offset
 
-    def _place_internal_lanes(self, net, shift: dict[str, int], offset: dict[str, float], low: int) -> None:
-        """An internal junction lane continues the lane it comes from."""
-        for eid in shift:
+    def _place_internal_lanes(self, net, offset: dict[str, float]) -> None:
+        """An internal junction lane continues the lane it comes from (``offset``: each placed edge's start)."""
+        for eid in offset:
             edge = net.getEdge(eid)
-            for target, conns in edge.getOutgoing().items():
+            for conns in edge.getOutgoing().values():
                 for c in conns:
                     via = c.getViaLaneID()
                     if via and via not in self.lanes_by_id:
