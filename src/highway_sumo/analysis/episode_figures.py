@@ -84,7 +84,7 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
     from PIL import Image, ImageDraw
     from tqdm import tqdm
 
-    times = np.unique(fcd["time"].to_numpy())
+    times = np.unique(fcd.loc[fcd["id"] == EGO_ID, "time"].to_numpy())  # a network's warm-up has no ego yet
     period = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
     stride = max(1, round(1.0 / (fps * period)))  # real time at `fps` frames a second
     stride = max(stride, math.ceil(len(times) / MAX_FRAMES))  # bounded memory and time: longer plays faster
