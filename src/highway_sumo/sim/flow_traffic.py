@@ -3,8 +3,8 @@
 The flows of ``traffic.flows`` (and a user's ``traffic.routes_file``) enter where SUMO finds room,
 drive by SUMO's IDM with the ``idm`` parameters, draw their desired speeds from SUMO's seed and
 change lanes by SUMO's LC2013, which plans the strategic changes a merge, a lane drop or an exit
-needs (our MOBIL decides only discretionary changes on parallel lanes: it would never leave an
-ending lane). Before the ego enters, the traffic runs ``warmup_s`` alone, so that the ego meets a
+needs (our MOBIL, which drives the straight road's traffic, has no strategic term: it would never
+leave an ending lane). Before the ego enters, the traffic runs ``warmup_s`` alone, so that the ego meets a
 road in its steady state, not an empty one.
 """
 
