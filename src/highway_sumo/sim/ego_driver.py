@@ -116,15 +116,8 @@ class ReferenceDriver:
         """MOBIL's safety criterion (3) with the mandatory change's limit, for the new follower and for the
         ego itself behind its new leader: a strategic change has no incentive term to keep it from cutting
         in behind a slower car."""
-        ego = snap.by_id[EGO_ID]
         limit = self.b_safe_mandatory
-        follower = snap.follower(target, ego.position, exclude=EGO_ID)
-        leader = snap.leader(target, ego.position, exclude=EGO_ID)
-        if leader is not None and snap.gap(ego, leader) <= 0 or follower is not None and snap.gap(follower, ego) <= 0:
-            return False  # it does not fit
-        if self.mobil.follow_accel(snap, follower, ego) < -limit:
-            return False
-        return self.mobil.follow_accel(snap, ego, leader) >= -limit
+        return self.mobil.is_safe(snap, EGO_ID, target, limit) and not self.mobil.brakes_behind(snap, EGO_ID, target, limit)
 
 
 class CompetentDriver:

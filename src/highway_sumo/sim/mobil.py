@@ -28,22 +28,30 @@ class Mobil:
         return self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, leader), leader.speed)
 
     def _safe_accel(self, snap: TrafficSnapshot, c: VehicleState, new_leader: VehicleState | None,
-                    new_follower: VehicleState | None) -> float | None:
+                    new_follower: VehicleState | None, b_safe: float | None = None) -> float | None:
         """Safety (3): the new follower's IDM acceleration behind ``c``, or None where ``c`` does not
-        fit in the gap or that follower would brake harder than b_safe."""
+        fit in the gap or that follower would brake harder than ``b_safe`` (default mobil.b_safe)."""
         if new_leader is not None and snap.gap(c, new_leader) <= 0:
             return None
         if new_follower is not None and snap.gap(new_follower, c) <= 0:
             return None
         a_n_new = self.follow_accel(snap, new_follower, c)
-        return None if a_n_new < -self.b_safe else a_n_new
+        return None if a_n_new < -(self.b_safe if b_safe is None else b_safe) else a_n_new
 
-    def is_safe(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> bool:
-        """Whether safety (3) allows ``vid`` to move to ``target_lane`` now."""
+    def is_safe(self, snap: TrafficSnapshot, vid: str, target_lane: int, b_safe: float | None = None) -> bool:
+        """Whether safety (3) allows ``vid`` to move to ``target_lane`` now (with ``b_safe`` instead of
+        mobil.b_safe where given: a mandatory change's limit)."""
         c = snap.by_id[vid]
         new_leader = snap.leader(target_lane, c.position, exclude=vid)
         new_follower = snap.follower(target_lane, c.position, exclude=vid)
-        return self._safe_accel(snap, c, new_leader, new_follower) is not None
+        return self._safe_accel(snap, c, new_leader, new_follower, b_safe) is not None
+
+    def brakes_behind(self, snap: TrafficSnapshot, vid: str, target_lane: int, b_safe: float | None = None) -> bool:
+        """Whether ``vid`` itself would brake harder than ``b_safe`` (default mobil.b_safe) behind its new
+        leader in ``target_lane``."""
+        c = snap.by_id[vid]
+        limit = self.b_safe if b_safe is None else b_safe
+        return self.follow_accel(snap, c, snap.leader(target_lane, c.position, exclude=vid)) < -limit
 
     def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
         """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""

@@ -309,10 +309,7 @@ class HighwaySimulation:
         low, high = self.ego_lane_bounds()
         targets = [t for t in (ego.lane - 1, ego.lane + 1) if low <= t <= high]
         refused = frozenset(t for t in targets if not self.mobil.is_safe(snap, EGO_ID, t))
-        ego_brakes = frozenset(
-            t for t in targets
-            if self.mobil.follow_accel(snap, ego, snap.leader(t, ego.position, exclude=EGO_ID)) < -self.mobil.b_safe
-        )
+        ego_brakes = frozenset(t for t in targets if self.mobil.brakes_behind(snap, EGO_ID, t))
         return refused, refused | ego_brakes
 
     def snapshot(self) -> TrafficSnapshot:
