@@ -47,6 +47,17 @@ def _shifted(a: str, b: str, lanes: int, shift: int) -> list[tuple[str, str, int
     return [(a, b, i, i + shift) for i in range(lanes) if i + shift >= 0]
 
 
+def _widened_main_road(road: RoadConfig, names: tuple[str, str, str]) -> tuple[list[tuple[str, float, float]], str]:
+    """The main road's nodes n0..n3 and its three edges ``names``, the middle one (from junction_at_m,
+    auxiliary_lane_m long) with the extra lane on the right: the merge's and the exit's common part."""
+    end = road.junction_at_m + road.auxiliary_lane_m
+    nodes = [("n0", 0.0, 0.0), ("n1", road.junction_at_m, 0.0), ("n2", end, 0.0), ("n3", road.length_m, 0.0)]
+    first, middle, last = names
+    edges = (_edge(first, "n0", "n1", road.lanes, road) + _edge(middle, "n1", "n2", road.lanes + 1, road)
+             + _edge(last, "n2", "n3", road.lanes, road))
+    return nodes, edges
+
+
 def netconvert_config(basename: str, inputs: tuple[str, ...] = (), processing: tuple[str, ...] = ()) -> str:
     """netconvert's configuration: nodes, edges and the ``inputs`` named (``connection-files``) from
     ``basename``'s files, the ``processing`` options switched on, no turnarounds, no warnings."""
@@ -77,14 +88,11 @@ def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     ramp_y = -n * w  # the ramp's line: its lane's centre lines up with the extra lane's
     side = 25.0  # how far to the side a ramp's far end lies
     if road.network == "merge":
-        end = at + road.auxiliary_lane_m
         ramp_start = at - road.ramp_length_m * 0.7
-        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0),
-                 ("r0", ramp_start, ramp_y - side)]
-        edges = (_edge("main_in", "n0", "n1", n, road) + _edge("merge", "n1", "n2", n + 1, road)
-                 + _edge("main_out", "n2", "n3", n, road)
-                 + _edge("ramp", "r0", "n1", 1, road, f"{ramp_start:.2f},{ramp_y - side:.2f} "
-                         f"{at - road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {at:.2f},{ramp_y:.2f}"))
+        nodes, edges = _widened_main_road(road, ("main_in", "merge", "main_out"))
+        nodes.append(("r0", ramp_start, ramp_y - side))
+        edges += _edge("ramp", "r0", "n1", 1, road, f"{ramp_start:.2f},{ramp_y - side:.2f} "
+                       f"{at - road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {at:.2f},{ramp_y:.2f}")
         connections = (_shifted("main_in", "merge", n, 1) + [("ramp", "merge", 0, 0)]
                        + _shifted("merge", "main_out", n + 1, -1))
     elif road.network == "lane_drop":
@@ -94,12 +102,10 @@ def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     elif road.network == "exit":
         end = at + road.auxiliary_lane_m
         ramp_end = end + road.ramp_length_m * 0.7
-        nodes = [("n0", 0.0, 0.0), ("n1", at, 0.0), ("n2", end, 0.0), ("n3", length, 0.0),
-                 ("x1", ramp_end, ramp_y - side)]
-        edges = (_edge("approach", "n0", "n1", n, road) + _edge("decel", "n1", "n2", n + 1, road)
-                 + _edge("main_out", "n2", "n3", n, road)
-                 + _edge("exit", "n2", "x1", 1, road, f"{end:.2f},{ramp_y:.2f} "
-                         f"{end + road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {ramp_end:.2f},{ramp_y - side:.2f}"))
+        nodes, edges = _widened_main_road(road, ("approach", "decel", "main_out"))
+        nodes.append(("x1", ramp_end, ramp_y - side))
+        edges += _edge("exit", "n2", "x1", 1, road, f"{end:.2f},{ramp_y:.2f} "
+                       f"{end + road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {ramp_end:.2f},{ramp_y - side:.2f}")
         connections = (_shifted("approach", "decel", n, 1) + _shifted("decel", "main_out", n + 1, -1)
                        + [("decel", "exit", 0, 0)])
     else:
