@@ -139,11 +139,13 @@ def _record(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, se
 
 def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf) -> dict:
     """A policy's scores over the greedy episodes of ``seeds``; it stops once it has collided more often
-    than ``stop_above`` (``stopped``: true, the scores of the episodes it drove)."""
-    rows = []
+    than both ``stop_above`` and the shared hopeless bound (``stopped``: true, the scores of the episodes
+    it drove)."""
+    rows, collisions = [], 0
     for seed in seeds:
         rows.append(run_episode(env, act, seed)[0])
-        if sum(r["collision"] for r in rows) > max(stop_above, _hopeless_bound.value):
+        collisions += rows[-1]["collision"]
+        if collisions > max(stop_above, _hopeless_bound.value):
             break
     table = pd.DataFrame(rows)
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
