@@ -129,8 +129,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
         self._forced_braking_excess = 0.0
-        self._read_unsafe_lanes()
-        obs = self.observer.observe(sim.vehicle_table(), sim.ego_start, self._speed_index())
+        with sim.one_read_per_instant():
+            self._read_unsafe_lanes()
+            obs = self.observer.observe(sim.vehicle_table(), sim.ego_start, self._speed_index())
         return obs, self._info(None, AdvanceResult(), None)
 
     def step(self, action):
@@ -158,29 +159,30 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         if executed is None:
             executed = self._reference_action(result, speed_before, sim.ego_speed())
 
-        speed = sim.ego_speed()
-        table = sim.vehicle_table()
-        terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_lane_from_right())
-        reward = self.reward_model.step_reward(terms)
-        shaping = 0.0
-        if self.reward_model.shaped:
-            length = self.config.vehicle.length_m
-            started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
-            unsafe = started and self.upper.lane in risky_lanes  # the lane it set out for
-            growth = 0.0
-            if self.reward_model.needs_safety_measures:
-                excess = self.reward_model.forced_braking_excess(sim.safety.record.forced_braking_mps2)
-                growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
-            shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
-                                                        started, unsafe, table.ego_time_to_collision(length), growth)
-            reward -= shaping
-        remaining = self.config.simulation.max_policy_steps - self._policy_steps
-        arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
-        terminated = result.collision is not None or result.arrived or result.stranded
-        truncated = not terminated and remaining <= 0
-        self._running = not (terminated or truncated)
-        self._read_unsafe_lanes()
-        obs = self.observer.observe(table, sim.ego_start, self._speed_index())
+        with sim.one_read_per_instant():  # the table and the unsafe lanes' snapshot: one read of SUMO
+            speed = sim.ego_speed()
+            table = sim.vehicle_table()
+            terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_lane_from_right())
+            reward = self.reward_model.step_reward(terms)
+            shaping = 0.0
+            if self.reward_model.shaped:
+                length = self.config.vehicle.length_m
+                started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
+                unsafe = started and self.upper.lane in risky_lanes  # the lane it set out for
+                growth = 0.0
+                if self.reward_model.needs_safety_measures:
+                    excess = self.reward_model.forced_braking_excess(sim.safety.record.forced_braking_mps2)
+                    growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
+                shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
+                                                            started, unsafe, table.ego_time_to_collision(length), growth)
+                reward -= shaping
+            remaining = self.config.simulation.max_policy_steps - self._policy_steps
+            arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
+            terminated = result.collision is not None or result.arrived or result.stranded
+            truncated = not terminated and remaining <= 0
+            self._running = not (terminated or truncated)
+            self._read_unsafe_lanes()
+            obs = self.observer.observe(table, sim.ego_start, self._speed_index())
         info = self._info(executed, result, terms, arrival_bonus, shaping)
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 

@@ -73,20 +73,20 @@ class Observer:
             return out
         idx = np.asarray([slots[k] for k in filled])
         dx = table.x[idx] - table.x[0]
-        gaps = self._bumper_gaps(dx)
-        rel = {
-            "presence": np.ones(len(idx)),
-            "x": dx / obs.x_scale_m,
-            "y": (table.lateral[idx] - table.lateral[0]) / self.width,
-            "vx": (table.vx[idx] - table.vx[0]) / obs.v_scale_mps,
-            "vy": (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
-            "gap": gaps / obs.gap_scale_m,
-            "closing_rate": self._closing_rates(dx, gaps, table.vx[idx] - table.vx[0]) * obs.closing_rate_scale_s,
-            "lane_end": self._lane_end(table, idx) if "lane_end" in self.features else 0.0,
+        dvx = table.vx[idx] - table.vx[0]
+        gaps = self._bumper_gaps(dx) if {"gap", "closing_rate"} & set(self.features) else None
+        x_sign = np.abs if obs.absolute_differences else (lambda a: a)  # the paper's |dx| and |dv| (eq. 25-26)
+        rel = {  # each computed only where the observation has it
+            "presence": lambda: np.ones(len(idx)),
+            "x": lambda: x_sign(dx / obs.x_scale_m),
+            "y": lambda: (table.lateral[idx] - table.lateral[0]) / self.width,
+            "vx": lambda: x_sign(dvx / obs.v_scale_mps),
+            "vy": lambda: (table.vy[idx] - table.vy[0]) / obs.v_scale_mps,
+            "gap": lambda: gaps / obs.gap_scale_m,
+            "closing_rate": lambda: self._closing_rates(dx, gaps, dvx) * obs.closing_rate_scale_s,
+            "lane_end": lambda: self._lane_end(table, idx),
         }
-        if obs.absolute_differences:
-            rel["x"], rel["vx"] = np.abs(rel["x"]), np.abs(rel["vx"])
-        rows = np.stack([rel[f] for f in self.features], axis=1)
+        rows = np.stack([rel[f]() for f in self.features], axis=1)
         out[1 + np.asarray(filled)] = np.clip(rows, -1.0, 1.0)
         return out
 
@@ -110,23 +110,24 @@ class Observer:
 
     def _nearest(self, table: VehicleTable) -> list[int | None]:
         """Row indices of the N nearest vehicles by |dx| (ties by id), nearest first."""
-        dx = table.x[1:] - table.x[0]
-        seen = np.flatnonzero(np.abs(dx) <= self.config.observation.perception_m)
+        distance = np.abs(table.x[1:] - table.x[0])
+        seen = np.flatnonzero(distance <= self.config.observation.perception_m)
         ids = table.ids[1:]
-        return [int(i) + 1 for i in sorted(seen, key=lambda i: (abs(dx[i]), ids[i]))[: self.config.observation.vehicles]]
+        nearest = sorted((d, ids[i], i) for d, i in zip(distance[seen].tolist(), seen.tolist()))
+        return [i + 1 for _, _, i in nearest[: self.config.observation.vehicles]]
 
     def _lane_slots(self, table: VehicleTable) -> list[int | None]:
-        """Row indices of leader and follower in the left, own and right lanes (None where empty)."""
-        dx = table.x[1:] - table.x[0]
-        near = np.abs(dx) <= self.config.observation.perception_m
-        slots: list[int | None] = []
-        for offset in (1, 0, -1):
-            in_lane = near & (table.lane[1:] == table.lane[0] + offset)
-            for ahead in (True, False):
-                mask = in_lane & ((dx >= 0) if ahead else (dx < 0))
-                cand = np.flatnonzero(mask)
-                slots.append(int(cand[np.argmin(np.abs(dx[cand]))]) + 1 if len(cand) else None)
-        return slots
+        """Row indices of leader and follower in the left, own and right lanes (None where empty): in each,
+        the nearest by |dx| (the first row of equals), within perception_m."""
+        perception, ego_x, ego_lane = self.config.observation.perception_m, table.x[0], table.lane[0]
+        slot_of = {(1, True): 0, (1, False): 1, (0, True): 2, (0, False): 3, (-1, True): 4, (-1, False): 5}
+        best: list[int | None] = [None] * LANE_SLOTS
+        nearest = [np.inf] * LANE_SLOTS
+        for row, (dx, offset) in enumerate(zip((table.x[1:] - ego_x).tolist(), (table.lane[1:] - ego_lane).tolist()), 1):
+            slot = slot_of.get((offset, dx >= 0))
+            if slot is not None and abs(dx) <= perception and abs(dx) < nearest[slot]:
+                best[slot], nearest[slot] = row, abs(dx)
+        return best
 
 
 def make_observer(config: EnvConfig, road=None):

@@ -24,18 +24,20 @@ class Idm:
         self.min_gap = config.min_gap_m
         self.two_sqrt_ab = 2.0 * math.sqrt(idm.a_max * idm.b)
 
+    # MOBIL evaluates these ~100 times a policy step: conditional expressions instead of max(), which
+    # pick the same value (max(a, b) is b only where b > a) without a call.
     def desired_gap(self, speed: float, leader_speed: float) -> float:
         """d_tar of eq. (2), bumper to bumper."""
         dynamic = speed * self.time_headway + speed * (speed - leader_speed) / self.two_sqrt_ab
-        return self.min_gap + max(0.0, dynamic)
+        return self.min_gap + (dynamic if dynamic > 0.0 else 0.0)
 
     def acceleration(self, speed: float, desired_speed: float, gap: float = FREE_ROAD_GAP,
                      leader_speed: float = 0.0) -> float:
         """Eq. (1): a = a_max [1 - (v / v_tar)^delta - (d_tar / gap)^2]."""
-        free = (speed / max(desired_speed, 1e-9)) ** self.delta
+        free = (speed / (1e-9 if 1e-9 > desired_speed else desired_speed)) ** self.delta
         if gap >= FREE_ROAD_GAP:
             return self.a_max * (1.0 - free)
-        gap = max(gap, 1e-6)
+        gap = 1e-6 if 1e-6 > gap else gap
         return self.a_max * (1.0 - free - (self.desired_gap(speed, leader_speed) / gap) ** 2)
 
     def gap_for_acceleration(self, speed: float, desired_speed: float, leader_speed: float, accel: float) -> float:

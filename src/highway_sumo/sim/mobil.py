@@ -25,7 +25,8 @@ class Mobil:
             return 0.0
         if leader is None:
             return self.idm.acceleration(follower.speed, follower.desired_speed)
-        return self.idm.acceleration(follower.speed, follower.desired_speed, snap.gap(follower, leader), leader.speed)
+        gap = leader.position - snap.vehicle_length - follower.position  # snap.gap, without the call
+        return self.idm.acceleration(follower.speed, follower.desired_speed, gap, leader.speed)
 
     def _safe_accel(self, snap: TrafficSnapshot, c: VehicleState, new_leader: VehicleState | None,
                     new_follower: VehicleState | None, b_safe: float | None = None) -> float | None:
@@ -53,28 +54,41 @@ class Mobil:
         limit = self.b_safe if b_safe is None else b_safe
         return self.follow_accel(snap, c, snap.leader(target_lane, c.position, exclude=vid)) < -limit
 
-    def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
-        """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""
-        c = snap.by_id[vid]
-        new_leader = snap.leader(target_lane, c.position, exclude=vid)
-        new_follower = snap.follower(target_lane, c.position, exclude=vid)
+    def _own_lane(self, snap: TrafficSnapshot, c: VehicleState) -> tuple[float, float, float]:
+        """What the incentive reads of ``c``'s own lane, the same for either target: c's acceleration behind
+        its leader there, and its old follower's behind that leader and behind c."""
+        old_leader = snap.leader(c.lane, c.position, exclude=c.id)
+        old_follower = snap.follower(c.lane, c.position, exclude=c.id)
+        return (self.follow_accel(snap, c, old_leader), self.follow_accel(snap, old_follower, old_leader),
+                self.follow_accel(snap, old_follower, c))
+
+    def _incentive(self, snap: TrafficSnapshot, c: VehicleState, target_lane: int,
+                   own_lane: list[tuple[float, float, float]]) -> float | None:
+        """:meth:`incentive`; ``own_lane`` holds :meth:`_own_lane` once computed (empty before)."""
+        new_leader = snap.leader(target_lane, c.position, exclude=c.id)
+        new_follower = snap.follower(target_lane, c.position, exclude=c.id)
         a_n_new = self._safe_accel(snap, c, new_leader, new_follower)
         if a_n_new is None:
             return None
-        old_leader = snap.leader(c.lane, c.position, exclude=vid)
-        old_follower = snap.follower(c.lane, c.position, exclude=vid)
-        gain_self = self.follow_accel(snap, c, new_leader) - self.follow_accel(snap, c, old_leader)
+        if not own_lane:
+            own_lane.append(self._own_lane(snap, c))
+        a_c_old, a_o_new, a_o_old = own_lane[0]
+        gain_self = self.follow_accel(snap, c, new_leader) - a_c_old
         gain_new = a_n_new - self.follow_accel(snap, new_follower, new_leader)
-        gain_old = self.follow_accel(snap, old_follower, old_leader) - self.follow_accel(snap, old_follower, c)
+        gain_old = a_o_new - a_o_old
         return gain_self + self.politeness * (gain_new + gain_old)
+
+    def incentive(self, snap: TrafficSnapshot, vid: str, target_lane: int) -> float | None:
+        """The incentive (4) of moving ``vid`` to ``target_lane``, or None where safety (3) forbids it."""
+        return self._incentive(snap, snap.by_id[vid], target_lane, [])
 
     def decide(self, snap: TrafficSnapshot, vid: str) -> int | None:
         """The lane MOBIL sends ``vid`` to, or None to stay."""
-        lane = snap.by_id[vid].lane
-        best, best_gain = None, self.a_threshold
-        for target in (lane + 1, lane - 1):
+        c = snap.by_id[vid]
+        best, best_gain, own_lane = None, self.a_threshold, []
+        for target in (c.lane + 1, c.lane - 1):
             if 0 <= target < snap.lanes:
-                gain = self.incentive(snap, vid, target)
+                gain = self._incentive(snap, c, target, own_lane)
                 if gain is not None and gain > best_gain:
                     best, best_gain = target, gain
         return best

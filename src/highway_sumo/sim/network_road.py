@@ -23,11 +23,11 @@ from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import sumolib
 
 from highway_sumo.errors import ConfigError
-from highway_sumo.sim.snapshot import VehicleState
+from highway_sumo.sim.road_frame import VehicleReads
+from highway_sumo.sim.session import FastCalls
 
 MAX_PLACED_M = 3000.0  # edges farther than this before or beyond the route are not on the road
 
@@ -75,6 +75,7 @@ class NetworkRoad:
         self._route_end_offset = {e: self.length - offset[e] for e in self.route}
         first = net.getEdge(self.route[0])
         self.first_edge_lanes = first.getLaneNumber()
+        self._calls = FastCalls()
 
     # ----------------------------------------------------------------------------- the map
     def _check_route(self, net) -> None:
@@ -141,29 +142,27 @@ class NetworkRoad:
     def _where(self, v, vid: str) -> RoadLane | None:
         return self.lanes_by_id.get(v.getLaneID(vid))
 
-    def states(self, v, desired_speed: dict[str, float]) -> list[VehicleState]:
-        """Every vehicle on the road; a car's desired speed is SUMO's (its speed factor times the lane's
-        limit), the ego's ``desired_speed``'s."""
-        out = []
-        for vid in v.getIDList():
-            where = self._where(v, vid)
+    def read(self, v) -> VehicleReads:
+        """Every vehicle on the road: its road lane, road position and speed."""
+        id_list, lane_id, position, speed = self._calls(v, "getIDList", "getLaneID", "getLanePosition", "getSpeed")
+        out = VehicleReads([], [], [], [])
+        for vid in id_list():
+            where = self.lanes_by_id.get(lane_id(vid))
             if where is not None:
-                desired = desired_speed[vid] if vid in desired_speed else v.getAllowedSpeed(vid)
-                out.append(VehicleState(vid, where.road_lane, where.offset + v.getLanePosition(vid), v.getSpeed(vid),
-                                        desired))
+                out.ids.append(vid)
+                out.lane.append(where.road_lane)
+                out.position.append(where.offset + position(vid))
+                out.speed.append(speed(vid))
         return out
 
-    def columns(self, v, ids: list[str]) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
-        kept, x, lateral, lane = [], [], [], []
-        for vid in ids:
-            where = self._where(v, vid)
-            if where is None:
-                continue
-            kept.append(vid)
-            x.append(where.offset + v.getLanePosition(vid))
-            lateral.append(where.road_lane * self.lane_width + v.getLateralLanePosition(vid))
-            lane.append(where.road_lane)
-        return kept, np.array(x, dtype=np.float64), np.array(lateral, dtype=np.float64), np.array(lane, dtype=np.int64)
+    def desired_speeds(self, v, ids: list[str], desired_speed: dict[str, float]) -> list[float]:
+        """A car's desired speed is SUMO's (its speed factor times the lane's limit), the ego's
+        ``desired_speed``'s."""
+        return [desired_speed[i] if i in desired_speed else v.getAllowedSpeed(i) for i in ids]
+
+    def lateral(self, v, reads: VehicleReads) -> list[float]:
+        """Each vehicle's lateral position from the centre of road lane 0, positive to the left."""
+        return [lane * self.lane_width + v.getLateralLanePosition(vid) for vid, lane in zip(reads.ids, reads.lane)]
 
     def lane(self, v, vid: str) -> int:
         return self._where(v, vid).road_lane

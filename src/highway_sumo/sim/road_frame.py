@@ -10,11 +10,22 @@ highway, where both are SUMO's own lane position and lane index. The road of a n
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.sim.snapshot import VehicleState
+from highway_sumo.sim.session import FastCalls
+
+
+class VehicleReads(NamedTuple):
+    """Every vehicle on the road at one instant, in SUMO's order (``vehicle.getIDList``): what the traffic
+    snapshots and the vehicle table of that instant are built from, read from SUMO once."""
+
+    ids: list[str]
+    lane: list[int]  # road lanes
+    position: list[float]  # road positions of the front bumpers
+    speed: list[float]
 
 
 class StraightRoad:
@@ -31,18 +42,22 @@ class StraightRoad:
         # road lane -> the stretches of road position where it exists (what the grid's on_road layer and
         # the rendered frame show)
         self.lane_spans = {k: [(0.0, self.length)] for k in range(self.lanes)}
+        self._calls = FastCalls()
 
-    def states(self, v, desired_speed: dict[str, float]) -> list[VehicleState]:
-        """Every vehicle's lane, position, speed and desired speed (``v``: libsumo's vehicle domain)."""
-        return [VehicleState(vid, v.getLaneIndex(vid), v.getLanePosition(vid), v.getSpeed(vid), desired_speed[vid])
-                for vid in v.getIDList()]
+    def read(self, v) -> VehicleReads:
+        """Every vehicle's road lane, position and speed (``v``: libsumo's or TraCI's vehicle domain)."""
+        id_list, lane, position, speed = self._calls(v, "getIDList", "getLaneIndex", "getLanePosition", "getSpeed")
+        ids = list(id_list())
+        return VehicleReads(ids, [lane(i) for i in ids], [position(i) for i in ids], [speed(i) for i in ids])
 
-    def columns(self, v, ids: list[str]) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
-        """The ``ids`` on the road, their positions, lateral positions (from the centre of road lane 0,
-        positive to the left) and road lanes."""
-        pos = np.array([v.getPosition(vid) for vid in ids], dtype=np.float64).reshape(-1, 2)
-        return (ids, np.array([v.getLanePosition(vid) for vid in ids]), pos[:, 1] - self._lane0_y,
-                np.array([v.getLaneIndex(vid) for vid in ids]))
+    def desired_speeds(self, v, ids: list[str], desired_speed: dict[str, float]) -> list[float]:
+        """The desired speeds of ``ids`` (``desired_speed``: the ones the simulation set)."""
+        return [desired_speed[i] for i in ids]
+
+    def lateral(self, v, reads: VehicleReads) -> list[float]:
+        """Each vehicle's lateral position from the centre of road lane 0, positive to the left."""
+        (position,) = self._calls(v, "getPosition")
+        return [position(i)[1] - self._lane0_y for i in reads.ids]
 
     def lane(self, v, vid: str) -> int:
         return v.getLaneIndex(vid)

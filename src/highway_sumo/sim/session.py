@@ -37,6 +37,33 @@ def import_libsumo() -> ModuleType:
     return libsumo
 
 
+def fast_calls(domain: Any, *names: str) -> tuple[Any, ...]:
+    """``domain``'s functions ``names`` (``vehicle``'s "getSpeed", ...) for the loops that call them at every
+    step: libsumo's own C functions where ``domain`` is libsumo's, whose Python wrappers add a frame to each
+    call (a third of a read's time), else the domain's methods as they are (TraCI)."""
+    if isinstance(domain, type) and domain.__module__ == "libsumo.libsumo":
+        import libsumo._libsumo as c_functions
+
+        return tuple(getattr(c_functions, f"{domain.__name__}_{name}") for name in names)
+    return tuple(getattr(domain, name) for name in names)
+
+
+class FastCalls:
+    """:func:`fast_calls`, looked up once per domain (a new TraCI connection brings a new one)."""
+
+    def __init__(self) -> None:
+        self._domain: Any = None
+        self._calls: dict[tuple[str, ...], tuple[Any, ...]] = {}
+
+    def __call__(self, domain: Any, *names: str) -> tuple[Any, ...]:
+        if domain is not self._domain:
+            self._domain, self._calls = domain, {}
+        calls = self._calls.get(names)
+        if calls is None:
+            calls = self._calls[names] = fast_calls(domain, *names)
+        return calls
+
+
 def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_output: Path | None) -> list[str]:
     """SUMO's command line (without the program name) for one episode.
 

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import math
 import os
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from itertools import repeat
 from pathlib import Path
 
 import numpy as np
@@ -27,10 +29,10 @@ from highway_sumo.sim.network import (
     EGO_ID, EGO_ROUTE_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, ego_route, scenario_files,
 )
 from highway_sumo.sim.network_road import NetworkRoad
-from highway_sumo.sim.road_frame import StraightRoad
+from highway_sumo.sim.road_frame import StraightRoad, VehicleReads
 from highway_sumo.sim.safety import SafetyMonitor
-from highway_sumo.sim.session import SumoSession, sumo_arguments
-from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments
+from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.traffic_source import make_traffic_source
 
@@ -129,6 +131,8 @@ class HighwaySimulation:
         self.traffic = make_traffic_source(config, self.mobil)
         self.driver = make_ego_driver(config, self.mobil, self.low)
         self.episode = 0
+        self._calls = FastCalls()
+        self._sharing_reads = False  # inside one_read_per_instant()
         self._fcd_partial: tuple[Path, Path] | None = None  # SUMO's file of this episode, and its name when whole
         self._reset_state()
 
@@ -139,6 +143,7 @@ class HighwaySimulation:
 
     def _reset_state(self) -> None:
         self.step_index = 0
+        self._reads: VehicleReads | None = None  # this instant's, within one_read_per_instant()
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
         # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
@@ -215,6 +220,7 @@ class HighwaySimulation:
         self._check_all_inserted(traffic)
         self.traffic.inserted(v, traffic)
         self.target_lane, self.target_speed = ego.lane, ego.speed
+        self._reads = None
 
     def _enter_network(self, ego_speed: float) -> None:
         """A network's episode: the flows run alone for traffic.warmup_s, then the ego enters at the start
@@ -252,6 +258,7 @@ class HighwaySimulation:
         self.ego_start = self.road.position(v, EGO_ID)
         self._ego_edge = v.getRoadID(EGO_ID)
         self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
+        self._reads = None
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
         v = self.traci.vehicle
@@ -312,21 +319,53 @@ class HighwaySimulation:
         ego_brakes = frozenset(t for t in targets if self.mobil.brakes_behind(snap, EGO_ID, t))
         return refused, refused | ego_brakes
 
+    @contextmanager
+    def one_read_per_instant(self):
+        """Within it, the snapshots and the vehicle table of one instant share one read of every vehicle
+        (each simulation step forgets it, and so do the traffic's commands, which may take cars off).
+        Outside it each call reads SUMO anew, so that a command given in between (a moveTo) is seen."""
+        sharing, self._sharing_reads = self._sharing_reads, True
+        try:
+            yield
+        finally:
+            self._sharing_reads, self._reads = sharing, None
+
+    def _vehicle_reads(self) -> VehicleReads:
+        """Every vehicle's road lane, position and speed now."""
+        if self._reads is not None:
+            return self._reads
+        reads = self.road.read(self.traci.vehicle)
+        if self._sharing_reads:
+            self._reads = reads
+        return reads
+
     def snapshot(self) -> TrafficSnapshot:
-        states = self.road.states(self.traci.vehicle, self.desired_speed)
+        reads = self._vehicle_reads()
+        desired = self.road.desired_speeds(self.traci.vehicle, reads.ids, self.desired_speed)
+        # tuple.__new__ builds the named tuples without a Python frame each (half the time of VehicleState(...))
+        states = map(tuple.__new__, repeat(VehicleState), zip(reads.ids, reads.lane, reads.position, reads.speed, desired))
         lanes = {vid: (m.from_lane, m.to_lane) for vid, m in self.maneuvers.items()}
         return TrafficSnapshot(states, self.road.lanes, self.config.vehicle.length_m, lanes)
 
     def vehicle_table(self) -> VehicleTable:
-        v = self.traci.vehicle
-        ids, x, lateral, lane = self.road.columns(v, [EGO_ID] + [vid for vid in v.getIDList() if vid != EGO_ID])
+        v, reads = self.traci.vehicle, self._vehicle_reads()
+        ids = reads.ids
+        rows = list(range(len(ids)))  # the ego first, then SUMO's order
+        if EGO_ID in ids:
+            ego = ids.index(EGO_ID)
+            rows = [ego] + rows[:ego] + rows[ego + 1:]
+        (lateral_speed,) = self._calls(v, "getLateralSpeed")
+        lateral = self.road.lateral(v, reads)
         ends = ({k: end for k, (end, _) in self.road.lane_ends(v, EGO_ID).items() if end < math.inf}
                 if self.road.is_network else {})
         return VehicleTable(
-            ids=ids, x=x, lateral=lateral,
-            vx=np.array([v.getSpeed(vid) for vid in ids]),
-            vy=np.array([v.getLateralSpeed(vid) for vid in ids]),
-            lane=lane, lane_end=ends,
+            ids=[ids[k] for k in rows],
+            x=np.array([reads.position[k] for k in rows], dtype=np.float64),
+            lateral=np.array([lateral[k] for k in rows], dtype=np.float64),
+            vx=np.array([reads.speed[k] for k in rows], dtype=np.float64),
+            vy=np.array([lateral_speed(ids[k]) for k in rows], dtype=np.float64),
+            lane=np.array([reads.lane[k] for k in rows], dtype=np.int64),
+            lane_end=ends,
         )
 
     # ----------------------------------------------------------------------------- control
@@ -345,24 +384,33 @@ class HighwaySimulation:
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
+        with self.one_read_per_instant():
+            return self._advance(steps)
+
+    def _advance(self, steps: int) -> AdvanceResult:
         v, out = self.traci.vehicle, AdvanceResult()
         road, destination = self.road, self.road.destination
+        get_speed, set_speed = self._calls(v, "getSpeed", "setSpeed")
+        speed = get_speed(EGO_ID)  # nothing but a step changes it: read once a step
         for _ in range(steps):
             snap = self.snapshot() if self.driver.needs_snapshot else None
             snap = self.traffic.steer(self, snap)
-            speed = v.getSpeed(EGO_ID)
+            self._reads = None  # the traffic's commands may have taken cars off
             self.target_lane, accel = self.driver.control(self, snap, speed)
-            lane = road.lane(v, EGO_ID)
-            if self.target_lane != lane and EGO_ID not in self.maneuvers:
-                self.start_lane_change(EGO_ID, lane, self.target_lane)
-                out.lane_changes.append((lane, self.target_lane))
-            v.setSpeed(EGO_ID, self.low.next_speed(speed, accel))
+            if EGO_ID not in self.maneuvers:
+                lane = road.lane(v, EGO_ID)
+                if self.target_lane != lane:
+                    self.start_lane_change(EGO_ID, lane, self.target_lane)
+                    out.lane_changes.append((lane, self.target_lane))
+            set_speed(EGO_ID, self.low.next_speed(speed, accel))
             self.traci.simulationStep()
+            self._reads = None
             self.step_index += 1
             # Forget a finished lane change at once, so that the next meta-action may start another.
             for vid in [vid for vid, m in self.maneuvers.items() if m.end_step <= self.step_index]:
                 del self.maneuvers[vid]
-            self.ego_speed_sum += v.getSpeed(EGO_ID)
+            speed = get_speed(EGO_ID)
+            self.ego_speed_sum += speed
             out.steps += 1
             out.accelerations.append(accel)
             out.collision = self._ego_collision()
@@ -405,7 +453,8 @@ class HighwaySimulation:
 
     def _ego_collision(self) -> Collision | None:
         sim = self.traci.simulation
-        if sim.getCollidingVehiclesNumber() == 0:
+        (colliding,) = self._calls(sim, "getCollidingVehiclesNumber")
+        if colliding() == 0:
             return None
         for c in sim.getCollisions():
             if EGO_ID in (c.collider, c.victim):
