@@ -11,7 +11,8 @@ Prints policy steps per second, for a random policy and for IDLE (long, fixed ep
      that steers the ego step by step from Python can reach;
   4. highway-env's highway-v0 configured like the paper, when highway-env is installed
      (pip install -e '.[bench]');
-and the ratios. Targets: >= 150x highway-env and >= 0.9x the floor (issue 22).
+and the ratios. Targets: >= 150x highway-env and >= 0.9x the floor (issue 22). Runs 1-3 take turns
+episode by episode in one SUMO, so that a slow spell of a shared machine slows each of them alike.
 
     python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20] [--policies random idle]
 """
@@ -26,7 +27,7 @@ import numpy as np
 from highway_sumo.config import load_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
-from highway_sumo.sim.session import import_libsumo, sumo_arguments
+from highway_sumo.sim.session import sumo_arguments
 from highway_sumo.sim.traffic import EgoStart, plan_traffic
 
 
@@ -37,61 +38,62 @@ def choose(policy: str, rng: np.random.Generator) -> int:
     return int(rng.integers(5)) if policy == "random" else IDLE
 
 
-def bench_ours(config, seconds: float, seed: int, policy: str) -> tuple[float, list[int]]:
+def bench_side_by_side(config, seconds: float, seed: int, policy: str) -> tuple[float, float, float, list[int]]:
+    """Policy steps per second of HighwaySumo-v0, of the floor and of the floor with ego control, taken in
+    turn episode by episode in one SUMO (so that a slow spell of a shared machine slows all three alike);
+    each of the floor's episodes steps as long as ours did."""
     env = HighwaySumoEnv(config)
+    traci = env.sim.traci
     rng = np.random.default_rng(seed)
-    lengths, steps, episode = [], 0, 0
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:
+    lengths, spent = [], {"ours": 0.0, "floor": 0.0, "control": 0.0}
+    episode = 0
+    while spent["ours"] < seconds:
+        start = time.perf_counter()
         env.reset(seed=seed + episode)
-        episode += 1
         n, done = 0, False
         while not done:
             _, _, terminated, truncated, _ = env.step(choose(policy, rng))
             n += 1
             done = terminated or truncated
+        spent["ours"] += time.perf_counter() - start
         lengths.append(n)
-        steps += n
-    elapsed = time.perf_counter() - start
+        for kind in ("floor", "control"):
+            spent[kind] += bare_libsumo_episode(traci, config, seed + episode, n, ego_control=kind == "control")
+        episode += 1
     env.close()
-    return steps / elapsed, lengths
+    steps = sum(lengths)
+    return steps / spent["ours"], steps / spent["floor"], steps / spent["control"], lengths
 
 
-def bench_bare_libsumo(config, lengths: list[int], seed: int, ego_control: bool = False) -> float:
-    """The same scenario in SUMO alone: load, add the same vehicles, step; nothing else (with
-    ``ego_control``, the per-step libsumo calls that steering the ego from Python needs)."""
-    traci = import_libsumo()
+def bare_libsumo_episode(traci, config, seed: int, policy_steps: int, ego_control: bool = False) -> float:
+    """The seconds of one episode of the same scenario in SUMO alone: load, add the same vehicles, step;
+    nothing else (with ``ego_control``, the per-step libsumo calls that steering the ego from Python needs)."""
     files = scenario_files(config)
-    per_action = config.simulation.steps_per_action
     ego_start = config.ego.start_position_m + config.vehicle.length_m
-    traci.start(["sumo", *sumo_arguments(config, files, seed, None)])
     rng = np.random.default_rng(seed)
     start = time.perf_counter()
-    for n in lengths:
-        traci.load(sumo_arguments(config, files, seed, None))
-        for car in plan_traffic(config, rng, EgoStart(config.ego_start_lane, ego_start, 24.0)):
-            traci.vehicle.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
-                              departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
-            traci.vehicle.setMaxSpeed(car.id, car.desired_speed)
-        traci.vehicle.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(config.ego_start_lane),
-                          departPos=f"{ego_start:.6f}", departSpeed="24")
+    traci.load(sumo_arguments(config, files, seed, None))
+    for car in plan_traffic(config, rng, EgoStart(config.ego_start_lane, ego_start, 24.0)):
+        traci.vehicle.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
+                          departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
+        traci.vehicle.setMaxSpeed(car.id, car.desired_speed)
+    traci.vehicle.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(config.ego_start_lane),
+                      departPos=f"{ego_start:.6f}", departSpeed="24")
+    traci.simulationStep()
+    if ego_control:
+        traci.vehicle.setSpeedMode(EGO_ID, 0)
+    v = traci.vehicle
+    for _ in range(policy_steps * config.simulation.steps_per_action):
+        if ego_control:
+            speed = v.getSpeed(EGO_ID)
+            v.getLaneIndex(EGO_ID)
+            v.setSpeed(EGO_ID, speed)
         traci.simulationStep()
         if ego_control:
-            traci.vehicle.setSpeedMode(EGO_ID, 0)
-        for _ in range(n * per_action):
-            if ego_control:
-                v = traci.vehicle
-                speed = v.getSpeed(EGO_ID)
-                v.getLaneIndex(EGO_ID)
-                v.setSpeed(EGO_ID, speed)
-            traci.simulationStep()
-            if ego_control:
-                v.getSpeed(EGO_ID)
-                traci.simulation.getCollidingVehiclesNumber()
-                v.getLanePosition(EGO_ID)
-    elapsed = time.perf_counter() - start
-    traci.close()
-    return sum(lengths) / elapsed
+            v.getSpeed(EGO_ID)
+            traci.simulation.getCollidingVehiclesNumber()
+            v.getLanePosition(EGO_ID)
+    return time.perf_counter() - start
 
 
 def bench_highway_env(config, seconds: float, seed: int, policy: str) -> float | None:
@@ -136,9 +138,7 @@ def main() -> None:
     config = load_config(args.config)
 
     for policy in args.policies:
-        ours, lengths = bench_ours(config, args.seconds, args.seed, policy)
-        floor = bench_bare_libsumo(config, lengths, args.seed)
-        control = bench_bare_libsumo(config, lengths, args.seed, ego_control=True)
+        ours, floor, control, lengths = bench_side_by_side(config, args.seconds, args.seed, policy)
         henv = bench_highway_env(config, args.highway_env_seconds, args.seed, policy)
 
         print(f"policy {policy}: {len(lengths)} episodes, mean length {np.mean(lengths):.1f} policy steps")

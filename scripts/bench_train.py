@@ -14,13 +14,14 @@ Runs, in one process and one after the other on the same machine:
 and prints frames (or updates) per second and the ratios, plus an estimate of the paper
 protocol's wall time from the measured rate.
 
-    python scripts/bench_train.py [--config configs/agent/dqn.yaml] [--frames 3000] [--episodes 150]
+    python scripts/bench_train.py [--config configs/agent/dqn.yaml] [--frames 3000] [--episodes 150] [--rounds 1]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import tempfile
 import time
 
@@ -90,6 +91,8 @@ def main() -> None:
                         "%(default)s, the paper's MLP, which SB3's DQN can match)")
     parser.add_argument("--frames", type=int, default=3000)
     parser.add_argument("--episodes", type=int, default=150, help="episodes of the training measurement")
+    parser.add_argument("--rounds", type=int, default=1, help="rounds of the training runs and SB3, taken in turn; "
+                        "the medians are printed (more rounds on a busy machine)")
     args = parser.parse_args()
     agent_config, env_config = load_agent_config(args.config)
     torch.set_num_threads(agent_config.training.torch_threads)
@@ -106,34 +109,43 @@ def main() -> None:
     fast_update_rate = bench_updates(fast_agent, args.frames)
 
     short = load_agent_config(args.config, **{"training.episodes": args.episodes})[0]
-    fps = {}
-    for speed, dqn_update in (("eager", {}), ("fast", fast)):
-        for collection in ("sync", "async"):
+    runs = [("eager", "sync"), ("eager", "async"), ("fast", "sync"), ("fast", "async")]
+    fps: dict[tuple[str, str], list[float]] = {run: [] for run in runs}
+    sb3: list[float] = []
+    frames = None
+    for _ in range(args.rounds):  # each round: ours in each mode, then SB3, so a slow spell hits one round
+        for speed, collection in runs:
+            dqn_update = fast if speed == "fast" else {}
             config = short.model_copy(update={"training": short.training.model_copy(update={"collection": collection}),
                                               "dqn": short.dqn.model_copy(update=dqn_update)})
             with tempfile.TemporaryDirectory() as tmp:
                 run = train(config, env_config, tmp, progress=False)
                 summary = json.loads(run.summary.read_text())
-            fps[speed, collection] = summary["frames_per_s"]
-            if (speed, collection) == ("eager", "sync"):
-                frames = summary["frames"]
-    train_fps = fps["eager", "sync"]
-    sb3_fps = bench_sb3(agent_config, env_config, frames)
+            fps[speed, collection].append(summary["frames_per_s"])
+            frames = frames or summary["frames"]
+        sb3_fps = bench_sb3(agent_config, env_config, frames)
+        if sb3_fps is not None:
+            sb3.append(sb3_fps)
+    median = statistics.median
+    train_fps = median(fps["eager", "sync"])
 
     print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
-          f"batch {agent_config.dqn.batch_size}")
+          f"batch {agent_config.dqn.batch_size}, {args.rounds} round(s): medians")
     print(f"environment only (collector, random policy) {env_fps:8.0f} frames/s")
     print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
     print(f"updates only, compiled loss + fused Adam    {fast_update_rate:8.0f} updates/s  "
           f"(= {fast_update_rate / update_rate:.2f} x eager)")
-    for (speed, collection), value in fps.items():
+    for (speed, collection), values in fps.items():
+        value = median(values)
         print(f"training, {collection:5s} {speed:5s} ({frames} frames)    {value:8.0f} frames/s  "
               f"(= {value / train_fps:.2f} x sync eager, {value / env_fps:.2f} x env only)")
-    if sb3_fps is None:
+    if not sb3:
         print("Stable-Baselines3 DQN: not installed (pip install -e '.[sb3]')")
     else:
-        print(f"Stable-Baselines3 DQN, same settings        {sb3_fps:8.0f} frames/s")
-        print("ours / SB3: " + ", ".join(f"{c} {s} {v / sb3_fps:.2f}x" for (s, c), v in fps.items()) + " (target 2)")
+        print(f"Stable-Baselines3 DQN, same settings        {median(sb3):8.0f} frames/s")
+        # each round's own ratio, then their median: a round shares its machine's state
+        print("ours / SB3 (targets: sync 1.0x, async 1.35x): " + ", ".join(
+            f"{c} {s} {median([v / b for v, b in zip(values, sb3)]):.2f}x" for (s, c), values in fps.items()))
     print("paper protocol (2000 episodes) takes about frames / this rate; the full run's train_summary.json "
           "has the measured wall time")
 
