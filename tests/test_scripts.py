@@ -14,6 +14,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
     ("start_braking.py", ["--seeds", "2"]),
     ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
     ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
+    ("env_fingerprint.py", ["--episodes", "1", "--configs", "paper", "scenario_cut_in"]),
     ("soak.py", ["--resets", "4", "--every", "2"]),
     ("peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
 ])
