@@ -36,6 +36,8 @@ from highway_sumo.sim.simulation import VehicleTable
 
 
 LANE_SLOTS = 6  # leader and follower in the left, own and right lanes
+# (lane offset from the ego's, ahead) -> its slot: left leader, left follower, own ..., right ...
+_SLOT_OF = {(1, True): 0, (1, False): 1, (0, True): 2, (0, False): 3, (-1, True): 4, (-1, False): 5}
 
 
 class Observer:
@@ -120,11 +122,10 @@ class Observer:
         """Row indices of leader and follower in the left, own and right lanes (None where empty): in each,
         the nearest by |dx| (the first row of equals), within perception_m."""
         perception, ego_x, ego_lane = self.config.observation.perception_m, table.x[0], table.lane[0]
-        slot_of = {(1, True): 0, (1, False): 1, (0, True): 2, (0, False): 3, (-1, True): 4, (-1, False): 5}
         best: list[int | None] = [None] * LANE_SLOTS
         nearest = [np.inf] * LANE_SLOTS
         for row, (dx, offset) in enumerate(zip((table.x[1:] - ego_x).tolist(), (table.lane[1:] - ego_lane).tolist()), 1):
-            slot = slot_of.get((offset, dx >= 0))
+            slot = _SLOT_OF.get((offset, dx >= 0))
             if slot is not None and abs(dx) <= perception and abs(dx) < nearest[slot]:
                 best[slot], nearest[slot] = row, abs(dx)
         return best

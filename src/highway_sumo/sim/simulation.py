@@ -220,7 +220,6 @@ class HighwaySimulation:
         self._check_all_inserted(traffic)
         self.traffic.inserted(v, traffic)
         self.target_lane, self.target_speed = ego.lane, ego.speed
-        self._reads = None
 
     def _enter_network(self, ego_speed: float) -> None:
         """A network's episode: the flows run alone for traffic.warmup_s, then the ego enters at the start
@@ -258,7 +257,6 @@ class HighwaySimulation:
         self.ego_start = self.road.position(v, EGO_ID)
         self._ego_edge = v.getRoadID(EGO_ID)
         self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
-        self._reads = None
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
         v = self.traci.vehicle
@@ -453,8 +451,7 @@ class HighwaySimulation:
 
     def _ego_collision(self) -> Collision | None:
         sim = self.traci.simulation
-        (colliding,) = self._calls(sim, "getCollidingVehiclesNumber")
-        if colliding() == 0:
+        if sim.getCollidingVehiclesNumber() == 0:
             return None
         for c in sim.getCollisions():
             if EGO_ID in (c.collider, c.victim):
