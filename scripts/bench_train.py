@@ -29,7 +29,7 @@ import torch
 
 from highway_sumo.agents.dqn import build_dqn
 from highway_sumo.config import load_agent_config
-from highway_sumo.agents.torchrl_env import NOT_REPLAYED, env_spaces
+from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.training.train import make_collector, train
 
 
@@ -38,7 +38,7 @@ def bench_collector(agent, env_config, agent_config, frames: int) -> float:
     n, start = 0, None
     try:
         for batch in collector:
-            agent.store(batch.exclude(*NOT_REPLAYED))  # what the trainer stores
+            agent.store(batch)  # what the trainer does
             if start is None:  # skip the first batch: worker start-up
                 start = time.perf_counter()
                 continue

@@ -56,3 +56,34 @@ def test_faster_update_options_learn_the_same_weights(option):
     assert any(not torch.equal(a, b) for a, b in zip(eager, _trained_weights(updates=29)))  # steps do move weights
     for a, b in zip(eager, fast):
         torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-5)
+
+
+@pytest.mark.parametrize("variant", [
+    {}, {"double_dqn": True, "mask_actions": True}, {"loss": "smooth_l1"}, {"n_step": 3},
+    {"prioritized_replay": True, "double_dqn": True}, {"target_update": "soft"}, {"network": "mlp"},
+])
+def test_tensor_loss_is_torchrl_dqnloss_bit_for_bit(variant):
+    """agents/dqn_loss.py computes DQNLoss's forward: the same loss, TD errors and gradients, also after
+    target copies (every 10 updates here) and on n-step, prioritized and masked samples."""
+    variant = dict(variant)
+    network = {"kind": variant.pop("network", "dueling"), "trunk": [32], "stream_units": 16}
+    config = AgentConfig.model_validate({"network": network, "dqn": {"batch_size": 32, "hard_update_period": 10,
+                                                                     **variant}})
+    torch.manual_seed(0)
+    agent = build_dqn(config, SHAPE, SPEC)
+    transitions = _transitions()
+    allowed = transitions["action_mask"].gather(1, transitions["action"].unsqueeze(1)).squeeze(1)
+    transitions["action"] = torch.where(allowed, transitions["action"], 1)  # a masked agent never takes the others
+    transitions["next", "truncated"] = torch.zeros_like(transitions["next", "done"])
+    agent.store(transitions.unsqueeze(0))
+    parameters = list(agent.loss.parameters())
+    for _ in range(25):
+        sample = agent.replay.sample()
+        reference = sample.clone()
+        theirs = agent.loss(reference)["loss"]
+        ours, td_error = agent.tensor_loss.terms(*agent.tensor_loss.inputs(sample))
+        assert torch.equal(ours, theirs)
+        assert torch.equal(td_error, reference["td_error"])
+        for a, b in zip(torch.autograd.grad(ours, parameters), torch.autograd.grad(theirs, parameters)):
+            assert torch.equal(a, b)
+        agent.update()

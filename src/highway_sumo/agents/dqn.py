@@ -1,5 +1,6 @@
 """DQN and dueling DQN from torchrl parts: QValueActor, EGreedyModule, DQNLoss with a target
-network, Hard/SoftUpdate, a TensorDict replay buffer (uniform or prioritized) and n-step returns."""
+network, Hard/SoftUpdate, a TensorDict replay buffer (uniform or prioritized) and n-step returns.
+DQNLoss's forward is computed by agents/dqn_loss.py, with the same numbers in less time."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from torchrl.data.replay_buffers.samplers import RandomSampler
 from torchrl.modules import EGreedyModule, QValueActor
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 
+from highway_sumo.agents.dqn_loss import STEPS_KEY, DqnTensorLoss, q_network
 from highway_sumo.agents.qnets import build_qnet
 from highway_sumo.config import AgentConfig
 from highway_sumo.errors import ConfigError
@@ -32,14 +34,17 @@ class DqnAgent:
     optimizer: torch.optim.Optimizer
     replay: TensorDictReplayBuffer
     multistep: MultiStep | None
-    compute_loss: Callable[[TensorDictBase], TensorDictBase]  # ``loss`` itself, or its torch.compile'd form
+    tensor_loss: DqnTensorLoss  # DQNLoss's forward on plain tensors
+    compute_loss: Callable[..., tuple[torch.Tensor, torch.Tensor]]  # its ``terms``, or their torch.compile'd form
+    replayed_keys: list  # what the loss reads: the replay buffer holds only these
 
     def update(self) -> tuple[float, float]:
         """One gradient step on a sampled batch; returns (loss, mean |TD error|)."""
         sample = self.replay.sample()
-        out = self._loss(sample)
+        loss, td_error = self._loss(sample)
+        sample.set("td_error", td_error)  # where DQNLoss writes it: the prioritized buffer reads it there
         self.optimizer.zero_grad()
-        out["loss"].backward()
+        loss.backward()
         clip = self.config.dqn.grad_clip_norm
         if clip is not None:
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), clip)
@@ -47,15 +52,15 @@ class DqnAgent:
         self.target_updater.step()
         if self.config.dqn.prioritized_replay:
             self.replay.update_tensordict_priority(sample)
-        # torchrl's DQNLoss writes the squared TD error (its replay priority) under "td_error".
-        return float(out["loss"].detach()), float(sample["td_error"].sqrt().mean())
+        # the squared TD error, as torchrl's DQNLoss gives it (its replay priority)
+        return float(loss.detach()), float(td_error.sqrt().mean())
 
-    def _loss(self, sample: TensorDictBase) -> TensorDictBase:
+    def _loss(self, sample: TensorDictBase) -> tuple[torch.Tensor, torch.Tensor]:
         """With ``dqn.compile`` a call may compile: a failure there names the key to turn off."""
         try:
-            return self.compute_loss(sample)
+            return self.compute_loss(*self.tensor_loss.inputs(sample))
         except Exception as err:  # inductor raises many kinds (no compiler, unsupported op, ...)
-            if self.compute_loss is self.loss:
+            if self.compute_loss == self.tensor_loss.terms:
                 raise
             raise ConfigError(f"dqn.compile: torch.compile of the DQN loss failed ({type(err).__name__}: "
                               f"{str(err).splitlines()[0] if str(err) else ''}); set dqn.compile: false") from err
@@ -64,7 +69,7 @@ class DqnAgent:
         """Add a collected batch ([workers, time]) to the replay buffer, as n-step transitions if configured."""
         if self.multistep is not None:
             batch = self.multistep(batch.clone())
-        self.replay.extend(batch.reshape(-1))
+        self.replay.extend(batch.select(*self.replayed_keys).reshape(-1))
 
     def state_dict(self) -> dict:
         return {
@@ -130,14 +135,11 @@ def ensemble_actor_state(config: AgentConfig, observation_shape: tuple[int, ...]
                          member_states: list[dict]) -> dict:
     """The state of ``build_actor(..., members=len(member_states))`` whose networks are those of the
     single actors ``member_states`` (state dicts of ``build_actor(...)``)."""
-    def qnet(actor: QValueActor) -> torch.nn.Module:
-        return actor.module[0].module  # QValueActor: [TensorDictModule(qnet), QValueModule]
-
     ensemble = build_actor(config, observation_shape, action_spec, members=len(member_states))
-    for target, state in zip(qnet(ensemble).members, member_states):
+    for target, state in zip(q_network(ensemble).members, member_states):
         single = build_actor(config, observation_shape, action_spec)
         single.load_state_dict(state)
-        target.load_state_dict(qnet(single).state_dict())
+        target.load_state_dict(q_network(single).state_dict())
     return ensemble.state_dict()
 
 
@@ -175,6 +177,9 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     # foreach: the same numbers as torch's CPU default (a loop over tensors), bit for bit, in fewer kernels.
     optimizer = torch.optim.Adam(loss.parameters(), lr=dqn.learning_rate, foreach=not dqn.fused_adam,
                                  fused=dqn.fused_adam or None)
-    compute_loss = torch.compile(loss, dynamic=False) if dqn.compile else loss
+    tensor_loss = DqnTensorLoss(loss, actor, ACTION_MASK_KEY if dqn.mask_actions else None)
+    compute_loss = torch.compile(tensor_loss.terms, dynamic=False) if dqn.compile else tensor_loss.terms
+    # the replay buffer keeps what the loss reads (a sample of fewer keys is cheaper; the same indices are drawn)
+    replayed_keys = [*sorted(loss.in_keys, key=str), *([STEPS_KEY] if multistep is not None else [])]
     return DqnAgent(config, actor, greedy, TensorDictSequential(actor, greedy), loss, updater, optimizer,
-                    replay, multistep, compute_loss)
+                    replay, multistep, tensor_loss, compute_loss, replayed_keys)

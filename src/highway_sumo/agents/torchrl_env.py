@@ -36,11 +36,6 @@ INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
     "executed_action": ("action", torch.int64),
 }
 
-# What the replay buffer need not hold: the metrics above (the episode statistics read them from
-# the collected batch) and the policy's Q-values. Leaving them out makes a sample ~13 % cheaper and
-# changes nothing else (the same indices are drawn; scripts/fingerprint.sh gives identical runs).
-NOT_REPLAYED = (*INFO_KEYS, *(("next", k) for k in INFO_KEYS), "action_value", "chosen_action_value")
-
 
 class InfoReader(default_info_dict_reader):
     """Copies the metrics of ``info`` and its action mask into the tensordict with fixed dtypes."""

@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from highway_sumo import interrupts
 from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
-from highway_sumo.agents.torchrl_env import NOT_REPLAYED, env_spaces, make_training_env
+from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.files import WriteError
@@ -231,7 +231,7 @@ class Trainer:
     def step(self, batch) -> bool:
         """One collected batch; returns whether the run has all its episodes."""
         batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers, time]
-        self.agent.store(batch.exclude(*NOT_REPLAYED))
+        self.agent.store(batch)
         n = batch.numel()
         self.progress.frames += n
         self.agent.greedy.step(n)
