@@ -2,7 +2,7 @@
 
 Runs, in one process and one after the other on the same machine:
   1. environment only: the collector with a random policy (no updates);
-  2. updates only: DQNLoss + Adam steps on a filled replay buffer (no environment);
+  2. updates only: DQN loss + Adam steps on a filled replay buffer (no environment);
   3. training: collector + one gradient step per frame (what `highway-sumo train` does), with
      ``training.collection`` sync (the default) and async (a collector process beside the learner),
      each eager (the default) and fast (``dqn.compile`` + ``dqn.fused_adam``; the compile's own
@@ -132,7 +132,7 @@ def main() -> None:
     print(f"config: {args.config} ({agent_config.name}), workers {agent_config.training.workers}, "
           f"batch {agent_config.dqn.batch_size}, {args.rounds} round(s): medians")
     print(f"environment only (collector, random policy) {env_fps:8.0f} frames/s")
-    print(f"updates only (DQNLoss + Adam)               {update_rate:8.0f} updates/s")
+    print(f"updates only (DQN loss + Adam)              {update_rate:8.0f} updates/s")
     print(f"updates only, compiled loss + fused Adam    {fast_update_rate:8.0f} updates/s  "
           f"(= {fast_update_rate / update_rate:.2f} x eager)")
     for (speed, collection), values in fps.items():

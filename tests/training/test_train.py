@@ -88,8 +88,9 @@ def test_resume_refuses_another_configuration(agent_yaml, tmp_path):
         train(other, env2, tmp_path / "run", resume=True, progress=False)
 
 
-def test_same_seed_gives_the_same_losses(agent_yaml, tmp_path):
-    agent, env = load_agent_config(agent_yaml(training={"episodes": 40, "checkpoint_every_episodes": 100}))
+@pytest.mark.parametrize("dqn", [{}, {"prioritized_replay": True}])  # its sampler draws from numpy
+def test_same_seed_gives_the_same_losses(agent_yaml, tmp_path, dqn):
+    agent, env = load_agent_config(agent_yaml(training={"episodes": 40, "checkpoint_every_episodes": 100}, dqn=dqn))
     a = pd.read_csv(train(agent, env, tmp_path / "a", progress=False).metrics)
     b = pd.read_csv(train(agent, env, tmp_path / "b", progress=False).metrics)
     updates = torch.load(RunFolder(tmp_path / "a").checkpoint, weights_only=False)["updates"]

@@ -280,6 +280,7 @@ class Trainer:
     def checkpoint(self) -> None:
         self.last_checkpoint = time.perf_counter()
         atomic_torch_save({"agent": self.agent.state_dict(), "torch_rng": torch.get_rng_state(),
+                           "numpy_rng": np.random.get_state(),
                            **self.progress.checkpoint_entries(self.wall_s())}, self.run.checkpoint)
         save_model(self.run.model, self.agent, self.env_config, self.progress.episodes)
 
@@ -317,11 +318,14 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     run.write_config(agent_config, env_config)
 
     torch.manual_seed(tr.seed)
+    np.random.seed(tr.seed)  # torchrl's PrioritizedSampler draws from numpy's global generator
     agent = build_dqn(agent_config, observation_shape, action_spec, device)
     where = TrainingProgress.start(tr.workers)
     if state is not None:
         agent.load_state_dict(state["agent"])
         torch.set_rng_state(state["torch_rng"])
+        if "numpy_rng" in state:  # checkpoints before 2026-12-17 lack it
+            np.random.set_state(state["numpy_rng"])
         where = TrainingProgress.from_checkpoint(state)
     trainer = Trainer(run, agent_config, env_config, agent, where, loggers, progress)
     collector, env = (None, None)
