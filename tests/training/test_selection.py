@@ -8,6 +8,7 @@ import pytest
 import torch
 
 from highway_sumo.agents.dqn import build_actor
+from highway_sumo.agents.dqn_loss import q_network
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import load_agent_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
@@ -81,7 +82,7 @@ def test_an_ensemble_acts_on_the_mean_q_values_and_is_checked_on_further_seeds(a
         state = torch.load(path, weights_only=False)
         actor = build_actor(agent, tuple(state["observation_shape"]), env_spaces(env)[1], state.get("members", 1))
         actor.load_state_dict(state["actor"])
-        return actor.module[0].module(observation)
+        return q_network(actor)(observation)
 
     mean = (q_values(run.candidate(3)) + q_values(run.candidate(6))) / 2
     assert torch.allclose(q_values(run.model), mean)

@@ -22,6 +22,8 @@ from highway_sumo.agents.qnets import build_qnet
 from highway_sumo.config import AgentConfig
 from highway_sumo.errors import ConfigError
 
+PRIORITY_KEY = "td_error"  # the squared TD error, where DQNLoss writes it and the prioritized buffer reads it
+
 
 @dataclass
 class DqnAgent:
@@ -42,7 +44,7 @@ class DqnAgent:
         """One gradient step on a sampled batch; returns (loss, mean |TD error|)."""
         sample = self.replay.sample()
         loss, td_error = self._loss(sample)
-        sample.set("td_error", td_error)  # where DQNLoss writes it: the prioritized buffer reads it there
+        sample.set(PRIORITY_KEY, td_error)
         self.optimizer.zero_grad()
         loss.backward()
         clip = self.config.dqn.grad_clip_norm
@@ -60,7 +62,7 @@ class DqnAgent:
         try:
             return self.compute_loss(*self.tensor_loss.inputs(sample))
         except Exception as err:  # inductor raises many kinds (no compiler, unsupported op, ...)
-            if self.compute_loss == self.tensor_loss.terms:
+            if not self.config.dqn.compile:
                 raise
             raise ConfigError(f"dqn.compile: torch.compile of the DQN loss failed ({type(err).__name__}: "
                               f"{str(err).splitlines()[0] if str(err) else ''}); set dqn.compile: false") from err
@@ -170,7 +172,7 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     storage = LazyTensorStorage(dqn.buffer_size, device=device)
     if dqn.prioritized_replay:
         replay = TensorDictPrioritizedReplayBuffer(alpha=dqn.priority_alpha, beta=dqn.priority_beta, storage=storage,
-                                                   batch_size=dqn.batch_size, priority_key="td_error")
+                                                   batch_size=dqn.batch_size, priority_key=PRIORITY_KEY)
     else:
         replay = TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=dqn.batch_size)
     multistep = MultiStep(gamma=dqn.gamma, n_steps=dqn.n_step) if dqn.n_step > 1 else None
