@@ -67,6 +67,22 @@ def test_evaluate_set_takes_key_value_pairs(tmp_path):
     assert (tmp_path / "episodes.csv").read_text().count("\n") == 2
 
 
+def test_fixed_policies_and_bad_configs_do_not_wait_for_torch(tmp_path):
+    """torch and torchrl take seconds to import: evaluating the reference, its bad inputs and a bad
+    training config are answered without them (a fresh interpreter, so the suite's own imports do not count)."""
+    code = ("import runpy, sys\n"
+            "sys.argv = ['highway-sumo'] + sys.argv[1:]\n"
+            "try:\n    runpy.run_module('highway_sumo.cli', run_name='__main__')\n"
+            "except SystemExit as exit:\n"
+            "    print('exit', exit.code, 'torch' in sys.modules, 'torchrl' in sys.modules)\n")
+    for args, code_expected in [(["evaluate", "--policy", "reference", "--episodes", "1", "--set", "simulation.episode_s=2",
+                                  "--out", str(tmp_path / "ev"), "--no-progress"], 0),
+                                (["scenarios", "--family", "no_such_family"], 2),
+                                (["train", "--config", str(tmp_path / "missing.yaml")], 2)]:
+        proc = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120)
+        assert proc.stdout.strip().splitlines()[-1] == f"exit {code_expected} False False", (args, proc.stderr[-2000:])
+
+
 def test_version():
     proc = run_cli("--version")
     assert proc.returncode == 0 and proc.stdout.startswith("highway-sumo ")

@@ -50,7 +50,6 @@ def _quiet_torchrl() -> None:
 
 def _cmd_train(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_agent_config
-    from highway_sumo.training.train import train
 
     overrides = {}
     if args.episodes is not None:
@@ -60,6 +59,8 @@ def _cmd_train(args: argparse.Namespace) -> None:
     if args.device is not None:
         overrides["training.device"] = args.device
     agent, env = load_agent_config(args.config, **overrides)
+    from highway_sumo.training.train import train  # after the config: a bad one fails before ~8 s of torch import
+
     out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
     print(f"training {agent.name} (seed {agent.training.seed}, {agent.training.episodes} episodes) into {out}",
           flush=True)

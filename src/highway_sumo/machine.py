@@ -3,6 +3,7 @@ layer: training, evaluation and the report all record it)."""
 
 from __future__ import annotations
 
+import importlib.metadata
 import os
 import platform
 
@@ -10,15 +11,14 @@ from highway_sumo.errors import ConfigError
 
 
 def machine_description() -> str:
-    import torch
-
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
             cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
     except (OSError, StopIteration):
         pass
-    return f"{cpu}, {os.cpu_count()} cores, torch {torch.__version__}"
+    # torch's version from its metadata: importing torch takes seconds that an evaluation need not wait
+    return f"{cpu}, {os.cpu_count()} cores, torch {importlib.metadata.version('torch')}"
 
 
 def torch_device(name: str):

@@ -15,7 +15,6 @@ from pathlib import Path
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ConfigError
-from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.training.run_files import RunFolder
 
 
@@ -58,6 +57,10 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
         act, overrides = fixed_policy(spec.fixed, seed)
         return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
+    # Imported here: torch and torchrl take ~8 s to import, which a fixed policy (and every
+    # bad-input error of evaluate and scenarios) does not have to wait for.
+    from highway_sumo.training.greedy import greedy_policy
+
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
     return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},

@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Any, Iterable
 
 import pandas as pd
-import torch
 import yaml
 from pydantic import ValidationError
 
@@ -41,6 +40,8 @@ class RunFolderError(HighwaySumoError):
 
 
 def atomic_torch_save(obj: Any, path: Path) -> None:
+    import torch  # here, not at the top: evaluating a fixed policy needs no torch (~3 s of import)
+
     buffer = io.BytesIO()
     torch.save(obj, buffer)
     atomic_write_bytes(path, buffer.getvalue())
@@ -171,6 +172,8 @@ class RunFolder:
             raise RunFolderError(str(err)) from None
 
     def load(self, path: Path) -> dict:
+        import torch
+
         try:
             return torch.load(path, weights_only=False, map_location="cpu")  # a GPU run's files load anywhere
         except FileNotFoundError:
