@@ -1,6 +1,7 @@
 """Training: a smoke run writes metrics, checkpoint and model; resume; determinism; kills."""
 
 import json
+import multiprocessing
 import os
 import signal
 import subprocess
@@ -15,6 +16,7 @@ from highway_sumo.config import load_agent_config
 from highway_sumo.seeds import TEST_SEED_BASE
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.training.collector_start import CollectorStartError, start_within
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 from highway_sumo.training.train import METRIC_COLUMNS, train
 
@@ -50,6 +52,35 @@ def test_async_collection_trains_the_same_seed_stream(agent_yaml, tmp_path, work
     assert set(metrics["worker"]) <= set(range(workers))
     assert torch.load(run.checkpoint, weights_only=False)["updates"] > 0
     assert metrics["epsilon"].is_monotonic_decreasing
+
+
+def test_an_async_collector_that_does_not_start_in_time_is_killed_and_named(agent_yaml, tmp_path):
+    # 0.2 s is less than any start takes (the collector process imports torch): both tries miss the
+    # deadline, their processes are killed, and the run stops with one error naming the key.
+    agent, env = load_agent_config(agent_yaml(training={"collection": "async", "collector_start_timeout_s": 0.2}))
+    with pytest.raises(CollectorStartError, match="training.collector_start_timeout_s"):
+        train(agent, env, tmp_path / "run", progress=False)
+    assert not multiprocessing.active_children()
+
+
+def test_a_start_that_hangs_once_is_killed_and_tried_again():
+    started = []
+
+    def build():
+        process = multiprocessing.Process(target=time.sleep, args=(120,))
+        process.start()
+        started.append(process)
+        if len(started) == 1:
+            process.join()  # hangs until the deadline kills the process
+            raise RuntimeError("worker closed its pipe")  # what torchrl raises then
+        return process
+
+    ready = start_within(build, 1.0, shutdown=lambda p: p.kill())
+    try:
+        assert ready is started[1] and ready.is_alive() and started[0].exitcode == -signal.SIGKILL
+    finally:
+        ready.kill()
+        ready.join()
 
 
 def test_device_auto_trains_on_what_torch_finds_and_a_missing_gpu_is_named(agent_yaml, tmp_path):

@@ -152,6 +152,10 @@ class TrainingConfig(Section):
         "environments run in a collector process while this one learns, the policy's weights sent after each "
         "batch's updates (faster on two or more cores, not reproducible: which weights act depends on timing)"
     )
+    collector_start_timeout_s: float = Field(
+        300.0, gt=0, description="async collection: how long the collector process may take to start before "
+        "it is killed and started once more (torchrl 0.14.1's start can hang, rarely)"
+    )
     checkpoint_every_episodes: Int = Field(100, ge=1)
     checkpoint_every_s: float = Field(
         60.0, gt=0, description="also checkpoint when this long has passed since the last one: a kill loses "

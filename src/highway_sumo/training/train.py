@@ -31,6 +31,7 @@ from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.files import WriteError
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
+from highway_sumo.training.collector_start import start_within
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
@@ -127,8 +128,10 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     if tr.collection == "async":
         # One collector process steps every environment while this process learns; it receives
         # the policy's weights (and epsilon, a buffer of the policy) at update_policy_weights_().
-        collector = Collector([make_envs], agent.explore, num_collectors=1, sync=False, frames_per_batch=frames,
-                              total_frames=-1, **devices)
+        collector = start_within(
+            lambda: Collector([make_envs], agent.explore, num_collectors=1, sync=False, frames_per_batch=frames,
+                              total_frames=-1, **devices),
+            tr.collector_start_timeout_s, shutdown=lambda c: c.shutdown())
         return collector, None
     # In this process, one worker needs no pipes: about 1.8x the frames/s of a one-worker ParallelEnv.
     env = make_envs()
