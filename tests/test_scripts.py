@@ -11,6 +11,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
 
 @pytest.mark.parametrize("script,args", [
     ("bench_env.py", ["--seconds", "1", "--highway-env-seconds", "1"]),
+    ("bench_cli.py", ["--rounds", "1"]),
     ("start_braking.py", ["--seeds", "2"]),
     ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
     ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
