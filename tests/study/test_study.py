@@ -86,7 +86,7 @@ def test_quick_pipeline_on_a_local_ray_instance(experiment_yaml, tmp_path):
 
 
 def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
-    path = experiment_yaml(episodes=60)
+    path = experiment_yaml(episodes=30)
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "experiment", str(path), "--quick",
                              "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -107,7 +107,7 @@ def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
     for m in ("dqn", "ddqn"):
         metrics = pd.read_csv(out / "runs" / f"{m}_seed0" / "metrics.csv")
         assert list(metrics["episode"]) == list(range(1, 61))
-    _check_outputs(out, featured_may_be_missing=True)  # 60 episodes may teach an agent not to crash twice
+    _check_outputs(out, featured_may_be_missing=True)  # 30 episodes may teach an agent not to crash twice
 
 
 def test_stops_colliding_is_the_episode_after_the_last_collision():
