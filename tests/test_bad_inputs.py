@@ -6,6 +6,8 @@ Real files and real processes throughout; a full disk is a small tmpfs in a priv
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
 import signal
 import subprocess
@@ -251,6 +253,27 @@ def test_sigterm_stops_training_cleanly(agent_yaml, tmp_path):
     one_line_error(err, "terminated", "--resume")
     assert "leaked" not in err
     assert (out / ".lock").read_text() == ""  # released and cleared
+    assert RunFolder(out).state == "checkpointed"
+
+
+def test_ctrl_c_to_the_process_group_stops_async_training_cleanly(agent_yaml, tmp_path):
+    """A terminal's Ctrl-C reaches the collector's process too: it leaves the signal to the trainer,
+    which stops between batches (before, the trainer could wait forever for the dead collector)."""
+    out = tmp_path / "run"
+    config = agent_yaml(training={"episodes": 400, "collection": "async"})
+    proc = subprocess.Popen([*CLI, "train", "--config", str(config), "--out", str(out), "--no-progress"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.time() + 90
+        while not (out / "checkpoint.pt").exists() and time.time() < deadline:
+            time.sleep(0.1)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130
+    one_line_error(err, "interrupted", "--resume")
     assert RunFolder(out).state == "checkpointed"
 
 

@@ -55,9 +55,9 @@ def test_async_collection_trains_the_same_seed_stream(agent_yaml, tmp_path, work
 
 
 def test_an_async_collector_that_does_not_start_in_time_is_killed_and_named(agent_yaml, tmp_path):
-    # 0.2 s is less than any start takes (the collector process imports torch): both tries miss the
+    # 10 ms is less than any start takes (the collector process starts a SUMO): both tries miss the
     # deadline, their processes are killed, and the run stops with one error naming the key.
-    agent, env = load_agent_config(agent_yaml(training={"collection": "async", "collector_start_timeout_s": 0.2}))
+    agent, env = load_agent_config(agent_yaml(training={"collection": "async", "collector_start_timeout_s": 0.01}))
     with pytest.raises(CollectorStartError, match="training.collector_start_timeout_s"):
         train(agent, env, tmp_path / "run", progress=False)
     assert not multiprocessing.active_children()

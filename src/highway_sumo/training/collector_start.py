@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
+import signal
 import threading
 from typing import Callable, Iterator, TypeVar
 
@@ -45,6 +47,36 @@ def kill_new_processes_after(seconds: float) -> Iterator[threading.Event]:
         yield expired
     finally:
         timer.cancel()
+
+
+_forking = False  # True while forked() is open: see _leave_signals_to_the_trainer
+
+
+def _leave_signals_to_the_trainer() -> None:
+    """In a process forked for the collector: a Ctrl-C (or SIGTERM) sent to the whole process group is
+    the training process's to handle (it stops between batches and shuts the collector down). Were the
+    collector's process to stop at once, the trainer could wait forever for its weights' acknowledgement."""
+    if _forking:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
+os.register_at_fork(after_in_child=_leave_signals_to_the_trainer)
+
+
+@contextlib.contextmanager
+def forked() -> Iterator[None]:
+    """Within the block, processes that torchrl starts are forked from this one (torchrl uses
+    multiprocessing's default start method) and leave signals to it; the start method before after."""
+    global _forking
+    previous = multiprocessing.get_start_method(allow_none=True)
+    multiprocessing.set_start_method("fork", force=True)
+    _forking = True
+    try:
+        yield
+    finally:
+        _forking = False
+        multiprocessing.set_start_method(previous, force=True)
 
 
 def start_within(build: Callable[[], T], seconds: float, shutdown: Callable[[T], None]) -> T:

@@ -13,6 +13,7 @@ best on validation seeds becomes ``model.pt`` at the end (training/selection.py)
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import time
 from collections import deque
@@ -31,7 +32,7 @@ from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.files import WriteError
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
-from highway_sumo.training.collector_start import start_within
+from highway_sumo.training.collector_start import forked, start_within
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
@@ -128,10 +129,14 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     if tr.collection == "async":
         # One collector process steps every environment while this process learns; it receives
         # the policy's weights (and epsilon, a buffer of the policy) at update_policy_weights_().
-        collector = start_within(
-            lambda: Collector([make_envs], agent.explore, num_collectors=1, sync=False, frames_per_batch=frames,
-                              total_frames=-1, **devices),
-            tr.collector_start_timeout_s, shutdown=lambda c: c.shutdown())
+        # Forked rather than spawned (torchrl's default) where the networks are on the CPU: the process
+        # starts with this one's modules instead of importing torch, torchrl and highway_sumo again
+        # (~8 s on a 2-core box); this process runs no SUMO to inherit. A process that uses CUDA cannot fork.
+        with forked() if device.type == "cpu" else contextlib.nullcontext():
+            collector = start_within(
+                lambda: Collector([make_envs], agent.explore, num_collectors=1, sync=False,
+                                  frames_per_batch=frames, total_frames=-1, **devices),
+                tr.collector_start_timeout_s, shutdown=lambda c: c.shutdown())
         return collector, None
     # In this process, one worker needs no pipes: about 1.8x the frames/s of a one-worker ParallelEnv.
     env = make_envs()
@@ -336,12 +341,18 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
         if not trainer.finished:
             collector, env = make_collector(agent, env_config, agent_config, trainer.start_index)
             with interrupts.deferred():  # Ctrl-C / SIGTERM stop between batches, never inside torchrl
-                for batch in collector:
-                    if trainer.step(batch):
-                        break
-                    if tr.collection == "async":
-                        collector.update_policy_weights_()
+                try:
+                    for batch in collector:
+                        if trainer.step(batch):
+                            break
+                        if tr.collection == "async":
+                            collector.update_policy_weights_()
+                        interrupts.check()
+                except Exception:
+                    # A Ctrl-C reaches the whole process group: the async collector's process stops at
+                    # once and torchrl reports it dead. The signal is what to tell the user, not that.
                     interrupts.check()
+                    raise
     finally:
         trainer.bar.close()
         if collector is not None:
