@@ -1,11 +1,13 @@
-"""A deadline on the start of the async collector's process.
+"""How the async collector's process starts: forked where it can be, and within a deadline.
 
-torchrl 0.14.1's collector process can, rarely, hang before it reports ready (a garbage collection
-inside a thread start runs a weight-sync scheme's ``__del__``: docs/training.md), and torchrl waits
-for it on a pipe without a timeout: the run would sit there forever, printing nothing. Past
-``training.collector_start_timeout_s`` the processes started under the watch are killed, which
-turns torchrl's wait into an error; the collector is then built once more, and a second miss is one
-clear error.
+Forked (:func:`forked`), the process starts with this one's modules instead of importing them again,
+and leaves signals sent to the whole process group to the training process. The deadline
+(:func:`start_within`): torchrl 0.14.1's collector process can, rarely, hang before it reports
+ready (a garbage collection inside a thread start runs a weight-sync scheme's ``__del__``:
+docs/training.md), and torchrl waits for it on a pipe without a timeout: the run would sit there
+forever, printing nothing. Past ``training.collector_start_timeout_s`` the processes started under
+the watch are killed, which turns torchrl's wait into an error; the collector is then built once
+more, and a second miss is one clear error.
 """
 
 from __future__ import annotations

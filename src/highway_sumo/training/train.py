@@ -349,8 +349,8 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
                             collector.update_policy_weights_()
                         interrupts.check()
                 except Exception:
-                    # A Ctrl-C reaches the whole process group: the async collector's process stops at
-                    # once and torchrl reports it dead. The signal is what to tell the user, not that.
+                    # A Ctrl-C reaches the whole process group: a spawned collector process (a GPU run's)
+                    # stops at once and torchrl reports it dead. The signal is what to tell the user.
                     interrupts.check()
                     raise
     finally:
