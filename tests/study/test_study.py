@@ -106,7 +106,7 @@ def test_an_interrupted_experiment_resumes(experiment_yaml, tmp_path):
     assert any(line.endswith("resumed") for line in lines)
     for m in ("dqn", "ddqn"):
         metrics = pd.read_csv(out / "runs" / f"{m}_seed0" / "metrics.csv")
-        assert list(metrics["episode"]) == list(range(1, 61))
+        assert list(metrics["episode"]) == list(range(1, 31))
     _check_outputs(out, featured_may_be_missing=True)  # 30 episodes may teach an agent not to crash twice
 
 
