@@ -53,6 +53,11 @@ def deferred() -> Iterator[None]:
     _depth += 1
     try:
         yield
+    except Exception:
+        # The block failed while a signal waited (e.g. a worker process that the same Ctrl-C to the
+        # process group stopped at once): the signal is what to report, not the failure it caused.
+        check()
+        raise
     finally:
         _depth -= 1
 

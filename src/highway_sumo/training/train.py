@@ -340,19 +340,15 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     try:
         if not trainer.finished:
             collector, env = make_collector(agent, env_config, agent_config, trainer.start_index)
-            with interrupts.deferred():  # Ctrl-C / SIGTERM stop between batches, never inside torchrl
-                try:
-                    for batch in collector:
-                        if trainer.step(batch):
-                            break
-                        if tr.collection == "async":
-                            collector.update_policy_weights_()
-                        interrupts.check()
-                except Exception:
-                    # A Ctrl-C reaches the whole process group: a spawned collector process (a GPU run's)
-                    # stops at once and torchrl reports it dead. The signal is what to tell the user.
+            # Ctrl-C / SIGTERM stop between batches, never inside torchrl. A spawned collector process
+            # (a GPU run's) stops at once at a Ctrl-C to the process group: deferred() reports the signal.
+            with interrupts.deferred():
+                for batch in collector:
+                    if trainer.step(batch):
+                        break
+                    if tr.collection == "async":
+                        collector.update_policy_weights_()
                     interrupts.check()
-                    raise
     finally:
         trainer.bar.close()
         if collector is not None:
