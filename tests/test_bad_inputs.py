@@ -277,6 +277,42 @@ def test_ctrl_c_to_the_process_group_stops_async_training_cleanly(agent_yaml, tm
     assert RunFolder(out).state == "checkpointed"
 
 
+def _group_members(pgid: int) -> list[int]:
+    """The live processes of process group ``pgid`` (field 5 of /proc/PID/stat, after the command's name)."""
+    members = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError):
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            if int(fields[2]) == pgid and fields[0] != "Z":
+                members.append(int(stat.parent.name))
+    return members
+
+
+def test_ctrl_c_while_candidates_are_scored_beside_training_stops_both(agent_yaml, tmp_path):
+    """training.validation.while_training: the scoring process leaves a Ctrl-C to the trainer, which ends it."""
+    out = tmp_path / "run"
+    config = agent_yaml(training={"episodes": 400, "validation": {"episodes": 50, "every_episodes": 2,
+                                                                  "while_training": True}})
+    proc = subprocess.Popen([*CLI, "train", "--config", str(config), "--out", str(out), "--no-progress"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.time() + 90
+        while not ((out / "checkpoint.pt").exists() and len(_group_members(proc.pid)) > 1) and time.time() < deadline:
+            time.sleep(0.1)
+        assert len(_group_members(proc.pid)) > 1, "no scoring process beside training"
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        time.sleep(0.5)
+        left = _group_members(proc.pid)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130
+    one_line_error(err, "interrupted", "--resume")
+    assert left == []
+    assert RunFolder(out).state == "checkpointed"
+
+
 def test_the_lock_text_of_a_killed_run_says_it_may_be_stale(agent_yaml, tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen([*CLI, "train", "--config", str(agent_yaml(training={"episodes": 400})), "--out", str(out),

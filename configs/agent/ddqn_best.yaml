@@ -33,3 +33,4 @@ training:
     ensemble: 5                # averaged with the next four of that ranking (their mean Q-values act)
     check_episodes: 100        # then model.pt drives 100 further validation seeds (model_validation.json)
     workers: 2                 # candidates scored in two processes (the same scores as one)
+    while_training: true       # and in one process beside training, on the core it leaves idle

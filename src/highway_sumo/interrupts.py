@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import threading
 from typing import Iterator
 
 
@@ -68,3 +69,20 @@ def check() -> None:
     if _pending is not None:
         pending, _pending = _pending, None
         raise pending
+
+
+@contextlib.contextmanager
+def children_ignore_ctrl_c() -> Iterator[None]:
+    """Processes started inside ignore SIGINT from their first instruction (a spawned interpreter keeps
+    an inherited SIG_IGN), so that a terminal's Ctrl-C to the process group is this process's alone and
+    no child prints a traceback of its own. A SIGINT meanwhile waits, blocked, for this process's handler."""
+    if threading.current_thread() is not threading.main_thread():  # signal.signal works in the main thread only
+        yield
+        return
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})

@@ -112,6 +112,10 @@ class ValidationConfig(Section):
                                   "then rank by fewest failed samples before return; 0 = random traffic only")
     workers: Int = Field(1, ge=1, le=64, description="processes that score candidates side by side (each its own "
                          "SUMO); the scores are the same for any number")
+    while_training: Bool = Field(
+        False, description="score each candidate in one more process while training goes on (the newest first), "
+        "so that little is left to score when training ends: worth it where training leaves a core idle; "
+        "model.pt is the same either way")
     stop_hopeless: Bool = Field(
         True, description="stop scoring a candidate once it cannot be one of model.pt's networks: it collided more "
         "often than the limit allows and than each of `ensemble` fully scored candidates (which then all rank above "

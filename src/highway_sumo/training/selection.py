@@ -31,6 +31,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Mapping
 
 import pandas as pd
 from tqdm import tqdm
@@ -59,10 +60,12 @@ class Selection:
 def select_model(run: RunFolder, episodes: int | None = None, collision_rate_limit: float | None = None,
                  ensemble: int | None = None, check_episodes: int | None = None,
                  scenario_samples: int | None = None, scenarios: tuple[str, ...] | None = None,
-                 workers: int | None = None, stop_hopeless: bool | None = None, progress: bool = False) -> Selection:
+                 workers: int | None = None, stop_hopeless: bool | None = None, progress: bool = False,
+                 scored: Mapping[str, dict] | None = None) -> Selection:
     """Score every candidate of ``run`` on ``episodes`` validation seeds and make the best one within
     ``collision_rate_limit`` (the mean of the best ``ensemble``) ``model.pt``; every argument left
-    None is the run's ``training.validation``."""
+    None is the run's ``training.validation``. ``scored``: candidates already scored with these
+    settings (training/scoring_while_training.py), by file name."""
     agent_config, env_config = run.read_config()
     validation = agent_config.training.validation
     given_episodes = episodes
@@ -95,7 +98,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     t0 = time.perf_counter()
     # a candidate that collides more often than this can never be within the limit
     hopeless_above = limit * episodes if stop_hopeless else math.inf
-    scores = _candidate_scores(run, candidates, episodes, workers, progress, ensemble, hopeless_above)
+    scores = _candidate_scores(run, candidates, episodes, workers, progress, ensemble, hopeless_above, scored or {})
     scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, workers, progress)
     chosen = ranked_candidates(scores, limit)[:ensemble]
     scores["selected"] = scores.index.isin(chosen)
@@ -222,11 +225,11 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
 
 
 def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int, progress: bool,
-                      ensemble: int, hopeless_above: float) -> pd.DataFrame:
+                      ensemble: int, hopeless_above: float, scored: Mapping[str, dict]) -> pd.DataFrame:
     """Each candidate's scores on the first ``episodes`` validation seeds, latest first, a hopeless one
     stopped (see the module docstring); those of ``validation.csv`` where it scored the same candidates
     on as many in full (a candidate's file never changes, SUMO is deterministic: driving them again
-    gives the same numbers)."""
+    gives the same numbers), and those of ``scored`` where it holds them."""
     numbers = [int(path.stem.split("_")[1]) for path in candidates]
     if run.validation.exists():
         saved = pd.read_csv(run.validation)
@@ -240,17 +243,20 @@ def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, wor
             if len(in_full) >= ensemble:
                 _hopeless_bound.value = sorted(in_full)[ensemble - 1]
 
-    latest_first = list(range(len(candidates)))[::-1]  # the later networks are mostly the better ones
+    by_candidate = {k: scored[path.name] for k, path in enumerate(candidates) if path.name in scored}
+    latest_first = [k for k in range(len(candidates))[::-1] if k not in by_candidate]  # mostly the better first
     _hopeless_bound.value = math.inf
+    for score in by_candidate.values():
+        finished(score)
     try:
-        with tqdm(total=len(candidates) * episodes, desc="validate candidates", unit="ep", disable=not progress,
+        with tqdm(total=len(latest_first) * episodes, desc="validate candidates", unit="ep", disable=not progress,
                   dynamic_ncols=True) as bar:
             scores = _per_candidate(_random_traffic_score,
                                     [(run.root, candidates[k], episodes, hopeless_above) for k in latest_first],
-                                    workers, bar, episodes, finished)
+                                    workers, bar, episodes, finished) if latest_first else []
     finally:
         _hopeless_bound.value = math.inf
-    by_candidate = dict(zip(latest_first, scores))
+    by_candidate.update(zip(latest_first, scores))
     return pd.DataFrame([{"episode": number, **by_candidate[k]} for k, number in enumerate(numbers)])
 
 

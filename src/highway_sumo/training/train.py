@@ -36,6 +36,7 @@ from highway_sumo.training.collector_start import forked, start_within
 from highway_sumo.training.run_files import (
     MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
 )
+from highway_sumo.training.scoring_while_training import ScoringWhileTraining
 from highway_sumo.training.selection import select_model
 from highway_sumo.training.train_logs import TrainingLoggers
 
@@ -228,6 +229,10 @@ class Trainer:
         self.show_progress = show_progress
         self.bar = tqdm(total=self.training.episodes, initial=progress.episodes, disable=not show_progress, unit="ep",
                         dynamic_ncols=True, mininterval=2.0, desc=agent_config.name)
+        validation = self.training.validation
+        self.scoring = ScoringWhileTraining(run.root, validation.episodes, validation.collision_rate_limit,
+                                            validation.ensemble, validation.stop_hopeless) \
+            if validation.episodes and validation.while_training else None
 
     @property
     def finished(self) -> bool:
@@ -281,6 +286,10 @@ class Trainer:
                              eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
         if tr.validation.episodes and (p.episodes % tr.validation.every_episodes == 0 or self.finished):
             save_model(self.run.candidate(p.episodes), self.agent, self.env_config, p.episodes)
+            if self.scoring is not None:
+                self.scoring.add(self.run.candidate(p.episodes))
+        if self.scoring is not None:
+            self.scoring.poll()
         overdue = time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s
         if p.episodes % tr.checkpoint_every_episodes == 0 or overdue:
             self.checkpoint()
@@ -300,7 +309,8 @@ class Trainer:
         selected = {}
         if self.training.validation.episodes:
             t0 = time.perf_counter()
-            selection = select_model(self.run, progress=self.show_progress)
+            scored = self.scoring.scores if self.scoring is not None else {}  # closed with the training loop
+            selection = select_model(self.run, progress=self.show_progress, scored=scored)
             selected = {"model_episodes": selection.episodes, "model_validation": selection.check,
                         "validation_time_s": time.perf_counter() - t0}
         table = read_metrics(self.run.metrics)
@@ -351,6 +361,8 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
                     interrupts.check()
     finally:
         trainer.bar.close()
+        if trainer.scoring is not None:
+            trainer.scoring.close()  # keeps what it scored; finish() hands that to the selection
         if collector is not None:
             collector.shutdown()
         if env is not None and not env.is_closed:
