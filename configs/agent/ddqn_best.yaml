@@ -27,7 +27,7 @@ dqn:
 training:
   episodes: 2000               # the paper's budget (~21 min a seed here, 3 at once on 2 cores)
   validation:                  # model.pt: of the networks at every 100 episodes, the best on 100 validation seeds
-    episodes: 100              # (~17 min a seed): the highest return among those colliding in at most 1 of 100,
+    episodes: 100              # the highest return among those colliding in at most 1 of 100,
     every_episodes: 100
     collision_rate_limit: 0.01
     ensemble: 5                # averaged with the next four of that ranking (their mean Q-values act)
