@@ -25,11 +25,12 @@ from highway_sumo.training import selection
 
 
 def _score_candidates(root: Path, tasks, results, episodes: int, hopeless_above: float, ensemble: int) -> None:
-    """The worker process: score each candidate path that ``tasks`` sends until it sends None."""
+    """The worker process: score each candidate path that ``tasks`` sends, until the trainer ends it."""
     import torch
     torch.set_num_threads(1)
     in_full: list[int] = []  # collisions of the candidates scored in full, as selection's bound reads them
-    while (path := tasks.get()) is not None:
+    while True:
+        path = tasks.get()
         selection._hopeless_bound.value = sorted(in_full)[ensemble - 1] if len(in_full) >= ensemble else math.inf
         score = selection._random_traffic_score(root, path, episodes, hopeless_above)
         if not score["stopped"]:
