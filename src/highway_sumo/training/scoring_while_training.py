@@ -15,7 +15,6 @@ everything after a failure of the process: nothing here can change or lose a res
 
 from __future__ import annotations
 
-import math
 import multiprocessing
 import queue
 from pathlib import Path
@@ -31,7 +30,7 @@ def _score_candidates(root: Path, tasks, results, episodes: int, hopeless_above:
     in_full: list[int] = []  # collisions of the candidates scored in full, as selection's bound reads them
     while True:
         path = tasks.get()
-        selection._hopeless_bound.value = sorted(in_full)[ensemble - 1] if len(in_full) >= ensemble else math.inf
+        selection._hopeless_bound.value = selection.fewest_collisions_bound(in_full, ensemble)
         score = selection._random_traffic_score(root, path, episodes, hopeless_above)
         if not score["stopped"]:
             in_full.append(score["collisions"])
@@ -44,7 +43,7 @@ class ScoringWhileTraining:
 
     def __init__(self, root: Path, episodes: int, collision_rate_limit: float, ensemble: int, stop_hopeless: bool):
         self.root, self.episodes, self.ensemble = root, episodes, ensemble
-        self.hopeless_above = collision_rate_limit * episodes if stop_hopeless else math.inf
+        self.hopeless_above = selection.hopeless_collisions(collision_rate_limit, episodes, stop_hopeless)
         self.scores: dict[str, dict] = {}
         self._waiting: list[Path] = []  # saved, not yet sent; the newest is sent first
         self._busy = False  # the worker holds a candidate

@@ -96,8 +96,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
                              "above 0 to keep them")
     t0 = time.perf_counter()
-    # a candidate that collides more often than this can never be within the limit
-    hopeless_above = limit * episodes if stop_hopeless else math.inf
+    hopeless_above = hopeless_collisions(limit, episodes, stop_hopeless)
     scores = _candidate_scores(run, candidates, episodes, workers, progress, ensemble, hopeless_above, scored or {})
     scores = _scenario_scores(run, scores, candidates, scenarios, scenario_samples, workers, progress)
     chosen = ranked_candidates(scores, limit)[:ensemble]
@@ -158,6 +157,17 @@ def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float
             "stopped": len(table) < len(seeds)}
 
 
+def hopeless_collisions(collision_rate_limit: float, episodes: int, stop_hopeless: bool) -> float:
+    """Collisions above which a candidate can never be within the limit (inf: never stop one)."""
+    return collision_rate_limit * episodes if stop_hopeless else math.inf
+
+
+def fewest_collisions_bound(in_full: list[int], ensemble: int) -> float:
+    """The ``ensemble``-th fewest collisions of the candidates scored in full (inf until there are that many):
+    a candidate past it and past :func:`hopeless_collisions` ranks below all of them."""
+    return sorted(in_full)[ensemble - 1] if len(in_full) >= ensemble else math.inf
+
+
 class _Bound:  # the in-process stand-in for a worker's shared multiprocessing.Value
     value = math.inf
 
@@ -198,7 +208,7 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
     processes (libsumo runs one simulation a process, so each worker drives its own SUMO).
     ``finished(result)`` is told each result as it comes."""
     global _hopeless_bound
-    if workers == 1 or len(arguments) == 1:
+    if workers == 1 or len(arguments) <= 1:
         results = []
         for a in arguments:
             results.append(task(*a))
@@ -240,8 +250,7 @@ def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, wor
     def finished(score: dict) -> None:
         if not score["stopped"]:
             in_full.append(score["collisions"])
-            if len(in_full) >= ensemble:
-                _hopeless_bound.value = sorted(in_full)[ensemble - 1]
+            _hopeless_bound.value = fewest_collisions_bound(in_full, ensemble)
 
     by_candidate = {k: scored[path.name] for k, path in enumerate(candidates) if path.name in scored}
     latest_first = [k for k in range(len(candidates))[::-1] if k not in by_candidate]  # mostly the better first
@@ -253,7 +262,7 @@ def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, wor
                   dynamic_ncols=True) as bar:
             scores = _per_candidate(_random_traffic_score,
                                     [(run.root, candidates[k], episodes, hopeless_above) for k in latest_first],
-                                    workers, bar, episodes, finished) if latest_first else []
+                                    workers, bar, episodes, finished)
     finally:
         _hopeless_bound.value = math.inf
     by_candidate.update(zip(latest_first, scores))

@@ -285,9 +285,10 @@ class Trainer:
                              coll=f"{np.mean([r['collision'] for r in self.recent]):.2f}",
                              eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
         if tr.validation.episodes and (p.episodes % tr.validation.every_episodes == 0 or self.finished):
-            save_model(self.run.candidate(p.episodes), self.agent, self.env_config, p.episodes)
+            candidate = self.run.candidate(p.episodes)
+            save_model(candidate, self.agent, self.env_config, p.episodes)
             if self.scoring is not None:
-                self.scoring.add(self.run.candidate(p.episodes))
+                self.scoring.add(candidate)
         if self.scoring is not None:
             self.scoring.poll()
         overdue = time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s
