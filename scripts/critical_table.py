@@ -86,6 +86,11 @@ def family_rows(name: str, tables: list[pd.DataFrame], reference: pd.DataFrame) 
                      "per seed": ", ".join(f"{r:.2f}" for r in per_seed),
                      "collisions": int(group["collision"].sum()),
                      "ego-fault collisions": int((group["fault"] == "ego").sum()),
+                     # no driver that brakes in its lane avoids these (the competent driver collides too)
+                     "unavoidable in lane": int((group["collision"] & ~group["avoidable"].astype(bool)).sum()),
+                     "failed on safety": int(group["failed_safety"].sum()),
+                     "failed on progress": int(group["failed_progress"].sum()),
+                     "failed on comfort": int(group["failed_comfort"].sum()),
                      "reference": f"{ref_rate:.2f}", "at least the reference": passed / n >= ref_rate - 1e-12})
     return rows
 

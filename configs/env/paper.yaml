@@ -54,7 +54,8 @@ ego:
   preferred_lane: 0         # L = 1 on the rightmost lane
   target_speeds_mps: [10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]
   speed_time_constant_s: 0.6
-  accel_limit: 5.0          # eq. (21)
+  accel_limit: 5.0          # eq. (21): the comfort bound of the P control
+  max_braking_mps2: 9.0     # the car's emergency braking, for the lower level's safety functions (beyond the paper)
 observation:
   type: kinematics          # or occupancy_grid, time_to_collision (highway-env's)
   vehicles: 5

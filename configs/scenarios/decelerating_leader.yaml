@@ -10,6 +10,8 @@ parameters:
   deceleration_mps2: [2.0, 9.0]   # mild to emergency (SUMO's emergencyDecel is 9)
   final_speed_mps: {choices: [0.0]}
   neighbours: {choices: [0, 2]}   # 2: a car in each adjacent lane beside the ego, so a swerve is not free
+  follower_time_gap_s: [2.0, 3.0]    # an IDM car behind the ego in its lane, this far behind
 criteria:
   min_ttc_s: 1.0
   min_gap_m: 2.0
+  max_lane_changes: 2                # comfort: one lane change every 10 s of the sample at most

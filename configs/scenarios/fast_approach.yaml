@@ -11,7 +11,9 @@ parameters:
   leader_slower_mps: [3.0, 8.0]
   approacher_behind_m: [15.0, 80.0]   # its front behind the ego's rear at the start
   approach_faster_mps: [5.0, 15.0]
+  follower_time_gap_s: [2.0, 3.0]    # an IDM car behind the ego in its lane, this far behind
 criteria:
   min_ttc_s: 1.0
   min_gap_m: 2.0
   max_forced_braking_mps2: 3.0
+  max_lane_changes: 2                # comfort: one lane change every 10 s of the sample at most

@@ -10,3 +10,4 @@ parameters:
 criteria:
   min_ttc_s: 1.0
   min_gap_m: 2.0
+  max_lane_changes: 4                # comfort: one lane change every 10 s of the sample at most

@@ -11,6 +11,8 @@ parameters:
   restarts: {choices: [false, true]}
   restart_at_s: [4.0, 10.0]
   restart_speed_mps: [8.0, 15.0]
+  follower_time_gap_s: [2.0, 3.0]    # an IDM car behind the ego in its lane, this far behind
 criteria:
   min_ttc_s: 1.0
   min_gap_m: 2.0
+  max_lane_changes: 2                # comfort: one lane change every 10 s of the sample at most

@@ -143,7 +143,8 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
                                 progress=not args.no_progress, first_sample=args.first_sample,
                                 confirmatory=args.confirmatory, ledger=args.ledger)
     shown = families[["policy", "scenario", "samples", "passed", "pass_rate", "pass_ci95_low", "pass_ci95_high",
-                      "collisions", "ego_fault_collisions", "unavoidable_collisions", "worst_min_ttc_s"]]
+                      "collisions", "ego_fault_collisions", "unavoidable_collisions", "mean_progress_ratio",
+                      "lane_changes_per_min"]]
     with pd.option_context("display.width", 200, "display.max_columns", 20):
         print(shown.to_string(index=False, float_format=lambda x: f"{x:.2f}"))
     print(f"tables in {args.out} (families.csv, samples.csv); failed samples' FCD in {Path(args.out) / 'fcd'}")
@@ -183,7 +184,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
-    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: reference, idle, random")
+    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: reference, competent, or the "
+                   "degenerate idle, random, brake, crawl")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
@@ -233,7 +235,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenarios", help="drive policies through the critical scenarios and judge every sample")
     p.add_argument("--policy", action="append", default=None, help="a run folder, or a fixed policy: reference, "
-                   "competent, idle, random (repeatable; default: reference)")
+                   "competent, or the degenerate idle, random, brake, crawl (repeatable; default: reference)")
     p.add_argument("--family", action="append", default=None, help="a shipped scenario (see --list) or a scenario "
                    "YAML (repeatable; default: every shipped one)")
     p.add_argument("--samples", type=int, default=20, help="samples per scenario (default: %(default)s)")
@@ -260,7 +262,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
-    p.add_argument("--policy", default="reference", choices=["reference", "competent", "random", "idle"])
+    p.add_argument("--policy", default="reference", choices=["reference", "competent", "random", "idle", "brake", "crawl"])
     p.add_argument("--episodes", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", default=None, help="FCD output path; may hold {episode} and {seed}")

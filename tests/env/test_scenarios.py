@@ -70,7 +70,8 @@ def test_every_family_plays_in_sumo(make_env, name):
     assert len(env.sim.traci.vehicle.getIDList()) == expected + 1
     for _ in range(3):
         obs, reward, terminated, truncated, info = env.step(1)
-    assert set(info["safety"]) == {"min_ttc_s", "min_gap_m", "ego_max_braking_mps2", "forced_braking_mps2", "fault"}
+    assert set(info["safety"]) == {"min_ttc_s", "min_gap_m", "ego_max_braking_mps2", "forced_braking_mps2", "fault",
+                                   "rear_braking_mps2", "min_rear_ttc_s", "max_jerk_mps3"}
 
 
 def test_desired_speeds_unlike_the_initial_ones_place_every_car(make_env):

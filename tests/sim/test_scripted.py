@@ -83,21 +83,92 @@ def test_forced_braking_of_the_car_the_ego_cuts_in_front_of(make_env):
     assert info["safety"]["forced_braking_mps2"] > 3.0
 
 
-def test_the_competent_driver_brakes_after_its_reaction_time(make_env):
-    env = make_env(**scripted({"id": "lead", "lane": 1, "position_m": 40.0, "speed_mps": 20.0,
+def _ego_accelerations(env, steps):
+    """The ego's acceleration over each of ``steps`` simulation steps, and its speed after each."""
+    v, accels, speeds = env.sim.traci.vehicle, [], [env.sim.ego_speed()]
+    for _ in range(steps):
+        assert env.sim.advance(1).collision is None
+        speeds.append(v.getSpeed("ego"))
+        accels.append((speeds[-1] - speeds[-2]) / 0.05)
+    return accels, speeds[1:]
+
+
+def test_the_competent_driver_brakes_as_r157_s_model_does(make_env):
+    """A leader braking at 6 m/s2 from t = 1 s: 0.4 s to perceive it (the driver drives on), 0.75 s of
+    reaction (the foot off the accelerator: 0.4 m/s2), then its braking builds up at 12.65 m/s3 to 0.774 g."""
+    env = make_env(**scripted({"id": "lead", "lane": 1, "position_m": 50.0, "speed_mps": 20.0,
                                "speed_changes": [{"at_s": 1.0, "speed_mps": 0.0, "rate_mps2": 6.0}]},
                               driver="competent"))
     env.reset(seed=0)
-    v = env.sim.traci.vehicle
-    speeds = []
-    for _ in range(160):
-        assert env.sim.advance(1).collision is None
-        speeds.append(v.getSpeed("ego"))
-    # the leader brakes from t = 1 s; the driver perceives it at once and brakes 1.15 s later
-    reaction = 1.0 + env.config.competent_driver.delay_s
-    first_braking = next(k for k in range(1, len(speeds)) if speeds[k] < speeds[k - 1] - 1e-6) * 0.05
-    assert first_braking == pytest.approx(reaction + 0.05, abs=0.11)
-    assert speeds[-1] < 1.0 and env.sim.ego_lane() == 1  # stopped, in its lane
+    p = env.config.competent_driver
+    accels, speeds = _ego_accelerations(env, 200)
+    at = lambda t: accels[round(t / 0.05) - 1]  # noqa: E731 - the acceleration over the step that ends at t
+    assert abs(at(1.0)) < 1e-6 and abs(at(1.0 + p.perception_time_s)) < 0.1  # cruising, then perceiving
+    assert at(1.0 + p.perception_time_s + 0.3) == pytest.approx(-p.release_decel_mps2, abs=1e-6)
+    braking_from = 1.0 + p.delay_s
+    assert at(braking_from + 0.3) == pytest.approx(-p.jerk_mps3 * 0.3, abs=0.7)  # building up
+    assert min(accels) == pytest.approx(-p.max_decel_mps2, abs=1e-6)  # 0.774 g, no more
+    assert min(speeds) < 0.05 and env.sim.ego_lane() == 1  # it stopped, in its lane
+
+
+def test_the_competent_driver_perceives_a_cut_in_by_its_lateral_movement(make_env):
+    """A car moving in from the next lane over 2 s (2 m/s sideways) from t = 1 s, 8 m/s slower: it is seen
+    once it has moved 0.375 + 0.72 m, and braked for 0.75 s later."""
+    env = make_env(**scripted({"id": "cutter", "lane": 2, "position_m": 45.0, "speed_mps": 14.0,
+                               "lane_changes": [{"at_s": 1.0, "lane": 1, "duration_s": 2.0}]},
+                              driver="competent", initial_speed_mps=[22.0, 22.0]))
+    env.reset(seed=0)
+    p = env.config.competent_driver
+    accels, _ = _ego_accelerations(env, 120)
+    perceived = 1.0 + (p.wandering_threshold_m + p.cut_in_perception_m) / 2.0  # 1.55 s
+    first_release = (next(k for k, a in enumerate(accels) if a < -0.1) + 1) * 0.05
+    assert first_release == pytest.approx(perceived, abs=0.06)
+    first_braking = (next(k for k, a in enumerate(accels) if a < -p.release_decel_mps2 - 0.1) + 1) * 0.05
+    assert first_braking == pytest.approx(perceived + p.reaction_time_s, abs=0.11)
+
+
+def test_the_lower_level_brakes_like_a_car_where_safety_asks_and_at_the_comfort_bound_otherwise(make_env):
+    """A leader braking at 9 m/s2: the paper's P control stays within ego.accel_limit (and collides); the
+    ACC of longitudinal_safety: idm, and the reference's IDM, brake up to ego.max_braking_mps2."""
+    lead = {"id": "lead", "lane": 1, "position_m": 22.0, "speed_mps": 20.0,
+            "speed_changes": [{"at_s": 0.5, "speed_mps": 0.0, "rate_mps2": 9.0}]}
+    hardest = {}
+    for name, overrides in {"paper": {}, "acc": {"longitudinal_safety": "idm"}, "reference": {"driver": "reference"}}.items():
+        env = make_env(**scripted(lead, seconds=8.0, **overrides), measure_safety=True)
+        env.reset(seed=0)
+        done = False
+        while not done:
+            _, _, terminated, truncated, info = env.step(4)  # SLOWER: the agent asks to slow down every second
+            done = terminated or truncated
+        hardest[name] = (info["safety"]["ego_max_braking_mps2"], info["collision"])
+        env.close()
+    assert hardest["paper"][0] == pytest.approx(5.0, abs=1e-6) and hardest["paper"][1]
+    for name in ("acc", "reference"):
+        assert 5.5 < hardest[name][0] <= 9.0 + 1e-6 and not hardest[name][1], (name, hardest[name])
+
+
+def test_the_braking_asked_of_the_car_behind_and_the_rear_time_to_collision(make_env):
+    """An ego that brakes for nothing in front of an IDM car: the car behind brakes for it and closes in."""
+    follower = {"id": "behind", "lane": 1, "position_m": -55.0, "speed_mps": 20.0, "driver": "idm",
+                "desired_speed_mps": 25.0}
+    env = make_env(**scripted(follower, seconds=6.0, target_speeds_mps=[0.0, 5.0, 10.0, 15.0, 20.0]),
+                   measure_safety=True)
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, terminated, truncated, info = env.step(4)  # SLOWER every second, down to a standstill
+        done = terminated or truncated
+    safety = info["safety"]
+    assert 2.0 < safety["rear_braking_mps2"] <= 9.0 + 1e-6
+    assert safety["min_rear_ttc_s"] < 10.0
+    assert safety["max_jerk_mps3"] > 0.0
+    env.close()
+    # keeping its speed asks nothing of it
+    env = make_env(**scripted(follower, seconds=6.0), measure_safety=True)
+    env.reset(seed=0)
+    for _ in range(6):
+        _, _, _, _, info = env.step(1)
+    assert info["safety"]["rear_braking_mps2"] < 0.5
 
 
 @pytest.mark.parametrize("kind, ego_collider, ego_changed, other_changed, fault", [

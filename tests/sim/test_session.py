@@ -27,7 +27,7 @@ def test_sumo_seed_does_not_change_an_episode(make_env, monkeypatch):
     a = episode(first, 5)
     first.close()
     make_env_args = simulation.sumo_arguments
-    monkeypatch.setattr(simulation, "sumo_arguments", lambda cfg, files, seed, fcd: make_env_args(cfg, files, 99, fcd))
+    monkeypatch.setattr(simulation, "sumo_arguments", lambda cfg, files, seed, fcd, ssm=None: make_env_args(cfg, files, 99, fcd, ssm))
     b = episode(make_env(mobil={"model": "lc2013"}), 5)
     np.testing.assert_array_equal(a, b)
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, Literal, Mapping
 
 import yaml
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from highway_sumo.config.loader import (
     Bool, Int, Section, _merge, _range_ok, config_path, format_validation_error, load_yaml,
@@ -323,7 +323,13 @@ class EgoConfig(Section):
         (10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0), description="FASTER/SLOWER step along this grid"
     )
     speed_time_constant_s: float = Field(0.6, gt=0, description="1 / Kp of eq. (5) (highway-env KP_A = 1/0.6)")
-    accel_limit: float = Field(5.0, gt=0, description="|a| bound of eq. (21), m/s2")
+    accel_limit: float = Field(5.0, gt=0, description="|a| bound of eq. (21), m/s2: the comfort bound of the "
+                               "meta-actions' P control of speed")
+    max_braking_mps2: float = Field(
+        9.0, gt=0, description="the car's physical braking limit (emergency braking), m/s2, apart from the comfort "
+        "bound accel_limit: what the lower level's safety functions (longitudinal_safety), the reference model's "
+        "IDM and the competent driver may brake at (SUMO's emergencyDecel of the traffic is idm.emergency_decel)"
+    )
     lane_change_safety: Literal["none", "mobil", "mobil_and_ego"] = Field(
         "none", description="none: the paper's ego starts any lane change it is told to; mobil: the lower level "
         "refuses (runs as IDLE, and the action mask forbids) a lane change that MOBIL's safety criterion (3) refuses "
@@ -351,24 +357,46 @@ class EgoConfig(Section):
             raise ValueError("target_speeds_mps must lie in [0, max_speed_mps]")
         if self.initial_speed_mps[1] > self.max_speed_mps:
             raise ValueError("initial_speed_mps exceeds max_speed_mps")
+        if self.max_braking_mps2 < self.accel_limit:
+            raise ValueError(f"max_braking_mps2 {self.max_braking_mps2:g} is below accel_limit {self.accel_limit:g}: "
+                             "the physical braking limit cannot be softer than the comfort bound")
         return self
 
 
 class CompetentDriverConfig(Section):
-    """The careful and competent driver of UN Regulation 157 (Annex 4), as the ego (``ego.driver:
-    competent``): it keeps its lane and its start speed until it perceives a hazard ahead (the leader
-    in its lane, or a car moving into it, closes with a time to collision under ``hazard_ttc_s``, or
-    brakes harder than ``hazard_decel_mps2``), then after ``perception_time_s + reaction_time_s``
-    brakes at up to ``max_decel_mps2`` until it no longer closes in, and follows the leader's speed.
-    It never changes lanes: where it collides, braking alone could not avoid the collision."""
+    """The careful and competent human driver of UN Regulation 157 (Annex 4, Appendix 3), as the ego
+    (``ego.driver: competent``; sim/ego_driver.py). It keeps its lane. It cruises at its start speed,
+    following the car ahead by IDM with gentle braking (``cruise_*``), and reacts to a hazard as R157's
+    model does: a cut-in is perceived once the other car has moved ``wandering_threshold_m`` +
+    ``cut_in_perception_m`` sideways from its lane's centre toward the ego's lane; a leader braking
+    harder than ``hazard_decel_mps2``, a leader moving out of the lane (the car it revealed), or a
+    time to collision under ``hazard_ttc_s`` after ``perception_time_s``. Then, ``reaction_time_s``
+    later (the foot off the accelerator meanwhile: ``release_decel_mps2``), it brakes with a jerk of
+    ``jerk_mps3`` up to ``max_decel_mps2`` while it still closes in. Defaults: R157's and the JRC's
+    models. Where it collides, no driver that brakes in its lane avoids the collision."""
 
-    perception_time_s: float = Field(0.4, ge=0, description="R157: risk perception time")
-    reaction_time_s: float = Field(0.75, ge=0, description="R157: time from perception to braking")
-    max_decel_mps2: float = Field(5.0, gt=0, description="its hardest braking (R157: 0.774 g = 7.6 m/s2; here the "
-                                  "ego's own control range, ego.accel_limit, so that it can do what the ego can)")
-    hazard_ttc_s: float = Field(4.0, gt=0, description="a leader closing faster than this time to collision is a "
-                                "hazard")
-    hazard_decel_mps2: float = Field(2.0, gt=0, description="a leader braking harder than this is a hazard")
+    perception_time_s: float = Field(0.4, ge=0, description="R157: risk perception time (leader braking, cut-out, "
+                                     "closing in)")
+    reaction_time_s: float = Field(0.75, ge=0, description="R157: from perception to braking")
+    max_decel_mps2: float = Field(7.59, gt=0, description="R157: its hardest braking, 0.774 g (at most "
+                                  "ego.max_braking_mps2)")
+    jerk_mps3: float = Field(12.65, gt=0, description="R157: how fast its braking builds up (0.774 g in 0.6 s)")
+    release_decel_mps2: float = Field(0.4, ge=0, description="R157 (JRC): its deceleration during the reaction "
+                                      "time, the foot off the accelerator")
+    wandering_threshold_m: float = Field(0.375, ge=0, description="R157: lateral movement within a lane that is "
+                                         "not yet a lane change")
+    cut_in_perception_m: float = Field(0.72, ge=0, description="R157: lateral movement beyond the wandering "
+                                       "threshold after which a cut-in is perceived")
+    hazard_ttc_s: float = Field(4.0, gt=0, description="closing in on the car ahead with a time to collision "
+                                "under this is a hazard (a stopped or slow car the cruise does not slow for)")
+    hazard_decel_mps2: float = Field(5.0, gt=0, description="a leader braking harder than this is a hazard "
+                                     "(R157, esmini: 5 m/s2)")
+    cruise_time_headway_s: float = Field(2.0, gt=0, description="the time gap it keeps while cruising (IDM's T; "
+                                         "a careful two-second gap)")
+    cruise_min_gap_m: float = Field(2.0, ge=0, description="the bumper gap it keeps at a standstill (IDM's s0)")
+    cruise_accel_mps2: float = Field(2.0, gt=0, description="its acceleration while cruising (IDM's a)")
+    cruise_decel_mps2: float = Field(2.0, gt=0, description="its braking while cruising, before any hazard is "
+                                     "perceived (IDM's b and the bound of its braking)")
 
     @property
     def delay_s(self) -> float:
@@ -382,6 +410,8 @@ class SafetyMetricsConfig(Section):
                                            "of its new follower counts as forced by the ego for this long")
     fault_window_s: float = Field(3.0, gt=0, description="a lane change started this long before a collision "
                                   "makes the one who changed lane the one at fault")
+    jerk_window_s: float = Field(0.5, gt=0, description="the ego's jerk is the change of its acceleration over this "
+                                 "span, divided by it (a step's change would measure the controller's steps)")
 
 
 ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_rate", "lane_end"]
@@ -530,6 +560,24 @@ class SumoConfig(Section):
         "(a second falls back to traci with a warning); traci: a SUMO program per environment, so several "
         "live in one process (SyncVectorEnv, DummyVecEnv, check_env, sumo-gui)"
     )
+    ssm_output: str | None = Field(
+        None, description="a file for SUMO's SSM device on the ego (its own TTC, DRAC and PET of every conflict, "
+        "ssm_thresholds below): {episode} and {seed} name each episode's as for the FCD output; null: off"
+    )
+    ssm_thresholds: tuple[float, float, float] = Field(
+        (3.0, 3.0, 2.0), description="SSM: a conflict is logged while TTC < a (s), DRAC > b (m/s2) or PET < c (s) "
+        "(SUMO's defaults)"
+    )
+
+    @field_validator("ssm_output")
+    @classmethod
+    def _ssm_output(cls, value: str | None) -> str | None:
+        if value is not None:
+            try:
+                value.format(episode=1, seed=0)
+            except (KeyError, IndexError, ValueError) as err:
+                raise ValueError(f"{value!r}: only {{episode}} and {{seed}} may be named in braces ({err!r})") from None
+        return value
 
 
 class EnvConfig(Section):
@@ -567,6 +615,9 @@ class EnvConfig(Section):
                 self.observation.ttc_horizon_s < self.simulation.policy_period_s:
             raise ValueError("observation.ttc_horizon_s is shorter than one policy period "
                              "(simulation.policy_period_s): the grid would have no time cell")
+        if self.competent_driver.max_decel_mps2 > self.ego.max_braking_mps2:
+            raise ValueError(f"competent_driver.max_decel_mps2 {self.competent_driver.max_decel_mps2:g} exceeds "
+                             f"ego.max_braking_mps2 {self.ego.max_braking_mps2:g}, the car's braking limit")
         self._check_spacing()
         self._check_actors()
         return self

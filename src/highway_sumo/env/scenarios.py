@@ -26,6 +26,7 @@ from pydantic import Field, ValidationError, model_validator
 from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, Section, format_validation_error, load_yaml, make_config
 from highway_sumo.errors import ConfigError
 from highway_sumo.seeds import SCENARIO_RESET_SEED_BASE
+from highway_sumo.sim.idm import Idm
 
 EGO_START_M = 300.0  # the ego's start along the road: room for actors behind it
 EGO_LANE = 1  # the middle lane of three, so that either side can be used
@@ -36,7 +37,11 @@ Family = Literal["decelerating_leader", "cut_in", "cut_out", "stopped_vehicle", 
 
 
 class Criteria(Section):
-    """A sample passes when none of these is violated (a null threshold is reported, not judged)."""
+    """A sample passes when none of these is violated (a null threshold is reported, not judged).
+
+    Three are judged against the calibrated competent driver (UN R157's, sim/ego_driver.py) on the same
+    sample, so that what the sample forces on every driver fails nobody: progress, the braking asked of
+    the car behind, and the rear time to collision."""
 
     collision: bool = Field(True, description="an ego collision fails the sample, whoever was at fault")
     min_ttc_s: float | None = Field(1.0, gt=0, description="the ego's time to collision with the vehicle ahead "
@@ -46,9 +51,23 @@ class Criteria(Section):
     max_forced_braking_mps2: float | None = Field(3.0, gt=0, description="a vehicle the ego moved in front of "
                                                   "must not brake harder than this (R157 5.2.5: 3 m/s2)")
     max_ego_braking_mps2: float | None = Field(None, gt=0, description="the ego's hardest braking (null: reported "
-                                               "only; the ego's control range bounds it at ego.accel_limit)")
-    min_progress_m: float | None = Field(50.0, ge=0, description="the ego must travel at least this far (a driver "
-                                         "that stands still is not safe, only stopped)")
+                                               "only; ego.max_braking_mps2 bounds it)")
+    min_progress_m: float | None = Field(None, ge=0, description="the ego must travel at least this far (an "
+                                         "absolute bar; min_progress_ratio is the one that is fair to the sample)")
+    min_progress_ratio: float | None = Field(
+        0.9, ge=0, le=2, description="the ego must travel at least this share of the competent driver's distance "
+        "on the same sample: stopping or crawling without cause fails, a queue that stops everyone fails nobody")
+    max_rear_braking_mps2: float | None = Field(
+        3.0, gt=0, description="the ego must not ask the car behind it in its lane to brake harder than this, or "
+        "than the competent driver asked on the same sample (braking for a cause)")
+    min_rear_ttc_s: float | None = Field(
+        1.0, gt=0, description="the car behind must not close in on the ego with a time to collision under this, "
+        "or under the competent driver's on the same sample")
+    max_lane_changes: int | None = Field(None, ge=0, description="comfort: the most lane changes the ego may make "
+                                         "in the sample (the shipped families: one every 10 s of their duration; "
+                                         "null: reported only, as lane changes a minute)")
+    max_jerk_mps3: float | None = Field(None, gt=0, description="comfort: the ego's hardest jerk "
+                                        "(safety_metrics.jerk_window_s; null: reported only)")
 
 
 class LogicalScenario(Section):
@@ -62,11 +81,12 @@ class LogicalScenario(Section):
 
     @model_validator(mode="after")
     def _parameters(self) -> "LogicalScenario":
-        needed = set(PARAMETERS[self.family])
+        needed, optional = set(PARAMETERS[self.family]), set(OPTIONAL_PARAMETERS[self.family])
         given = set(self.parameters)
-        if needed - given or given - needed:
-            raise ValueError(f"family {self.family} takes the parameters {sorted(needed)}; missing "
-                             f"{sorted(needed - given)}, unknown {sorted(given - needed)}")
+        if needed - given or given - needed - optional:
+            extra = f" (optional: {sorted(optional)})" if optional else ""
+            raise ValueError(f"family {self.family} takes the parameters {sorted(needed)}{extra}; missing "
+                             f"{sorted(needed - given)}, unknown {sorted(given - needed - optional)}")
         for key, spec in self.parameters.items():
             if isinstance(spec, dict):
                 if set(spec) != {"choices"} or not isinstance(spec["choices"], list) or not spec["choices"]:
@@ -116,6 +136,9 @@ def sample(scenario: LogicalScenario, index: int) -> ConcreteScenario:
         raise ConfigError(f"sample index {index}: must be >= 0")
     rng = np.random.default_rng([zlib.crc32(scenario.name.encode()), index])
     params = {key: _draw(rng, scenario.parameters[key]) for key in PARAMETERS[scenario.family]}
+    # then the optional ones a file gives (after the others, so that a file without them draws as before)
+    for key in OPTIONAL_PARAMETERS[scenario.family]:
+        params[key] = _draw(rng, scenario.parameters[key]) if key in scenario.parameters else None
     overrides = BUILDERS[scenario.family](params)
     overrides.setdefault("simulation", {})["episode_s"] = scenario.duration_s
     return ConcreteScenario(scenario.name, scenario.family, index, params, overrides, scenario.criteria)
@@ -166,6 +189,22 @@ def _ego(speed: float) -> dict:
     return {"initial_speed_mps": [speed, speed], "start_position_m": EGO_START_M, "start_lane": EGO_LANE}
 
 
+def _follower(p: dict, speed: float) -> list[dict]:
+    """An IDM car behind the ego in its lane, ``follower_time_gap_s`` behind it at its speed (none where the
+    parameter is not given): the traffic that a driver braking for nothing, or crawling, endangers. Its
+    desired speed is the one at which IDM (the paper's parameters) holds that gap: it neither closes in nor
+    drops back while the ego keeps its speed."""
+    time_gap = p.get("follower_time_gap_s")
+    if time_gap is None:
+        return []
+    idm = Idm(EnvConfig())
+    gap = max(time_gap * speed, 1.05 * idm.desired_gap(speed, speed))
+    # 1 - (v / v0)^delta = (s* / s)^2 at equilibrium
+    desired = speed / (1.0 - (idm.desired_gap(speed, speed) / gap) ** 2) ** (1.0 / idm.delta)
+    return [{"id": "follower", "lane": EGO_LANE, "position_m": -gap - 5.0, "speed_mps": speed, "driver": "idm",
+             "desired_speed_mps": desired}]
+
+
 def _neighbours(count: int, speed: float, offsets: tuple[float, ...] = (-12.0, 14.0)) -> list[dict]:
     """``count`` (0-2) IDM cars beside the ego, one per adjacent lane, so a lane change is not free."""
     lanes = (EGO_LANE + 1, EGO_LANE - 1)
@@ -178,7 +217,8 @@ def _decelerating_leader(p: dict) -> dict:
     lead = _actor("leader", EGO_LANE, p["time_gap_s"] * v, v,
                   speed_changes=[{"at_s": p["brake_at_s"], "speed_mps": p["final_speed_mps"],
                                   "rate_mps2": p["deceleration_mps2"]}])
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [lead, *_neighbours(p["neighbours"], v)]}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted",
+                                        "actors": [lead, *_neighbours(p["neighbours"], v), *_follower(p, v)]}}
 
 
 def _cut_in(p: dict) -> dict:
@@ -190,7 +230,7 @@ def _cut_in(p: dict) -> dict:
     gap0 = p["cut_in_gap_m"] + (v - v_cut) * p["start_s"]
     cutter = _actor("cutter", lane, gap0, v_cut, lane_changes=[{"at_s": p["start_s"], "lane": EGO_LANE,
                                                                 "duration_s": p["lateral_duration_s"]}])
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [cutter]}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [cutter, *_follower(p, v)]}}
 
 
 def _cut_out(p: dict) -> dict:
@@ -203,13 +243,14 @@ def _cut_out(p: dict) -> dict:
     # its rear is obstacle_beyond_leader_m ahead of the leader's front when the leader moves out
     beyond = gap + 5.0 + p["obstacle_beyond_leader_m"] + (v - v_obstacle) * p["cut_out_at_s"]
     obstacle = _actor("obstacle", EGO_LANE, beyond, v_obstacle)
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [leader, obstacle]}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [leader, obstacle, *_follower(p, v)]}}
 
 
 def _stopped_vehicle(p: dict) -> dict:
     v = p["ego_speed_mps"]
     stopped = _actor("stopped", EGO_LANE, p["distance_m"], 0.0)
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [stopped, *_neighbours(p["neighbours"], v)]}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted",
+                                        "actors": [stopped, *_neighbours(p["neighbours"], v), *_follower(p, v)]}}
 
 
 def _fast_approach(p: dict) -> dict:
@@ -219,7 +260,7 @@ def _fast_approach(p: dict) -> dict:
     fast_speed = v + p["approach_faster_mps"]
     fast = _actor("approacher", lane, -p["approacher_behind_m"], fast_speed, driver="idm",
                   desired_speed_mps=fast_speed)
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [slow, fast]}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": [slow, fast, *_follower(p, v)]}}
 
 
 def _queue_end(p: dict) -> dict:
@@ -232,7 +273,7 @@ def _queue_end(p: dict) -> dict:
             script = {"speed_changes": [{"at_s": p["restart_at_s"] + 0.5 * k, "speed_mps": p["restart_speed_mps"],
                                          "rate_mps2": 1.5}]} if restart else {}
             actors.append(_actor(f"queue{lane}_{k}", lane, gap, 0.0, **script))
-    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": actors}}
+    return {"ego": _ego(v), "traffic": {"source": "scripted", "actors": actors + _follower(p, v)}}
 
 
 def _mixed_speeds(p: dict) -> dict:
@@ -260,3 +301,7 @@ PARAMETERS: dict[str, tuple[str, ...]] = {
                   "restart_at_s", "restart_speed_mps"),
     "mixed_speeds": ("density", "slowest_desired_mps", "fastest_desired_mps"),
 }
+# Parameters a file may leave out (then None), drawn after the family's own in this order.
+OPTIONAL_PARAMETERS: dict[str, tuple[str, ...]] = {
+    family: ("follower_time_gap_s",) for family in PARAMETERS if family != "mixed_speeds"
+} | {"mixed_speeds": ()}

@@ -1,15 +1,18 @@
 """Drive policies through the critical scenarios and judge every sample (``highway-sumo scenarios``).
 
 For each policy and scenario: ``samples`` concrete samples (env/scenarios.py), each one episode
-with the safety measures on (sim/safety.py), judged on the scenario's criteria. The competent
-driver of UN R157 drives every sample too: where it collides, braking alone could not avoid the
-collision, and the tables say so instead of hiding it.
+with the safety measures on (sim/safety.py), judged on the scenario's criteria. The calibrated
+competent driver of UN R157 drives every sample first: the progress it makes and what it asks of the
+car behind are the sample's baseline (env/scenario_run.py), and where it collides braking alone
+could not avoid the collision, which the tables say instead of hiding it.
 
 Writes into the output folder: ``families.csv`` (one row per policy and scenario: pass rate with
 its Wilson interval, collisions, those the ego caused and those no competent driver avoids, the
-worst minimum TTC and gap, the hardest braking), ``samples.csv`` (one row per sample: parameters,
-measures, verdict and reasons) and, for every failed sample, its FCD in ``fcd/POLICY/LABEL.xml``
-for ``highway-sumo replay``.
+worst minimum TTC and gap, the hardest braking of the ego, of the car it cut in front of and of the
+car behind it, the worst rear TTC, the mean progress against the competent driver's, lane changes a
+minute and the hardest jerk), ``samples.csv`` (one row per sample: parameters, measures, the
+competent driver's, verdict and reasons) and, for every failed sample, its FCD in
+``fcd/POLICY/LABEL.xml`` for ``highway-sumo replay``.
 """
 
 from __future__ import annotations
@@ -20,7 +23,9 @@ from typing import Sequence
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.env.scenario_run import play_sample
+from highway_sumo.env.scenario_run import (
+    BASELINE_COLUMNS, baseline_of, competent_baseline, judged, play_sample, violations,
+)
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
@@ -30,7 +35,6 @@ from highway_sumo.files import exclusive_folder
 from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE
 from highway_sumo.training.run_files import atomic_write_text
 
-COMPETENT = "competent"
 MAX_SAMPLES = 100_000
 
 
@@ -44,12 +48,19 @@ def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
         rows.append({
             "policy": policy, "scenario": scenario, "family": group["family"].iloc[0], "samples": n,
             "passed": passed, "pass_rate": passed / n, "pass_ci95_low": low, "pass_ci95_high": high,
+            "failed_safety": int(group["failed_safety"].sum()), "failed_progress": int(group["failed_progress"].sum()),
+            "failed_comfort": int(group["failed_comfort"].sum()),
             "collisions": len(collided), "ego_fault_collisions": int((collided["fault"] == "ego").sum()),
             "unavoidable_collisions": int((~collided["avoidable"]).sum()),
             "worst_min_ttc_s": float(group["min_ttc_s"].min()), "worst_min_gap_m": float(group["min_gap_m"].min()),
             "hardest_ego_braking_mps2": float(group["ego_max_braking_mps2"].max()),
             "hardest_forced_braking_mps2": float(group["forced_braking_mps2"].max()),
+            "hardest_rear_braking_mps2": float(group["rear_braking_mps2"].max()),
+            "worst_min_rear_ttc_s": float(group["min_rear_ttc_s"].min()),
             "mean_distance_m": float(group["distance"].mean()),
+            "mean_progress_ratio": float(group["progress_ratio"].replace(float("inf"), float("nan")).mean()),
+            "lane_changes_per_min": float(group["lane_changes_per_min"].mean()),
+            "hardest_jerk_mps3": float(group["max_jerk_mps3"].max()),
         })
     return pd.DataFrame(rows)
 
@@ -73,12 +84,11 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
         raise ConfigError("name at least one --policy")
     logical = load_scenarios(list(scenarios) if scenarios else None)
     loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
-    competent = load_policy(PolicySpec.parse(COMPETENT))
     if out_dir is None:
-        families, table = _run(loaded, competent, logical, samples, first_sample, None, progress)
+        families, table = _run(loaded, logical, samples, first_sample, None, progress)
     else:
         with exclusive_folder(Path(out_dir), "running scenarios"):
-            families, table = _run(loaded, competent, logical, samples, first_sample, Path(out_dir), progress)
+            families, table = _run(loaded, logical, samples, first_sample, Path(out_dir), progress)
     if confirmatory:
         for policy in policies:
             mine = families[families["policy"] == str(policy)]
@@ -88,25 +98,24 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
     return families, table
 
 
-def _run(loaded: dict[str, LoadedPolicy], competent: LoadedPolicy, logical: list[LogicalScenario], samples: int,
-         first_sample: int, out: Path | None, progress: bool) -> tuple[pd.DataFrame, pd.DataFrame]:
+def _run(loaded: dict[str, LoadedPolicy], logical: list[LogicalScenario], samples: int, first_sample: int,
+         out: Path | None, progress: bool) -> tuple[pd.DataFrame, pd.DataFrame]:
     concretes = [sample(s, first_sample + k) for s in logical for k in range(samples)]
     total = len(concretes) * (len(loaded) + 1)
     bar = tqdm(total=total, desc="scenarios", unit="ep", disable=not progress, dynamic_ncols=True)
-    avoidable = {}
-    for c in concretes:  # the competent driver first: which samples braking alone can save
-        avoidable[c.label] = not play_sample(competent.act, c, None, competent.env_overrides)["collision"]
+    baselines = {}
+    for c in concretes:  # the competent driver first: each sample's baseline
+        baselines[c.label] = competent_baseline(c)
         bar.update()
     rows = []
     for name, policy in loaded.items():
         folder = None if out is None else out / "fcd" / _safe_name(name)
         for c in concretes:
             fcd = None if folder is None else folder / f"{c.label}.xml"
-            row = play_sample(policy.act, c, policy.env_config, policy.env_overrides, fcd)
+            row = play_sample(policy.act, c, policy.env_config, policy.env_overrides, fcd, baselines[c.label])
             if fcd is not None and row["passed"]:
                 fcd.unlink(missing_ok=True)
-            rows.append({"policy": name, **row, "avoidable": avoidable[c.label],
-                         "fcd": "" if fcd is None or row["passed"] else str(fcd)})
+            rows.append({"policy": name, **row, "fcd": "" if fcd is None or row["passed"] else str(fcd)})
             bar.update()
     bar.close()
     table = pd.DataFrame(rows)
@@ -115,6 +124,26 @@ def _run(loaded: dict[str, LoadedPolicy], competent: LoadedPolicy, logical: list
         atomic_write_text(out / "samples.csv", table.to_csv(index=False))
         atomic_write_text(out / "families.csv", families.to_csv(index=False))
     return families, table
+
+
+def rejudge(samples: pd.DataFrame, scenarios: Sequence[str | Path] | None = None) -> pd.DataFrame:
+    """``samples`` (a ``samples.csv``) judged again from its measures on the criteria of ``scenarios`` (default:
+    the shipped scenarios of its scenario names), without SUMO: a table written before a criterion
+    changed, re-judged. The competent driver's measures come from the table's own ``competent_*`` columns."""
+    needed = set(BASELINE_COLUMNS.values()) | {"scenario", "lane_changes", "rear_braking_mps2", "max_jerk_mps3"}
+    missing = sorted(needed - set(samples.columns))
+    if missing:
+        raise ConfigError(f"this samples table cannot be re-judged: it lacks {', '.join(missing)} (a table from "
+                          "before the calibrated judge: run the scenarios again)")
+    logical = {s.name: s for s in load_scenarios(list(scenarios) if scenarios else sorted(samples["scenario"].unique()))}
+    table = samples.copy()
+    for column in ("fault", "collision_type", "collision_partner", "reasons", "failed_criteria"):
+        if column in table:  # empty text reads back from CSV as NaN
+            table[column] = table[column].astype(object).where(table[column].notna(), "")
+    rows = []
+    for row in table.to_dict("records"):
+        rows.append({**row, **judged(violations(logical[row["scenario"]].criteria, row, baseline_of(row)))})
+    return pd.DataFrame(rows, columns=samples.columns)
 
 
 def _safe_name(policy: str) -> str:

@@ -10,7 +10,7 @@
   ``mobil.strategic_lookahead_m`` of its lane's end, where MOBIL's safety criterion allows) and
   IDM braking for the end of its lane as for a stopped car;
 - :class:`CompetentDriver`: UN R157's careful and competent human driver (``competent_driver``):
-  its lane and start speed until a hazard ahead, then after a reaction time braking up to a limit.
+  its lane and start speed, and R157's perception, reaction and braking at a hazard ahead.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from typing import Protocol
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import EgoLowLevel
+from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
@@ -56,8 +57,8 @@ class AgentDriver:
             accel = self.low.clip_accel(sim.target_accel)
         else:
             accel = self.low.speed_accel(speed, sim.target_speed)
-        if self.keeps_distance:
-            accel = self.low.clip_accel(min(accel, leaders_accel(self.mobil, snap, sim)))
+        if self.keeps_distance:  # a safety function: it may brake like the car can
+            accel = self.low.clip_emergency(min(accel, leaders_accel(self.mobil, snap, sim)))
         return sim.target_lane, accel
 
 
@@ -89,7 +90,7 @@ class ReferenceDriver:
             target_lane = ego.lane if decided is None else decided
         if self.seeking_gap:
             accel = min(accel, -self.gap_seeking_decel)
-        return target_lane, self.low.clip_accel(accel)
+        return target_lane, self.low.clip_emergency(accel)  # IDM brakes as hard as it needs, as the car can
 
     def _network_lane(self, snap: TrafficSnapshot, ends: dict[int, tuple[float, int]]) -> int | None:
         """On a network: a strategic change where its lane ends within the lookahead (per change it needs),
@@ -121,43 +122,113 @@ class ReferenceDriver:
 
 
 class CompetentDriver:
-    """Keeps its lane and its start speed; a leader in its lane (or a car moving into it) that closes
-    with a time to collision under ``hazard_ttc_s``, or brakes harder than ``hazard_decel_mps2``, is a
-    hazard; ``perception_time_s + reaction_time_s`` later it brakes at ``max_decel_mps2`` while it still
-    closes in (or is nearer than the minimum gap), then follows the leader's speed, never above its own."""
+    """UN R157's careful and competent human driver (Annex 4, Appendix 3; the JRC's and esmini's models),
+    in its lane, with ``competent_driver``'s parameters.
+
+    It cruises at its start speed, or behind the car it sees ahead at IDM's speed if that is less (IDM
+    toward the car's top speed, so that it keeps its two-second gap; braking gently). What it sees
+    ahead: the leader in its lane; a car cutting in once it has moved the wandering threshold plus
+    the cut-in perception distance sideways (R157: 0.375 + 0.72 m); a leader
+    cutting out until that is perceived (the wandering threshold, then the perception time), after
+    which it looks beyond it. A hazard: a car cut in (perceived), a car revealed by a cut-out, a leader
+    braking harder than ``hazard_decel_mps2``, or closing in with a time to collision under
+    ``hazard_ttc_s`` (the last two after ``perception_time_s``, during which it drives on as it was).
+    ``reaction_time_s`` after perceiving it (the foot off the accelerator), it brakes, its deceleration
+    building up at ``jerk_mps3`` to ``max_decel_mps2``, while it still closes in or is nearer than its
+    standstill gap; then it cruises again. It never changes lanes.
+    """
 
     needs_snapshot = True
 
     def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
-        self.params = config.competent_driver
+        p = self.params = config.competent_driver
         self.low = low
-        self.accel_limit = config.ego.accel_limit
-        self.min_gap = config.min_gap_m
-        self.delay_steps = round(self.params.delay_s / config.simulation.step_s)
-        self.cruise_speed = 0.0
-        self.hazard_step: int | None = None
+        self.dt = config.simulation.step_s
+        self.lane_width = config.road.lane_width_m
+        self.cut_in_lateral_m = p.wandering_threshold_m + p.cut_in_perception_m
+        self.max_speed = config.ego.max_speed_mps
+        self.cruise = Idm.with_parameters(p.cruise_accel_mps2, p.cruise_decel_mps2, p.cruise_time_headway_s,
+                                          p.cruise_min_gap_m, config.idm.delta)
+        self._new_episode(0.0)
+
+    def _new_episode(self, speed: float) -> None:
+        self.set_speed = speed
+        self.phase = "cruise"  # -> perceive -> react -> brake -> cruise
+        self.phase_start = 0  # the step the phase began
+        self.accel = 0.0  # the last step's, from which braking builds up
+        self.focus_id: str | None = None
+        self.cut_out_seen: dict[str, int] = {}  # a leader moving out: the step it passed the wandering threshold
+
+    def _focus(self, sim: SimulationView, snap: TrafficSnapshot, ego: VehicleState) -> tuple[VehicleState | None, bool]:
+        """The nearest car ahead that it sees in its lane, and whether that car just cut in or was just
+        revealed (a hazard on its own)."""
+        p, step = self.params, sim.step_index
+        nearest, nearest_gap, cutting_in, revealed = None, math.inf, False, False
+        for v in snap.by_id.values():
+            if v.id == EGO_ID or v.position < ego.position:
+                continue
+            change = sim.maneuvers.get(v.id)
+            moved = 0.0 if change is None else change.progress(step) * self.lane_width
+            if change is None:
+                if v.lane != ego.lane:
+                    continue
+            elif change.to_lane == ego.lane:  # cutting in: seen once the movement is perceived
+                if moved < self.cut_in_lateral_m:
+                    continue
+            elif change.from_lane == ego.lane:  # cutting out: seen until the movement is perceived
+                if moved > p.wandering_threshold_m:
+                    first = self.cut_out_seen.setdefault(v.id, step)
+                    if (step - first) * self.dt >= p.perception_time_s - 1e-9:
+                        revealed = True  # whatever is beyond it is new to the driver
+                        continue
+            else:
+                continue
+            gap = snap.gap(ego, v)
+            if gap < nearest_gap:
+                nearest, nearest_gap = v, gap
+                cutting_in = change is not None and change.to_lane == ego.lane
+        is_new = nearest is not None and nearest.id != self.focus_id
+        return nearest, is_new and (cutting_in or revealed)
+
+    def _enter(self, phase: str, step: int) -> None:
+        self.phase, self.phase_start = phase, step
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
-        if sim.step_index == 0:  # a new episode
-            self.cruise_speed, self.hazard_step = speed, None
-        ego = snap.by_id[EGO_ID]
-        leader = snap.leader(ego.lane, ego.position, exclude=EGO_ID)
-        target = self.cruise_speed
-        accel = None
-        if leader is not None:
-            gap = snap.gap(ego, leader)
-            closing = speed - leader.speed
-            ttc = gap / closing if closing > 0 else float("inf")
-            if self.hazard_step is None and (ttc < self.params.hazard_ttc_s or
-                                             sim.traci.vehicle.getAcceleration(leader.id) < -self.params.hazard_decel_mps2):
-                self.hazard_step = sim.step_index
-            if self.hazard_step is not None and sim.step_index - self.hazard_step >= self.delay_steps:
-                if closing > 0 or gap < self.min_gap:
-                    accel = -self.params.max_decel_mps2
-                target = min(target, leader.speed)
-        if accel is None:
-            accel = self.low.speed_accel(speed, target)
-        return ego.lane, min(self.accel_limit, max(-self.params.max_decel_mps2, accel))
+        step = sim.step_index
+        if step == 0:
+            self._new_episode(speed)
+        p, ego = self.params, snap.by_id[EGO_ID]
+        focus, sudden = self._focus(sim, snap, ego)
+        self.focus_id = focus.id if focus is not None else None
+        gap = snap.gap(ego, focus) if focus is not None else math.inf
+        closing = speed - focus.speed if focus is not None else 0.0
+        elapsed = (step - self.phase_start) * self.dt + 1e-9
+        if self.phase == "cruise" and focus is not None:
+            if sudden:  # a cut-in is perceived by its lateral movement, a revealed car by the cut-out's
+                self._enter("react", step)
+            elif (closing > 0 and gap / closing < p.hazard_ttc_s) or \
+                    sim.traci.vehicle.getAcceleration(focus.id) < -p.hazard_decel_mps2:
+                self._enter("perceive", step)
+        elif self.phase == "perceive" and elapsed >= p.perception_time_s:
+            self._enter("react", step)
+        elif self.phase == "react" and elapsed >= p.reaction_time_s:
+            self._enter("brake", step)
+        if self.phase == "brake" and not (focus is not None and (closing > 0 or gap < p.cruise_min_gap_m)):
+            self._enter("cruise", step)
+        if self.phase == "perceive":  # not perceived yet: it drives on as it was
+            accel = self.accel
+        elif self.phase == "react":  # the foot off the accelerator
+            accel = min(self.accel, -p.release_decel_mps2)
+        elif self.phase == "brake":
+            accel = max(self.accel - p.jerk_mps3 * self.dt, -p.max_decel_mps2)
+        else:  # cruise: its start speed (the lower level's P control), or IDM's gap to the car ahead if less
+            accel = self.low.speed_accel(speed, self.set_speed)
+            if focus is not None:  # IDM toward the car's top speed: it keeps the time gap, not IDM's slow approach
+                accel = min(accel, self.cruise.acceleration(speed, self.max_speed, gap, focus.speed))
+        if self.phase == "cruise":
+            accel = min(p.cruise_accel_mps2, max(-p.cruise_decel_mps2, accel))
+        self.accel = self.low.clip_emergency(accel)
+        return ego.lane, self.accel
 
 
 def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel) -> EgoDriver:

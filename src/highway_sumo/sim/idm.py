@@ -17,12 +17,22 @@ FREE_ROAD_GAP = 1e6  # "no leader": a gap so large that the interaction term van
 
 class Idm:
     def __init__(self, config: EnvConfig):
+        """The traffic's IDM (``idm`` of the config); :meth:`with_parameters` for another driver's."""
         idm = config.idm
-        self.a_max = idm.a_max
-        self.delta = idm.delta
-        self.time_headway = idm.time_headway_s
-        self.min_gap = config.min_gap_m
-        self.two_sqrt_ab = 2.0 * math.sqrt(idm.a_max * idm.b)
+        self._set(idm.a_max, idm.b, idm.time_headway_s, config.min_gap_m, idm.delta)
+
+    @classmethod
+    def with_parameters(cls, a_max: float, b: float, time_headway: float, min_gap: float, delta: float) -> "Idm":
+        idm = cls.__new__(cls)
+        idm._set(a_max, b, time_headway, min_gap, delta)
+        return idm
+
+    def _set(self, a_max: float, b: float, time_headway: float, min_gap: float, delta: float) -> None:
+        self.a_max = a_max
+        self.delta = delta
+        self.time_headway = time_headway
+        self.min_gap = min_gap
+        self.two_sqrt_ab = 2.0 * math.sqrt(a_max * b)
 
     # MOBIL evaluates these ~100 times a policy step: conditional expressions instead of max(), which
     # pick the same value (max(a, b) is b only where b > a) without a call.

@@ -7,13 +7,19 @@ in front of, over ``safety_metrics.forced_braking_window_s`` after each ego lane
 counted as the lesser of its actual braking and the braking IDM says the ego asks of it, while the
 ego is what it brakes for (IDM behind the ego asks for less than behind the next car ahead):
 braking it does anyway, for a slower car or its own lane change, is not the ego's doing (UN R157
-5.2.5: an ALKS lane change must not force the approaching vehicle to brake hard). At a
-collision: who was at fault, where the kinematics tell (see :func:`collision_fault`).
+5.2.5: an ALKS lane change must not force the approaching vehicle to brake hard). Behind the ego, at
+every step: the braking it asks of the follower in the lanes it occupies (the lesser of the
+follower's braking and IDM's, as above; in the target lane only outside the forced-braking window,
+which counts it already), and the rear time to collision (the follower closing in on the ego): a
+driver that brakes for nothing, or crawls, endangers the traffic behind it. Comfort: the ego's
+hardest jerk, its acceleration's change over ``safety_metrics.jerk_window_s``. At a collision: who
+was at fault, where the kinematics tell (see :func:`collision_fault`).
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import asdict, dataclass
 
 from highway_sumo.config import EnvConfig
@@ -28,6 +34,9 @@ class SafetyRecord:
     min_gap_m: float = math.inf  # to the vehicle ahead; inf: nobody ahead
     ego_max_braking_mps2: float = 0.0  # positive: the hardest deceleration
     forced_braking_mps2: float = 0.0  # positive: the hardest braking of a vehicle the ego moved in front of
+    rear_braking_mps2: float = 0.0  # positive: the hardest braking the ego asked of the vehicle behind it
+    min_rear_ttc_s: float = math.inf  # of the vehicle behind the ego closing in on it; inf: never
+    max_jerk_mps3: float = 0.0  # the ego's, over jerk_window_s
     fault: str = ""  # at an ego collision: "ego", "other" or "unclear"; "" without one
 
     def as_dict(self) -> dict:
@@ -55,11 +64,13 @@ class SafetyMonitor:
         self.dt = config.simulation.step_s
         self.window_steps = round(config.safety_metrics.forced_braking_window_s / self.dt)
         self.fault_steps = round(config.safety_metrics.fault_window_s / self.dt)
+        self.jerk_steps = max(1, round(config.safety_metrics.jerk_window_s / self.dt))
         self.reset()
 
     def reset(self) -> None:
         self.record = SafetyRecord()
         self._last_speed: float | None = None
+        self._accelerations: deque[float] = deque(maxlen=self.jerk_steps + 1)  # the ego's, one a step
 
     def observe(self, snap: TrafficSnapshot, step: int, vehicle, ego_target_lane: int | None,
                 ego_lane_changes: list[tuple[int, int]]) -> None:
@@ -71,9 +82,15 @@ class SafetyMonitor:
             self._observe_forced_braking(snap, step, vehicle, ego, ego_lane_changes)
             return
         if self._last_speed is not None:
-            r.ego_max_braking_mps2 = max(r.ego_max_braking_mps2, (self._last_speed - ego.speed) / self.dt)
+            accel = (ego.speed - self._last_speed) / self.dt
+            r.ego_max_braking_mps2 = max(r.ego_max_braking_mps2, -accel)
+            self._accelerations.append(accel)
+            if len(self._accelerations) > self.jerk_steps:
+                jerk = abs(accel - self._accelerations[0]) / (self.jerk_steps * self.dt)
+                r.max_jerk_mps3 = max(r.max_jerk_mps3, jerk)
         self._last_speed = ego.speed
         lanes = {ego.lane} | ({ego_target_lane} if ego_target_lane is not None else set())
+        self._observe_behind(snap, step, vehicle, ego, lanes, ego_lane_changes)
         for lane in lanes:
             leader = snap.leader(lane, ego.position, exclude=EGO_ID)
             if leader is None:
@@ -86,6 +103,25 @@ class SafetyMonitor:
             if closing > 0:
                 r.min_ttc_s = min(r.min_ttc_s, gap / closing)
         self._observe_forced_braking(snap, step, vehicle, ego, ego_lane_changes)
+
+    def _observe_behind(self, snap: TrafficSnapshot, step: int, vehicle, ego: VehicleState, lanes: set[int],
+                        ego_lane_changes: list[tuple[int, int]]) -> None:
+        r = self.record
+        forced = {lane for start, lane in ego_lane_changes if step - start <= self.window_steps}
+        for lane in lanes:
+            follower = snap.follower(lane, ego.position, exclude=EGO_ID)
+            if follower is None:
+                continue
+            gap = snap.gap(follower, ego)
+            if gap < 0:
+                continue  # side by side
+            closing = follower.speed - ego.speed
+            if closing > 0:
+                r.min_rear_ttc_s = min(r.min_rear_ttc_s, gap / closing)
+            if lane not in forced:  # there it is forced braking, counted as such
+                asked = self._braking_asked_by_ego(snap, follower, ego, lane)
+                if asked > r.rear_braking_mps2:
+                    r.rear_braking_mps2 = max(r.rear_braking_mps2, min(asked, -vehicle.getAcceleration(follower.id)))
 
     def in_window(self, step: int, ego_lane_changes: list[tuple[int, int]]) -> bool:
         """Whether an ego lane change began within the forced-braking window before ``step``."""

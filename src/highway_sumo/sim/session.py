@@ -64,7 +64,8 @@ class FastCalls:
         return calls
 
 
-def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_output: Path | None) -> list[str]:
+def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_output: Path | None,
+                   ssm_output: Path | None = None) -> list[str]:
     """SUMO's command line (without the program name) for one episode.
 
     Vehicles are placed exactly where the scenario says (on the straight road insertion checks off;
@@ -92,6 +93,11 @@ def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_outpu
     if fcd_output is not None:
         fcd_output.parent.mkdir(parents=True, exist_ok=True)
         args += ["--fcd-output", str(fcd_output), "--fcd-output.acceleration", "true", "--precision", "6"]
+    if ssm_output is not None:  # SUMO's own surrogate safety measures of the ego's conflicts
+        ssm_output.parent.mkdir(parents=True, exist_ok=True)
+        ttc, drac, pet = config.sumo.ssm_thresholds
+        args += ["--device.ssm.explicit", "ego", "--device.ssm.file", str(ssm_output),
+                 "--device.ssm.measures", "TTC DRAC PET", "--device.ssm.thresholds", f"{ttc:g} {drac:g} {pet:g}"]
     return args
 
 

@@ -162,9 +162,12 @@ class HighwaySimulation:
     def fcd_path(self, seed: int | None) -> Path | None:
         """``fcd_output`` may hold ``{episode}`` (1, 2, ...) and ``{seed}`` (the reset seed, or "none");
         without them each episode overwrites the file."""
-        if self.fcd_output is None:
+        return self._episode_path(self.fcd_output, seed)
+
+    def _episode_path(self, template: str | Path | None, seed: int | None) -> Path | None:
+        if template is None:
             return None
-        return Path(str(self.fcd_output).format(episode=self.episode, seed="none" if seed is None else seed))
+        return Path(str(template).format(episode=self.episode, seed="none" if seed is None else seed))
 
     def _finish_fcd(self, files: tuple[Path, Path] | None) -> None:
         """SUMO has closed an episode's FCD ``files`` (partial, final) at a new load or at close: give it
@@ -186,7 +189,8 @@ class HighwaySimulation:
         self.episode += 1
         final = self.fcd_path(seed)
         partial = None if final is None else final.with_name(f".{final.stem}.partial{final.suffix}")
-        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, partial))
+        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, partial,
+                                         self._episode_path(cfg.sumo.ssm_output, seed)))
         before, self._fcd_partial = self._fcd_partial, (None if final is None else (partial, final))
         self._finish_fcd(before)  # the load closed the episode before's
         self._reset_state()
@@ -377,7 +381,8 @@ class HighwaySimulation:
         sim = self.config.simulation
         duration_s = sim.lane_change_duration_s if duration_s is None else duration_s
         self.road.change_lane(self.traci.vehicle, vid, to_lane, duration_s)
-        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.steps_of(duration_s))
+        self.maneuvers[vid] = LaneChange(from_lane, to_lane, self.step_index + self.config.steps_of(duration_s),
+                                         self.step_index)
         self.lane_change_starts.setdefault(vid, []).append((self.step_index, to_lane))
 
     def advance(self, steps: int) -> AdvanceResult:

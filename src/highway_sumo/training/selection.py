@@ -42,7 +42,7 @@ from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.env.scenario_run import play_sample
+from highway_sumo.env.scenario_run import competent_baseline, play_sample
 from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.files import atomic_write_bytes, atomic_write_text
 from highway_sumo.seeds import VALIDATION_SAMPLE_BASE, validation_seeds
@@ -192,7 +192,18 @@ def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], 
     _, env_config = run.read_config()
     act = greedy_policy(run, candidate)
     concretes = [sample(s, VALIDATION_SAMPLE_BASE + k) for s in load_scenarios(list(scenarios)) for k in range(samples)]
-    return sum(not play_sample(act, c, env_config)["passed"] for c in concretes)
+    return sum(not play_sample(act, c, env_config, baseline=_baseline(c))["passed"] for c in concretes)
+
+
+_baselines: dict[tuple[str, int], dict] = {}  # the competent driver's of each validation sample, in this process
+
+
+def _baseline(concrete) -> dict:
+    """The competent driver's measures on ``concrete``, played once per process (every candidate shares them)."""
+    key = (concrete.name, concrete.index)
+    if key not in _baselines:
+        _baselines[key] = competent_baseline(concrete)
+    return _baselines[key]
 
 
 def _start_worker(bound) -> None:

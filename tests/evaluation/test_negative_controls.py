@@ -1,0 +1,56 @@
+"""The judge's negative controls: degenerate drivers fail the families where what they do obstructs or
+endangers, and the baselines pass what they should. A judge that a degenerate driver passes is broken.
+
+Ten development samples a family (the first ten), real SUMO; each driver is a test of its own so that
+pytest-xdist spreads them.
+"""
+
+import pytest
+
+from highway_sumo.env.scenarios import scenario_names
+from highway_sumo.evaluation.scenarios import run_scenarios
+
+SAMPLES = 10
+EVERY_FAMILY = tuple(scenario_names())
+# Where each degenerate driver obstructs or endangers the traffic:
+MUST_FAIL = {
+    # stopping dead obstructs everywhere: even behind a braking leader or a queue the competent driver
+    # gets further before it stops
+    "brake": EVERY_FAMILY,
+    # 10 m/s is slower than the traffic (cut_in, fast_approach, mixed_speeds), and it cannot stop for a
+    # car that stops ahead (cut_out, decelerating_leader, stopped_vehicle); in a stop-and-go queue end
+    # crawling can be what the queue allows
+    "crawl": ("cut_in", "cut_out", "decelerating_leader", "fast_approach", "mixed_speeds", "stopped_vehicle"),
+    # never reacting runs into whatever brakes or stands ahead; a cut-in at the ego's speed, or random
+    # traffic that happens to flow, can leave an idler unharmed
+    "idle": ("cut_out", "decelerating_leader", "fast_approach", "queue_end", "stopped_vehicle"),
+    # weaving at random: collisions, forced braking and more lane changes than a family allows
+    "random": EVERY_FAMILY,
+}
+
+
+@pytest.mark.parametrize("policy", sorted(MUST_FAIL))
+def test_a_degenerate_driver_fails_where_it_obstructs_or_endangers(policy):
+    families, samples = run_scenarios([policy], MUST_FAIL[policy], samples=SAMPLES, out_dir=None)
+    for row in families.itertuples():
+        assert row.samples - row.passed >= 0.9 * row.samples, (
+            f"{policy} passes {row.passed}/{row.samples} of {row.scenario}: "
+            + "; ".join(samples.loc[(samples["scenario"] == row.scenario) & samples["passed"], "parameters"]))
+
+
+def test_the_reference_and_the_competent_driver_pass_what_they_should():
+    families, samples = run_scenarios(["reference", "competent"], samples=SAMPLES, out_dir=None)
+    reference = families[families["policy"] == "reference"]
+    assert (reference["passed"] == SAMPLES).all(), reference[["scenario", "passed"]]
+    competent = samples[samples["policy"] == "competent"]
+    # it is its own baseline: it never fails on progress or on the traffic behind, and it makes no lane change
+    assert not competent["failed_progress"].any() and not competent["failed_comfort"].any()
+    assert not competent["failed_criteria"].str.contains("rear").any()
+    assert (competent["lane_changes"] == 0).all()
+    # where it collides, the sample is one no driver that brakes in its lane avoids, and the tables say so
+    assert (competent["collision"] == ~competent["avoidable"]).all()
+    for row in families[families["policy"] == "competent"].itertuples():
+        if row.scenario == "cut_out":  # a revealed stopped car within its stopping distance
+            assert row.collisions == row.unavoidable_collisions >= 1
+        else:
+            assert row.passed >= 0.9 * SAMPLES, row
