@@ -99,6 +99,15 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     print(f"tables in {out}")
 
 
+def _cmd_scorecard(args: argparse.Namespace) -> None:
+    from highway_sumo.evaluation.scorecard import scorecard
+
+    out = scorecard(args.policy, episodes=args.episodes, samples=args.samples, out_dir=args.out,
+                    baselines_dir=args.baselines, families=args.family, progress=not args.no_progress)
+    print((out / "scorecard.md").read_text())
+    print(f"scorecard in {out / 'scorecard.md'} and {out / 'scorecard.png'}")
+
+
 def _cmd_select(args: argparse.Namespace) -> None:
     from highway_sumo.training.run_files import RunFolder
     from highway_sumo.training.selection import select_model
@@ -184,8 +193,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
-    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: reference, competent, or the "
-                   "degenerate idle, random, brake, crawl")
+    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: the baselines reference, "
+                   "tuned_reference, competent, lookahead, or the degenerate idle, random, brake, crawl")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
@@ -203,6 +212,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "
                    "evaluations (default: %(default)s)")
     p.set_defaults(func=_cmd_evaluate)
+
+    p = sub.add_parser("scorecard", help="one page and one picture for any driver: random traffic, every critical "
+                       "family, and the driver against the baselines (reference, tuned_reference, competent, lookahead)")
+    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy (see evaluate)")
+    p.add_argument("--episodes", type=int, default=50, help="random-traffic episodes, the development test seeds "
+                   "from 1e9 (default: %(default)s)")
+    p.add_argument("--samples", type=int, default=20, help="development samples of every family (default: %(default)s)")
+    p.add_argument("--family", action="append", default=None, help="only these critical scenarios (repeatable; "
+                   "default: every shipped one)")
+    p.add_argument("--out", default=None, help="output folder (default: runs/scorecard_NAME)")
+    p.add_argument("--baselines", default="runs/scorecard_baselines", help="where the baselines' results are kept "
+                   "and reused by the next scorecard of the same size (default: %(default)s)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_scorecard)
 
     p = sub.add_parser("select", help="choose a run's model.pt among its candidate networks on validation seeds")
     p.add_argument("run", help="a run folder trained with training.validation.episodes > 0")
@@ -235,7 +258,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenarios", help="drive policies through the critical scenarios and judge every sample")
     p.add_argument("--policy", action="append", default=None, help="a run folder, or a fixed policy: reference, "
-                   "competent, or the degenerate idle, random, brake, crawl (repeatable; default: reference)")
+                   "tuned_reference, competent, lookahead, or the degenerate idle, random, brake, crawl (repeatable; "
+                   "default: reference)")
     p.add_argument("--family", action="append", default=None, help="a shipped scenario (see --list) or a scenario "
                    "YAML (repeatable; default: every shipped one)")
     p.add_argument("--samples", type=int, default=20, help="samples per scenario (default: %(default)s)")
@@ -262,7 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
-    p.add_argument("--policy", default="reference", choices=["reference", "competent", "random", "idle", "brake", "crawl"])
+    p.add_argument("--policy", default="reference", choices=["reference", "tuned_reference", "competent", "random", "idle", "brake",
+                                                            "crawl"])
     p.add_argument("--episodes", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", default=None, help="FCD output path; may hold {episode} and {seed}")

@@ -1,7 +1,11 @@
-"""Fixed policies: the paper's reference model, R157's competent driver, and the degenerate drivers
-that every verdict is checked against (always IDLE, always braking, crawling, uniformly random).
+"""Fixed policies: the baselines a learner must beat (the paper's reference model, the tuned reference,
+R157's competent driver, the look-ahead planner) and the degenerate drivers that every verdict is
+checked against (always IDLE, always braking, crawling, uniformly random).
 
-The reference model is the ego driven by IDM + MOBIL with the traffic's parameters (paper Fig. 3).
+The reference model is the ego driven by IDM + MOBIL with the traffic's parameters (paper Fig. 3);
+``tuned_reference`` is the same model with the ego's own parameters, tuned on the development seeds as
+hard as the learner was (scripts/tune_reference.py, configs/policies/tuned_reference.yaml);
+``lookahead`` plans each decision by playing every meta-action ahead in SUMO (agents/lookahead.py).
 Its upper level lives in the simulation (sim/simulation.py, ``ego.driver: reference``) because IDM
 acts at every 20 Hz step, not once a second; through the environment it is then a policy whose
 action is ignored, and ``info["action"]`` records the meta-action matching what it did.
@@ -19,14 +23,18 @@ from typing import Callable
 
 import numpy as np
 
+from highway_sumo.config import PACKAGED_CONFIGS, load_yaml
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.scenario_run import COMPETENT_OVERRIDES
+from highway_sumo.errors import ConfigError
 
 Policy = Callable[[np.ndarray, dict], int]
 
 REFERENCE_OVERRIDES = {"ego.driver": "reference"}
 BRAKING_GRID_MPS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)  # brake's: down to a standstill
-FIXED_POLICIES = ("reference", "competent", "idle", "random", "brake", "crawl")
+TUNED_REFERENCE_FILE = PACKAGED_CONFIGS / "policies" / "tuned_reference.yaml"
+FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl")
+BASELINES = ("reference", "tuned_reference", "competent", "lookahead")  # what a learner must beat
 DEGENERATE_POLICIES = ("idle", "random", "brake", "crawl")
 
 
@@ -34,6 +42,13 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
     if name == "reference":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(REFERENCE_OVERRIDES)
+    if name == "tuned_reference":
+        return (lambda obs, info: int(MetaAction.IDLE)), tuned_reference_overrides()
+    if name == "lookahead":
+        from highway_sumo.agents.lookahead import LookaheadPolicy, load_settings
+
+        settings, overrides = load_settings()
+        return LookaheadPolicy(settings), overrides
     if name == "competent":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(COMPETENT_OVERRIDES)
     if name == "idle":
@@ -46,3 +61,11 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     if name == "crawl":
         return (lambda obs, info: int(MetaAction.SLOWER)), {}
     raise ValueError(f"unknown policy {name!r}: one of {', '.join(FIXED_POLICIES)}")
+
+
+def tuned_reference_overrides() -> dict:
+    """The reference model with the ego's own tuned parameters (configs/policies/tuned_reference.yaml)."""
+    data = load_yaml(TUNED_REFERENCE_FILE)
+    if set(data) != {"reference_driver"}:
+        raise ConfigError(f"{TUNED_REFERENCE_FILE}: expected one section, reference_driver")
+    return {**REFERENCE_OVERRIDES, "reference_driver": data["reference_driver"]}

@@ -403,6 +403,26 @@ class CompetentDriverConfig(Section):
         return self.perception_time_s + self.reaction_time_s
 
 
+class ReferenceDriverConfig(Section):
+    """The reference model's own parameters for the ego (``ego.driver: reference``), apart from the
+    traffic's: null keeps the traffic's (``idm``, ``mobil``; the paper's reference), a value replaces it.
+    The tuned reference (``--policy tuned_reference``, configs/policies/tuned_reference.yaml) sets them."""
+
+    desired_speed_mps: float | None = Field(None, gt=0, description="IDM's v0 for the ego (null: "
+                                            "ego.max_speed_mps)")
+    a_max: float | None = Field(None, gt=0, description="IDM's acceleration a, m/s2")
+    b: float | None = Field(None, gt=0, description="IDM's comfortable deceleration b, m/s2")
+    time_headway_s: float | None = Field(None, gt=0, description="IDM's T")
+    min_gap_m: float | None = Field(None, ge=0, description="IDM's s0, bumper to bumper")
+    politeness: float | None = Field(None, ge=0, le=1, description="MOBIL's z")
+    a_threshold: float | None = Field(None, ge=0, description="MOBIL's a_th, m/s2")
+    b_safe: float | None = Field(None, gt=0, description="MOBIL's safe braking imposed on the new follower, m/s2")
+
+    @property
+    def changes_idm(self) -> bool:
+        return any(v is not None for v in (self.a_max, self.b, self.time_headway_s, self.min_gap_m))
+
+
 class SafetyMetricsConfig(Section):
     """How the safety measures of a critical scenario are taken (sim/safety.py; with measure_safety)."""
 
@@ -590,6 +610,7 @@ class EnvConfig(Section):
     traffic: TrafficConfig = TrafficConfig()
     ego: EgoConfig = EgoConfig()
     competent_driver: CompetentDriverConfig = CompetentDriverConfig()
+    reference_driver: ReferenceDriverConfig = ReferenceDriverConfig()
     safety_metrics: SafetyMetricsConfig = SafetyMetricsConfig()
     observation: ObservationConfig = ObservationConfig()
     action: ActionConfig = ActionConfig()
@@ -615,6 +636,10 @@ class EnvConfig(Section):
                 self.observation.ttc_horizon_s < self.simulation.policy_period_s:
             raise ValueError("observation.ttc_horizon_s is shorter than one policy period "
                              "(simulation.policy_period_s): the grid would have no time cell")
+        speed = self.reference_driver.desired_speed_mps
+        if speed is not None and speed > self.ego.max_speed_mps:
+            raise ValueError(f"reference_driver.desired_speed_mps {speed:g} exceeds ego.max_speed_mps "
+                             f"{self.ego.max_speed_mps:g}")
         if self.competent_driver.max_decel_mps2 > self.ego.max_braking_mps2:
             raise ValueError(f"competent_driver.max_decel_mps2 {self.competent_driver.max_decel_mps2:g} exceeds "
                              f"ego.max_braking_mps2 {self.ego.max_braking_mps2:g}, the car's braking limit")
@@ -689,7 +714,7 @@ class EnvConfig(Section):
 
 
 AGENT_VIEW_KEYS = ("observation", "action", "ego.target_speeds_mps", "ego.lane_change_safety",
-                   "ego.longitudinal_safety")
+                   "ego.longitudinal_safety", "reference_driver")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",

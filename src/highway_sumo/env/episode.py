@@ -28,6 +28,11 @@ def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
 
 
 def run_episode(env: HighwaySumoEnv, policy: Callable[[np.ndarray, dict], int], seed: int) -> tuple[dict, list[dict]]:
+    """One episode of ``policy`` from ``seed``. A policy that plans (agents/lookahead.py) is first told the
+    episode's config and seed through its ``start_episode``."""
+    start = getattr(policy, "start_episode", None)
+    if start is not None:
+        start(env.config, seed)
     obs, info = env.reset(seed=seed)
     rewards, infos = [], [info]
     done = False

@@ -131,8 +131,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self._forced_braking_excess = 0.0
         with sim.one_read_per_instant():
             self._read_unsafe_lanes()
-            obs = self.observer.observe(sim.vehicle_table(), sim.ego_start, self._speed_index())
-        return obs, self._info(None, AdvanceResult(), None)
+            table = sim.vehicle_table()
+            obs = self.observer.observe(table, sim.ego_start, self._speed_index())
+        return obs, self._info(None, AdvanceResult(), None, time_headway=table.ego_time_gap(self.config.vehicle.length_m))
 
     def step(self, action):
         sim = self._simulation()
@@ -183,7 +184,8 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             self._running = not (terminated or truncated)
             self._read_unsafe_lanes()
             obs = self.observer.observe(table, sim.ego_start, self._speed_index())
-        info = self._info(executed, result, terms, arrival_bonus, shaping)
+        info = self._info(executed, result, terms, arrival_bonus, shaping,
+                          table.ego_time_gap(self.config.vehicle.length_m))
         return obs, float(reward + arrival_bonus), terminated, truncated, info
 
     def render(self):
@@ -268,7 +270,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         return MetaAction.IDLE
 
     def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None,
-              arrival_bonus: float = 0.0, shaping: float = 0.0) -> dict:
+              arrival_bonus: float = 0.0, shaping: float = 0.0, time_headway: float = float("inf")) -> dict:
         sim = self._simulation()
         c = result.collision
         info = {
@@ -278,6 +280,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             "mean_speed": sim.ego_mean_speed(),  # time average since reset
             "lane": sim.ego_lane(),
             "distance": sim.ego_distance(),
+            "time_headway_s": time_headway,  # bumper gap to the leader in its lane over its speed (inf: none)
             "target_lane": sim.target_lane if self.built_in_driver else self.upper.lane,
             "target_speed": self.upper.target_speed,
             "action": -1 if executed is None else int(executed),  # -1: no action yet (reset)

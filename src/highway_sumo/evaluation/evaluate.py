@@ -136,7 +136,8 @@ def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
             rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
             bar.set_postfix(collisions=sum(r["collision"] for r in rows), refresh=False)
             steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
-                       "lane": info["lane"], "distance": info["distance"], "collision": info["collision"]}
+                       "lane": info["lane"], "distance": info["distance"], "collision": info["collision"],
+                       "time_headway_s": info["time_headway_s"]}
                       for i, info in enumerate(infos[1:], start=1)]
     finally:
         env.close()

@@ -5,7 +5,8 @@
   (env/action_types.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
   accelerate behind the ego's leaders (beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
-  traffic's parameters, at every step (IDM) and on MOBIL's decision period (lanes); on a network
+  traffic's parameters (or ``reference_driver``'s own, the tuned reference), at every step (IDM) and
+  on MOBIL's decision period (lanes); on a network
   also the strategic changes its route needs (toward a lane that leads on, within
   ``mobil.strategic_lookahead_m`` of its lane's end, where MOBIL's safety criterion allows) and
   IDM braking for the end of its lane as for a stopped car;
@@ -42,7 +43,7 @@ def leaders_accel(mobil: Mobil, snap: TrafficSnapshot, sim: SimulationView) -> f
     ego = snap.by_id[EGO_ID]
     changing = sim.maneuvers.get(EGO_ID)
     lanes = {ego.lane} | ({changing.to_lane} if changing else set())
-    return min(mobil.follow_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID)) for lane in lanes)
+    return min(mobil.own_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID)) for lane in lanes)
 
 
 class AgentDriver:
@@ -66,7 +67,7 @@ class ReferenceDriver:
     needs_snapshot = True
 
     def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
-        self.mobil = mobil
+        self.mobil = Mobil.for_reference_ego(config, mobil.idm)  # reference_driver's parameters, where set
         self.low = low
         self.decision_period = decision_period_steps(config)
         self.lookahead = config.mobil.strategic_lookahead_m
@@ -83,7 +84,7 @@ class ReferenceDriver:
         lane_end, _ = ends.get(ego.lane, (math.inf, 0))
         if lane_end < math.inf:  # the end of its lane is a stopped car to IDM
             wall = VehicleState("lane end", ego.lane, ego.position + lane_end + snap.vehicle_length, 0.0, 0.0)
-            accel = min(accel, self.mobil.follow_accel(snap, ego, wall))
+            accel = min(accel, self.mobil.own_accel(snap, ego, wall))
         target_lane = ego.lane
         if sim.step_index % self.decision_period == 0 and EGO_ID not in sim.maneuvers:
             decided = self._network_lane(snap, ends) if sim.road.is_network else self.mobil.decide(snap, EGO_ID)

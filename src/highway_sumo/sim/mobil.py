@@ -15,10 +15,39 @@ from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 
 class Mobil:
     def __init__(self, config: EnvConfig, idm: Idm):
+        """The traffic's MOBIL (``mobil`` of the config); :meth:`for_reference_ego` for the ego's own."""
         self.idm = idm
+        self.own_idm = idm  # the deciding car's own IDM: its gain and its braking behind a new leader
+        self.own_desired_speed: float | None = None  # the deciding car's v0 (None: the snapshot's)
         self.politeness = config.mobil.politeness
         self.b_safe = config.mobil.b_safe
         self.a_threshold = config.mobil.a_threshold
+
+    @classmethod
+    def for_reference_ego(cls, config: EnvConfig, idm: Idm) -> "Mobil":
+        """MOBIL for the reference model's ego with ``reference_driver``'s parameters where set (the others
+        the traffic's): its own IDM, desired speed, politeness, threshold and safe braking; the other cars'
+        reactions stay the traffic's IDM."""
+        mobil, own = cls(config, idm), config.reference_driver
+        if own.changes_idm:
+            mobil.own_idm = Idm.with_parameters(
+                own.a_max if own.a_max is not None else config.idm.a_max,
+                own.b if own.b is not None else config.idm.b,
+                own.time_headway_s if own.time_headway_s is not None else config.idm.time_headway_s,
+                own.min_gap_m if own.min_gap_m is not None else config.min_gap_m, config.idm.delta)
+        mobil.own_desired_speed = own.desired_speed_mps
+        mobil.politeness = own.politeness if own.politeness is not None else mobil.politeness
+        mobil.b_safe = own.b_safe if own.b_safe is not None else mobil.b_safe
+        mobil.a_threshold = own.a_threshold if own.a_threshold is not None else mobil.a_threshold
+        return mobil
+
+    def own_accel(self, snap: TrafficSnapshot, c: VehicleState, leader: VehicleState | None) -> float:
+        """The deciding car ``c``'s own IDM acceleration behind ``leader`` (None: a free road)."""
+        v0 = c.desired_speed if self.own_desired_speed is None else self.own_desired_speed
+        if leader is None:
+            return self.own_idm.acceleration(c.speed, v0)
+        gap = leader.position - snap.vehicle_length - c.position
+        return self.own_idm.acceleration(c.speed, v0, gap, leader.speed)
 
     def follow_accel(self, snap: TrafficSnapshot, follower: VehicleState | None, leader: VehicleState | None) -> float:
         if follower is None:
@@ -52,14 +81,14 @@ class Mobil:
         leader in ``target_lane``."""
         c = snap.by_id[vid]
         limit = self.b_safe if b_safe is None else b_safe
-        return self.follow_accel(snap, c, snap.leader(target_lane, c.position, exclude=vid)) < -limit
+        return self.own_accel(snap, c, snap.leader(target_lane, c.position, exclude=vid)) < -limit
 
     def _own_lane(self, snap: TrafficSnapshot, c: VehicleState) -> tuple[float, float, float]:
         """What the incentive reads of ``c``'s own lane, the same for either target: c's acceleration behind
         its leader there, and its old follower's behind that leader and behind c."""
         old_leader = snap.leader(c.lane, c.position, exclude=c.id)
         old_follower = snap.follower(c.lane, c.position, exclude=c.id)
-        return (self.follow_accel(snap, c, old_leader), self.follow_accel(snap, old_follower, old_leader),
+        return (self.own_accel(snap, c, old_leader), self.follow_accel(snap, old_follower, old_leader),
                 self.follow_accel(snap, old_follower, c))
 
     def _incentive(self, snap: TrafficSnapshot, c: VehicleState, target_lane: int,
@@ -73,7 +102,7 @@ class Mobil:
         if not own_lane:
             own_lane.append(self._own_lane(snap, c))
         a_c_old, a_o_new, a_o_old = own_lane[0]
-        gain_self = self.follow_accel(snap, c, new_leader) - a_c_old
+        gain_self = self.own_accel(snap, c, new_leader) - a_c_old
         gain_new = a_n_new - self.follow_accel(snap, new_follower, new_leader)
         gain_old = a_o_new - a_o_old
         return gain_self + self.politeness * (gain_new + gain_old)

@@ -67,6 +67,10 @@ class SafetyMonitor:
         self.jerk_steps = max(1, round(config.safety_metrics.jerk_window_s / self.dt))
         self.reset()
 
+    def new_record(self) -> None:
+        """Measure from now on only (the look-ahead planner's horizon), the kinematics read so far kept."""
+        self.record = SafetyRecord()
+
     def reset(self) -> None:
         self.record = SafetyRecord()
         self._last_speed: float | None = None
