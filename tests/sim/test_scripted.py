@@ -182,3 +182,56 @@ def test_the_braking_asked_of_the_car_behind_and_the_rear_time_to_collision(make
 ])
 def test_fault(kind, ego_collider, ego_changed, other_changed, fault):
     assert collision_fault(kind, ego_collider, ego_changed, other_changed) == fault
+
+
+def test_rss_s_safe_speed_is_the_inverse_of_its_distance():
+    from highway_sumo.config import EnvConfig
+    from highway_sumo.sim.rss import Rss
+
+    rss = Rss.of(EnvConfig())
+    for gap, front in [(30.0, 25.0), (10.0, 0.0), (60.0, 10.0), (2.5, 20.0)]:
+        v = rss.safe_speed(gap, front)
+        assert rss.distance(v, front) == pytest.approx(gap, abs=1e-6) or v == 0.0
+    assert rss.safe_speed(1.0, 0.0) == 0.0  # inside the standstill gap
+    # at equal speeds the distance is the response time plus what the braking limits differ by: about 1 s at
+    # 25 m/s, against IDM's 1.5 s + 5 m
+    assert rss.distance(25.0, 25.0) == pytest.approx(2.0 + 0.75 * 25 + 625 / (2 * 7.59) - 625 / 18, abs=1e-9)
+    assert rss.distance(25.0, 25.0) < 0.75 * (5.0 + 1.5 * 25.0)
+
+
+def test_the_safety_layer_brakes_for_a_leader_that_brakes_hard_and_lets_the_agent_drive_otherwise(make_env):
+    lead = {"id": "lead", "lane": 1, "position_m": 30.0, "speed_mps": 20.0,
+            "speed_changes": [{"at_s": 3.0, "speed_mps": 0.0, "rate_mps2": 9.0}]}
+    env = make_env(**scripted(lead, seconds=10.0, longitudinal_safety="rss"), measure_safety=True)
+    env.reset(seed=0)
+    speeds, done = [], False
+    while not done:
+        _, _, terminated, truncated, info = env.step(3)  # FASTER every second: the layer holds it back
+        speeds.append(info["speed"])
+        done = terminated or truncated
+    assert not info["collision"] and info["safety"]["min_gap_m"] >= 2.0 - 1e-6
+    assert info["safety"]["ego_max_braking_mps2"] > 5.0  # beyond the comfort bound: emergency braking
+    assert max(speeds) < 25.0  # FASTER asked for more; RSS's safe speed behind the leader held it
+    env.close()
+    env = make_env(**scripted(seconds=4.0, longitudinal_safety="rss"))  # a free road: the agent's own speed
+    env.reset(seed=0)
+    for _ in range(4):
+        _, _, _, _, info = env.step(3)
+    assert info["speed"] > 30.0
+
+
+def test_the_safety_layer_refuses_a_lane_change_into_a_follower_s_safe_distance_and_weaving(make_env):
+    close_behind = {"id": "behind", "lane": 2, "position_m": -12.0, "speed_mps": 26.0, "driver": "idm"}
+    env = make_env(**scripted(close_behind, seconds=6.0, lane_change_safety="mobil_and_rss"))
+    _, info = env.reset(seed=0)
+    assert not info["action_mask"][0]  # LANE_LEFT: inside the faster car's RSS distance
+    assert info["action_mask"][2]  # LANE_RIGHT: a free lane
+    env.close()
+    env = make_env(**scripted(seconds=12.0, lane_change_interval_s=10.0))
+    _, info = env.reset(seed=0)
+    _, _, _, _, info = env.step(2)  # LANE_RIGHT
+    masks = []
+    for _ in range(10):
+        masks.append(bool(info["action_mask"][0] or info["action_mask"][2]))
+        _, _, _, _, info = env.step(1)
+    assert masks[:9] == [False] * 9 and masks[-1]  # no lane change for 10 s after the last began

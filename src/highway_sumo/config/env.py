@@ -330,17 +330,25 @@ class EgoConfig(Section):
         "bound accel_limit: what the lower level's safety functions (longitudinal_safety), the reference model's "
         "IDM and the competent driver may brake at (SUMO's emergencyDecel of the traffic is idm.emergency_decel)"
     )
-    lane_change_safety: Literal["none", "mobil", "mobil_and_ego"] = Field(
+    lane_change_safety: Literal["none", "mobil", "mobil_and_ego", "mobil_and_rss"] = Field(
         "none", description="none: the paper's ego starts any lane change it is told to; mobil: the lower level "
         "refuses (runs as IDLE, and the action mask forbids) a lane change that MOBIL's safety criterion (3) refuses "
         "the traffic, as the reference model's ego does; mobil_and_ego: also one after which the ego itself would "
-        "brake harder than mobil.b_safe behind its new leader (IDM; no cutting in close behind a slower car). "
-        "Beyond the paper"
+        "brake harder than mobil.b_safe behind its new leader (IDM; no cutting in close behind a slower car); "
+        "mobil_and_rss: the safety layer's (safety_layer): the new follower would brake no harder than "
+        "safety_layer.follower_braking_mps2 (MOBIL's criterion 3 with R157's 3 m/s2), and RSS's safe distance "
+        "holds both to the new leader and for the new follower. Beyond the paper"
     )
-    longitudinal_safety: Literal["none", "idm"] = Field(
+    lane_change_interval_s: float = Field(
+        0.0, ge=0, description="no lane change starts within this long of the last one began (the mask forbids it; "
+        "0: none). Beyond the paper: weaving is not driving"
+    )
+    longitudinal_safety: Literal["none", "idm", "rss"] = Field(
         "none", description="none: the paper's P control of speed alone; idm: the lower level accelerates no harder "
         "than IDM (v0 = max_speed_mps) would behind the leaders of the lanes the ego occupies, so the meta-action "
-        "sets a speed the ego drives when the road allows (an ACC; beyond the paper)"
+        "sets a speed the ego drives when the road allows (an ACC; beyond the paper); rss: at every simulation "
+        "step the ego drives no faster than RSS's safe speed behind those leaders (safety_layer), braking up to "
+        "max_braking_mps2 when a leader brakes or cuts in (the safety layer; beyond the paper)"
     )
 
     @property
@@ -421,6 +429,21 @@ class ReferenceDriverConfig(Section):
     @property
     def changes_idm(self) -> bool:
         return any(v is not None for v in (self.a_max, self.b, self.time_headway_s, self.min_gap_m))
+
+
+class SafetyLayerConfig(Section):
+    """The safety layer of the lower level (``ego.longitudinal_safety: rss``, ``ego.lane_change_safety:
+    mobil_and_rss``; sim/rss.py): RSS's safe longitudinal distance with UN R157's numbers, and R157's
+    bound on the braking a lane change may force on the new follower."""
+
+    response_time_s: float = Field(0.75, ge=0, description="RSS's response time rho (R157's reaction time)")
+    ego_braking_mps2: float = Field(7.59, gt=0, description="the braking a rear car commits to in RSS's distance "
+                                    "(R157: 0.774 g)")
+    other_braking_mps2: float = Field(9.0, gt=0, description="the hardest a front car may brake (SUMO's "
+                                      "emergencyDecel of the traffic)")
+    min_gap_m: float = Field(2.0, ge=0, description="the bumper gap kept at a standstill")
+    follower_braking_mps2: float = Field(3.0, gt=0, description="a lane change may not make the new follower "
+                                         "brake harder than this by IDM (R157 5.2.5: 3 m/s2)")
 
 
 class SafetyMetricsConfig(Section):
@@ -611,6 +634,7 @@ class EnvConfig(Section):
     ego: EgoConfig = EgoConfig()
     competent_driver: CompetentDriverConfig = CompetentDriverConfig()
     reference_driver: ReferenceDriverConfig = ReferenceDriverConfig()
+    safety_layer: SafetyLayerConfig = SafetyLayerConfig()
     safety_metrics: SafetyMetricsConfig = SafetyMetricsConfig()
     observation: ObservationConfig = ObservationConfig()
     action: ActionConfig = ActionConfig()
@@ -714,7 +738,7 @@ class EnvConfig(Section):
 
 
 AGENT_VIEW_KEYS = ("observation", "action", "ego.target_speeds_mps", "ego.lane_change_safety",
-                   "ego.longitudinal_safety", "reference_driver")
+                   "ego.longitudinal_safety", "ego.lane_change_interval_s", "safety_layer", "reference_driver")
 RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",

@@ -233,14 +233,23 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     def _read_unsafe_lanes(self) -> None:
         """The lanes the ego may not enter until the next step (``ego.lane_change_safety``), and those
         whose entry would cost ``reward.unsafe_lane_change_cost``."""
-        safety = self.config.ego.lane_change_safety
+        ego = self.config.ego
+        safety = ego.lane_change_safety
         costs = self.config.reward.unsafe_lane_change_cost > 0
-        if self.built_in_driver or not self._running or (safety == "none" and not costs):
-            self._unsafe_lanes = self._risky_lanes = frozenset()
+        self._unsafe_lanes = self._risky_lanes = frozenset()
+        if self.built_in_driver or not self._running:
             return
-        refused_by_mobil, unsafe = self._simulation().unsafe_ego_lanes()
-        self._risky_lanes = unsafe if costs else frozenset()
-        self._unsafe_lanes = {"none": frozenset(), "mobil": refused_by_mobil, "mobil_and_ego": unsafe}[safety]
+        sim = self._simulation()
+        if safety != "none" or costs:
+            refused_by_mobil, unsafe = sim.unsafe_ego_lanes()
+            self._risky_lanes = unsafe if costs else frozenset()
+            self._unsafe_lanes = {"none": frozenset(), "mobil": refused_by_mobil, "mobil_and_ego": unsafe,
+                                  "mobil_and_rss": frozenset()}[safety]
+        if safety == "mobil_and_rss":
+            self._unsafe_lanes = sim.rss_unsafe_ego_lanes()
+        if ego.lane_change_interval_s > 0 and sim.ego_lane_change_recent(ego.lane_change_interval_s):
+            low, high = sim.ego_lane_bounds()  # too soon after the last: no lane change at all
+            self._unsafe_lanes = frozenset(range(low, high + 1))
 
     def action_mask(self) -> np.ndarray:
         """Which of the five meta-actions would do something now (the others act as IDLE); with an

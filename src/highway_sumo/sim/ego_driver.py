@@ -3,7 +3,8 @@
 - :class:`AgentDriver`: the targets the meta-actions set (env/actions.py), tracked by the lower
   level's P control on speed (sim/ego.py), or an acceleration action's acceleration
   (env/action_types.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
-  accelerate behind the ego's leaders (beyond the paper);
+  accelerate behind the ego's leaders, with ``rss`` never faster than RSS's safe speed behind them
+  (sim/rss.py: the safety layer; beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
   traffic's parameters (or ``reference_driver``'s own, the tuned reference), at every step (IDM) and
   on MOBIL's decision period (lanes); on a network
@@ -24,6 +25,7 @@ from highway_sumo.sim.ego import EgoLowLevel
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.view import SimulationView
 from highway_sumo.sim.traffic import decision_period_steps
@@ -46,20 +48,42 @@ def leaders_accel(mobil: Mobil, snap: TrafficSnapshot, sim: SimulationView) -> f
     return min(mobil.own_accel(snap, ego, snap.leader(lane, ego.position, exclude=EGO_ID)) for lane in lanes)
 
 
+def occupied_leaders(snap: TrafficSnapshot, sim: SimulationView) -> list[VehicleState]:
+    """The leaders of the lanes the ego occupies (both while it changes lane)."""
+    ego = snap.by_id[EGO_ID]
+    changing = sim.maneuvers.get(EGO_ID)
+    lanes = {ego.lane} | ({changing.to_lane} if changing else set())
+    leaders = (snap.leader(lane, ego.position, exclude=EGO_ID) for lane in lanes)
+    return [leader for leader in leaders if leader is not None]
+
+
+def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float, dt: float) -> float:
+    """The acceleration that brings the ego to RSS's safe speed behind its leaders by the next step (inf:
+    nobody ahead)."""
+    ego = snap.by_id[EGO_ID]
+    safe = min((rss.safe_speed(snap.gap(ego, leader), leader.speed) for leader in occupied_leaders(snap, sim)),
+               default=math.inf)
+    return (safe - speed) / dt
+
+
 class AgentDriver:
     def __init__(self, config: EnvConfig, mobil: Mobil, low: EgoLowLevel):
         self.mobil = mobil
         self.low = low
-        self.keeps_distance = config.ego.longitudinal_safety == "idm"
-        self.needs_snapshot = self.keeps_distance
+        self.keeps_distance = config.ego.longitudinal_safety
+        self.needs_snapshot = self.keeps_distance != "none"
+        self.rss = Rss.of(config)
+        self.dt = config.simulation.step_s
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
         if sim.target_accel is not None:  # an acceleration action (env/action_types.py)
             accel = self.low.clip_accel(sim.target_accel)
         else:
             accel = self.low.speed_accel(speed, sim.target_speed)
-        if self.keeps_distance:  # a safety function: it may brake like the car can
+        if self.keeps_distance == "idm":  # a safety function: it may brake like the car can
             accel = self.low.clip_emergency(min(accel, leaders_accel(self.mobil, snap, sim)))
+        elif self.keeps_distance == "rss":  # the safety layer: RSS's safe speed, braking like the car can
+            accel = self.low.clip_emergency(min(accel, rss_accel(self.rss, snap, sim, speed, self.dt)))
         return sim.target_lane, accel
 
 

@@ -30,6 +30,7 @@ from highway_sumo.sim.network import (
 )
 from highway_sumo.sim.network_road import NetworkRoad
 from highway_sumo.sim.road_frame import StraightRoad, VehicleReads
+from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
@@ -126,6 +127,7 @@ class HighwaySimulation:
         self.safety = (SafetyMonitor(config, self.idm, forced_braking_only=not measure_safety)
                        if measure_safety or measure_forced_braking else None)
         self.mobil = Mobil(config, self.idm)
+        self.rss = Rss.of(config)
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
         self.traffic = make_traffic_source(config, self.mobil)
@@ -320,6 +322,28 @@ class HighwaySimulation:
         refused = frozenset(t for t in targets if not self.mobil.is_safe(snap, EGO_ID, t))
         ego_brakes = frozenset(t for t in targets if self.mobil.brakes_behind(snap, EGO_ID, t))
         return refused, refused | ego_brakes
+
+    def rss_unsafe_ego_lanes(self) -> frozenset[int]:
+        """The adjacent lanes the safety layer refuses the ego now (``lane_change_safety: mobil_and_rss``): where
+        the new follower would brake harder than ``safety_layer.follower_braking_mps2`` by IDM, or RSS's safe
+        distance fails to the new leader or for the new follower."""
+        snap, rss = self.snapshot(), self.rss
+        ego = snap.by_id[EGO_ID]
+        low, high = self.ego_lane_bounds()
+        refused = set()
+        for target in (t for t in (ego.lane - 1, ego.lane + 1) if low <= t <= high):
+            leader = snap.leader(target, ego.position, exclude=EGO_ID)
+            follower = snap.follower(target, ego.position, exclude=EGO_ID)
+            if (not self.mobil.is_safe(snap, EGO_ID, target, self.config.safety_layer.follower_braking_mps2)
+                    or (leader is not None and snap.gap(ego, leader) < rss.distance(ego.speed, leader.speed))
+                    or (follower is not None and snap.gap(follower, ego) < rss.distance(follower.speed, ego.speed))):
+                refused.add(target)
+        return frozenset(refused)
+
+    def ego_lane_change_recent(self, within_s: float) -> bool:
+        """Whether the ego began a lane change within the last ``within_s`` seconds."""
+        starts = self.lane_change_starts.get(EGO_ID)
+        return bool(starts) and (self.step_index - starts[-1][0]) * self.dt < within_s - 1e-9
 
     @contextmanager
     def one_read_per_instant(self):
