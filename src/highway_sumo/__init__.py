@@ -4,7 +4,11 @@
 Gymnasium, each with the shipped env config of the same name (``configs/env/``).
 """
 
-import gymnasium as gym
+from highway_sumo.interrupts import end_with_parent as _end_with_parent
+
+_end_with_parent()  # first: a worker process of ours ends with the process that started it (interrupts.py)
+
+import gymnasium as gym  # noqa: E402 - after the line above, which must come before any slow import
 
 __version__ = "0.1.0"
 

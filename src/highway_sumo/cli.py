@@ -113,11 +113,13 @@ def _cmd_select(args: argparse.Namespace) -> None:
     from highway_sumo.training.selection import select_model
 
     run = RunFolder(args.run)
-    selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
-                             ensemble=args.ensemble, check_episodes=args.check_episodes,
-                             scenario_samples=args.scenario_samples,
-                             scenarios=tuple(args.scenario) if args.scenario else None, workers=args.workers,
-                             stop_hopeless=False if args.score_all else None, progress=not args.no_progress)
+    run.read_config()  # not a run folder: said now, before a lock file is left in it
+    with run.lock("selecting a model"):  # never beside a train (or another select) writing the same folder
+        selection = select_model(run, episodes=args.episodes, collision_rate_limit=args.collision_rate_limit,
+                                 ensemble=args.ensemble, check_episodes=args.check_episodes,
+                                 scenario_samples=args.scenario_samples,
+                                 scenarios=tuple(args.scenario) if args.scenario else None, workers=args.workers,
+                                 stop_hopeless=False if args.score_all else None, progress=not args.no_progress)
     print(selection.scores.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     networks = ", ".join(str(e) for e in selection.episodes)
     what = f"the network of episode {networks}" if len(selection.episodes) == 1 else \
@@ -301,9 +303,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _StderrNow(logging.Handler):
+    """The package's warnings as one line on the stderr of the moment (pytest's capture included)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"highway-sumo: warning: {record.getMessage()}", file=sys.stderr)
+
+
+def _show_warnings() -> None:
+    package = logging.getLogger("highway_sumo")
+    if not any(isinstance(h, _StderrNow) for h in package.handlers):
+        package.addHandler(_StderrNow(logging.WARNING))
+        package.propagate = False
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     _quiet_torchrl()
+    _show_warnings()
     try:
         with handled_signals():
             args.func(args)

@@ -11,9 +11,15 @@ raises at once, as Python's own Ctrl-C does. A second signal while one is deferr
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import ctypes.util
+import os
 import signal
 import threading
+import time
 from typing import Iterator
+
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 class Terminated(BaseException):
@@ -86,3 +92,30 @@ def children_ignore_ctrl_c() -> Iterator[None]:
     finally:
         signal.signal(signal.SIGINT, previous)
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+def end_with_parent() -> None:
+    """In a worker process that multiprocessing started: end when the process that started it dies, even by
+    SIGKILL (the OOM killer's), which no ``daemon`` flag or ``finally`` survives. Linux: the kernel sends it
+    SIGKILL (``prctl(PR_SET_PDEATHSIG)``); elsewhere a thread polls the parent's pid once a second. Called
+    when ``highway_sumo`` is imported, the first thing a spawned worker of ours does; elsewhere it does
+    nothing."""
+    import multiprocessing
+
+    parent_process = multiprocessing.parent_process()
+    if parent_process is None or parent_process.pid is None:
+        return
+    parent = parent_process.pid
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "prctl")
+    except (OSError, AttributeError):
+        def watch() -> None:
+            while os.getppid() == parent:
+                time.sleep(1.0)
+            os._exit(1)
+
+        threading.Thread(target=watch, name="parent watch", daemon=True).start()
+    if os.getppid() != parent:  # it died before the signal was asked for
+        os._exit(1)

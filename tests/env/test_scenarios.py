@@ -60,6 +60,38 @@ def test_bad_scenario_files_name_the_problem(tmp_path):
     assert "cut_out" in scenario_names()
 
 
+@pytest.mark.parametrize("family, change, message", [
+    ("stopped_vehicle", {"distance_m": [-50.0, -10.0]}, r"parameters.distance_m: -50.0 must be in \[0, 3000\]"),
+    ("queue_end", {"cars_per_lane": {"choices": [-2]}}, r"parameters.cars_per_lane: -2 must be in \[1, 20\]"),
+    ("cut_in", {"start_s": [25.0, 30.0]}, r"parameters.start_s: 25.0 must be before the sample's end"),
+    ("cut_in", {"side": {"choices": ["up"]}}, r"parameters.side: 'up' is not one of left, right"),
+    ("decelerating_leader", {"neighbours": {"choices": ["two"]}}, r"parameters.neighbours: 'two' is not a number"),
+    ("decelerating_leader", {"neighbours": {"choices": [5]}}, r"parameters.neighbours: 5 must be in \[0, 2\]"),
+    ("cut_out", {"ego_speed_mps": [-5.0, 10.0]}, r"parameters.ego_speed_mps: -5.0 must be in"),
+    ("queue_end", {"restarts": {"choices": [1]}}, r"parameters.restarts: 1 is not true or false"),
+])
+def test_parameters_that_would_make_a_sample_vacuous_are_refused(tmp_path, family, change, message):
+    data = yaml.safe_load((SCENARIO_DIR / f"{family}.yaml").read_text())
+    data["parameters"].update(change)
+    path = tmp_path / "mine.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=message):
+        load_scenario(path)
+
+
+def test_a_scenario_name_cannot_leave_its_folder(tmp_path):
+    data = yaml.safe_load((SCENARIO_DIR / "cut_in.yaml").read_text())
+    for name in ("../../evil", "a/b", ".hidden"):
+        path = tmp_path / "named.yaml"
+        path.write_text(yaml.safe_dump(dict(data, name=name)))
+        with pytest.raises(ConfigError, match="it names files"):
+            load_scenario(path)
+    with pytest.raises(ConfigError, match=r"expected \[low, high\] finite numbers with low <= high, or \{choices: "
+                                          r"\[\.\.\.\]\}$"):
+        path.write_text(yaml.safe_dump(dict(data, parameters=dict(data["parameters"], start_s="soon"))))
+        load_scenario(path)
+
+
 @pytest.mark.parametrize("name", sorted(FAMILIES))
 def test_every_family_plays_in_sumo(make_env, name):
     """Every vehicle is on the road at t = 0 where the sample put it (the env checks), and it runs."""

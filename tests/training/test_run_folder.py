@@ -3,9 +3,11 @@ stale temporary files, a corrupt config, full disks and read-only outputs."""
 
 import errno
 import os
+import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -151,3 +153,90 @@ def test_resume_of_a_finished_run_says_so(agent_yaml, tmp_path):
     run = train(agent, env, tmp_path / "run", progress=False)
     with pytest.raises(RunFolderError, match="already finished its 6 episodes: pass a larger --episodes"):
         train(agent, env, run.root, resume=True, progress=False)
+
+
+def test_select_is_refused_while_train_writes_the_run(agent_yaml, tmp_path):
+    path = agent_yaml(training={"episodes": 400, "validation": {"episodes": 2, "every_episodes": 4}})
+    out = tmp_path / "run"
+    first = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
+                              "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 90
+        while not (out / "candidates").is_dir() and time.time() < deadline:
+            time.sleep(0.1)
+        second = subprocess.run([sys.executable, "-m", "highway_sumo.cli", "select", str(out), "--episodes", "2",
+                                 "--no-progress"], capture_output=True, text=True)
+        assert second.returncode == 2
+        assert f"is in use: process {first.pid} has been training into it" in second.stderr
+        assert not (out / "validation.csv").exists()  # select wrote nothing (model.pt is the trainer's checkpoint)
+    finally:
+        first.kill()
+        first.wait()
+
+
+def _children(pid: int) -> set[int]:
+    """The processes whose parent is ``pid`` (Linux /proc)."""
+    found = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.add(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads the process table from /proc")
+def test_the_scoring_process_ends_with_a_trainer_killed_by_sigkill(agent_yaml, tmp_path):
+    """train with scoring while training, SIGKILLed once the scorer runs (as the OOM killer would): the
+    scorer must not live on, re-parented to init, blocked on its queue."""
+    path = agent_yaml(training={"episodes": 400, "validation": {"episodes": 2, "every_episodes": 2,
+                                                                 "while_training": True}})
+    out = tmp_path / "run"
+    trainer = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
+                                "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+    try:
+        deadline, children = time.time() + 120, set()
+        while time.time() < deadline and not (children and any((out / "candidates").glob("*.pt"))):
+            children = _children(trainer.pid)
+            time.sleep(0.2)
+        assert children, "the scoring process never started"
+        time.sleep(1.0)  # the scorer is past its imports
+    finally:
+        trainer.send_signal(signal.SIGKILL)
+        trainer.wait()
+    # the scorer at once; multiprocessing's resource tracker once the scorer's end closed its pipe
+    deadline = time.time() + 60
+    while time.time() < deadline and any(_alive(pid) for pid in children):
+        time.sleep(0.2)
+    assert not any(_alive(pid) for pid in children)
+
+
+def test_evaluating_another_network_keeps_its_own_tables_and_names_it(tmp_path, capsys):
+    import json
+    import shutil
+
+    from highway_sumo.cli import main
+
+    run = tmp_path / "run"
+    shutil.copytree(Path(__file__).resolve().parents[2] / "models" / "best", run)
+    shutil.copy(run / "model.pt", run / "model_last.pt")
+    assert main(["evaluate", "--policy", str(run), "--episodes", "1", "--no-progress"]) == 0
+    assert main(["evaluate", "--policy", str(run), "--model", "model_last.pt", "--episodes", "1", "--no-progress"]) == 0
+    assert json.loads((run / "evaluation" / "evaluation.json").read_text())["network"] == str(run / "model.pt")
+    other = json.loads((run / "evaluation_model_last" / "evaluation.json").read_text())
+    assert other["network"] == str(run / "model_last.pt")
+    assert "has not finished" not in capsys.readouterr().err
+    (run / "train_summary.json").unlink()  # what a kill before the end, or an interrupted selection, leaves
+    assert main(["evaluate", "--policy", str(run), "--episodes", "1", "--no-progress"]) == 0
+    assert "has not finished (no train_summary.json)" in capsys.readouterr().err

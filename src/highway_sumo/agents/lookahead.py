@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from highway_sumo import interrupts
 from highway_sumo.config import PACKAGED_CONFIGS, EnvConfig, load_yaml, make_config
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.errors import ConfigError
@@ -208,6 +209,7 @@ class _Planner:
 
 
 def _serve(conn, settings: LookaheadSettings) -> None:
+    interrupts.end_with_parent()
     planner = _Planner(settings)
     try:
         while True:
@@ -244,7 +246,8 @@ class LookaheadPolicy:
             self._conn, child = context.Pipe()
             self._process = context.Process(target=_serve, args=(child, self.settings), daemon=True,
                                             name="lookahead-planner")
-            self._process.start()
+            with interrupts.children_ignore_ctrl_c():  # a Ctrl-C to the process group is the driving process's
+                self._process.start()
             child.close()
         try:
             self._conn.send(message)

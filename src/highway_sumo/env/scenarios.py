@@ -15,6 +15,7 @@ start; the ego starts in the middle lane at ``EGO_START_M`` along the road, so a
 from __future__ import annotations
 
 import math
+import re
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
@@ -95,9 +96,61 @@ class LogicalScenario(Section):
                                                                          and not isinstance(x, bool)
                                                                          and math.isfinite(x) for x in spec)
                       and spec[0] <= spec[1]):
-                raise ValueError(f"parameters.{key}: expected [low, high] finite numbers with low <= high, or {{choices: "
-                                 "[...]}}")
+                raise ValueError(f"parameters.{key}: expected [low, high] finite numbers with low <= high, or "
+                                 "{choices: [...]}")
+            _check_domain(key, spec, self.duration_s)
         return self
+
+    @model_validator(mode="after")
+    def _name(self) -> "LogicalScenario":
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", self.name) or ".." in self.name:
+            raise ValueError(f"name {self.name!r}: letters, digits, '_', '-' and '.' only (it names files: no "
+                             "folders, no '..')")
+        return self
+
+
+# What each parameter may be, so that no sample is vacuous (a stopped car behind the ego, a cut-in after
+# the end): ("number", low, high), ("int", low, high), ("choice", values), ("bool",), ("time",): a moment
+# before the sample's end.
+DOMAINS: dict[str, tuple] = {
+    "ego_speed_mps": ("number", 1.0, 40.0), "time_gap_s": ("number", 0.1, 10.0), "brake_at_s": ("time",),
+    "deceleration_mps2": ("number", 0.1, 12.0), "final_speed_mps": ("number", 0.0, 40.0),
+    "neighbours": ("int", 0, 2), "side": ("choice", ("left", "right")), "cut_in_gap_m": ("number", 0.0, 500.0),
+    "speed_difference_mps": ("number", -20.0, 40.0), "start_s": ("time",),
+    "lateral_duration_s": ("number", 0.1, 10.0), "leader_gap_m": ("number", 0.0, 500.0), "cut_out_at_s": ("time",),
+    "obstacle_speed_mps": ("number", 0.0, 40.0), "obstacle_beyond_leader_m": ("number", 0.0, 1000.0),
+    "distance_m": ("number", 0.0, 3000.0), "leader_slower_mps": ("number", 0.0, 40.0),
+    "approacher_behind_m": ("number", 0.0, 250.0), "approach_faster_mps": ("number", 0.0, 40.0),
+    "queue_distance_m": ("number", 0.0, 3000.0), "cars_per_lane": ("int", 1, 20),
+    "queue_spacing_m": ("number", 0.0, 50.0), "restarts": ("bool",), "restart_at_s": ("time",),
+    "restart_speed_mps": ("number", 0.0, 40.0), "density": ("number", 0.05, 10.0),
+    "slowest_desired_mps": ("number", 1.0, 40.0), "fastest_desired_mps": ("number", 1.0, 40.0),
+    "follower_time_gap_s": ("number", 0.5, 10.0),
+}
+
+
+def _check_domain(key: str, spec: Any, duration_s: float) -> None:
+    values = spec["choices"] if isinstance(spec, dict) else spec
+    kind, *bounds = DOMAINS[key]
+    for value in values:
+        if kind == "choice":
+            if value not in bounds[0]:
+                raise ValueError(f"parameters.{key}: {value!r} is not one of {', '.join(bounds[0])}")
+            continue
+        if kind == "bool":
+            if not isinstance(value, bool):
+                raise ValueError(f"parameters.{key}: {value!r} is not true or false")
+            continue
+        if key == "follower_time_gap_s" and value is None:
+            continue  # no follower
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"parameters.{key}: {value!r} is not a number")
+        if kind == "int" and isinstance(spec, dict) and value != int(value):
+            raise ValueError(f"parameters.{key}: {value!r} is not a whole number")
+        low, high = (0.0, duration_s) if kind == "time" else bounds
+        if not low <= value <= high or (kind == "time" and value >= duration_s):
+            what = f"before the sample's end (duration_s {duration_s:g})" if kind == "time" else f"in [{low:g}, {high:g}]"
+            raise ValueError(f"parameters.{key}: {value!r} must be {what}")
 
 
 @dataclass(frozen=True)

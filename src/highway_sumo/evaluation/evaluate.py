@@ -12,6 +12,7 @@ test time of Table I), plus FCD per episode on request.
 from __future__ import annotations
 
 import json
+import logging
 import re
 import time
 from pathlib import Path
@@ -28,11 +29,15 @@ from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
 from highway_sumo.env.episode import run_episode
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
+from highway_sumo.evaluation.ledger import check as check_ledger
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.seeds import held_out_seeds
+from highway_sumo.training.run_files import RunFolder
+
+log = logging.getLogger(__name__)
 
 SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
 REFERENCE = "reference"  # the reference model's name, as a policy and in a study's tables
@@ -94,21 +99,36 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     if fcd_dir is not None:
         ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
+    if confirmatory:
+        ledger = check_ledger(ledger)  # a look that cannot be recorded is not taken
     out = Path(out_dir) if out_dir else loaded.default_out
-    if not out_dir:  # each scenario its own default folder: another one never replaces these tables
-        out = out.with_name(out.name + label + ("_confirmatory" if confirmatory else ""))
+    if not out_dir:  # each scenario (and network file) its own default folder: none replaces another's tables
+        network = "" if spec.run is None or spec.model == "model.pt" else "_" + Path(spec.model).stem
+        out = out.with_name(out.name + network + label + ("_confirmatory" if confirmatory else ""))
+    _warn_if_unfinished(spec)
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
-        summary = _evaluate_into(out, loaded.name, loaded.act, env_config, loaded.env_overrides, seed_list, fcd,
-                                 progress)
-    if confirmatory:
-        means = summary.set_index("metric")["mean"]
-        record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
-               f"collisions {round(means['collision'] * len(seed_list))}/{len(seed_list)}, distance "
-               f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
+        summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
+                                        seed_list, fcd, progress)
+        if confirmatory:  # recorded first: the tables are written only for a look the ledger holds
+            means = summary.set_index("metric")["mean"]
+            record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
+                   f"collisions {round(means['collision'] * len(seed_list))}/{len(seed_list)}, distance "
+                   f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
+        atomic_write_many(files)  # all four or none (a full disk), never a mix of this evaluation's and an older one's
     return summary, out
+
+
+def _warn_if_unfinished(spec: PolicySpec) -> None:
+    """A run that has not finished (a kill, an interrupted selection): say which network drives."""
+    if spec.run is None:
+        return
+    run = RunFolder(spec.run)
+    if run.state != "finished":
+        log.warning("%s has not finished (no %s): %s is the network it last wrote, not a selected one; "
+                    "--resume the run (or highway-sumo select it) first", spec.run, run.summary.name, spec.model)
 
 
 def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict | None) -> str:
@@ -123,9 +143,9 @@ def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict |
     return "_" + re.sub(r"[^\w.=+-]+", "-", label)[:120] if label else ""
 
 
-def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
-                   overrides: dict, seed_list: Sequence[int], fcd: Path | None, progress: bool) -> pd.DataFrame:
-    """The episodes of ``seed_list``, then the four tables of the module docstring in ``out``."""
+def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_config: EnvConfig, overrides: dict,
+                   seed_list: Sequence[int], fcd: Path | None, progress: bool) -> tuple[pd.DataFrame, dict]:
+    """The episodes of ``seed_list``: the summary, and the four tables of the module docstring for ``out``."""
     env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
     rows, steps = [], []
     t0 = time.perf_counter()
@@ -145,13 +165,12 @@ def _evaluate_into(out: Path, name: str, act: Policy, env_config: EnvConfig,
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS)
-    about = {"policy": name, "episodes": len(seed_list), "seeds": [seed_list[0], seed_list[-1]],
-             "test_time_s": test_time, "test_time_per_episode_s": test_time / len(seed_list),
-             "machine": machine_description()}
-    atomic_write_many({  # all four or none (a full disk), never a mix of this evaluation's and an older one's
+    about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "episodes": len(seed_list),
+             "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,
+             "test_time_per_episode_s": test_time / len(seed_list), "machine": machine_description()}
+    return summary, {
         out / "episodes.csv": table.to_csv(index=False).encode(),
         out / "actions.csv": pd.DataFrame(steps).to_csv(index=False).encode(),
         out / "summary.csv": summary.to_csv(index=False).encode(),
         out / "evaluation.json": (json.dumps(about, indent=2, default=str) + "\n").encode(),
-    })
-    return summary
+    }

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import datetime
 import hashlib
+import os
 from pathlib import Path
 
 import pandas as pd
 
+from highway_sumo.errors import ConfigError, HighwaySumoError
 from highway_sumo.evaluation.policy import PolicySpec
-from highway_sumo.training.run_files import atomic_write_text
+from highway_sumo.files import atomic_write_text, ensure_writable
 
 DEFAULT_LEDGER = Path("docs/results/confirmatory_ledger.csv")
 COLUMNS = ["date", "policy", "config_hash", "command", "range", "episodes", "result"]
@@ -31,10 +33,44 @@ def config_hash(spec: PolicySpec) -> str:
     return digest.hexdigest()[:16]
 
 
+def check(ledger: str | Path) -> Path:
+    """The ledger a confirmatory run will record in, checked before the run looks at anything: a CSV file
+    (a new one, or one with the ledger's columns) in a folder that exists and can be written; the default
+    path only where this folder holds ``docs/results`` (it is relative to the working directory)."""
+    path = Path(ledger)
+    if path == DEFAULT_LEDGER and not path.parent.is_dir():
+        raise ConfigError(f"the default ledger {DEFAULT_LEDGER} is relative to the working directory, and "
+                          f"{Path.cwd()} has no {DEFAULT_LEDGER.parent}: run from the repository's root or pass "
+                          "--ledger")
+    if path.is_dir():
+        raise ConfigError(f"--ledger {path} is a folder: name the ledger's CSV file")
+    if path.suffix != ".csv":
+        raise ConfigError(f"--ledger {path}: the ledger is a .csv file")
+    if path.parent.exists() and not path.parent.is_dir():
+        raise ConfigError(f"--ledger {path}: {path.parent} is a file, not a folder")
+    if not path.parent.is_dir():
+        raise ConfigError(f"--ledger {path}: the folder {path.parent} does not exist (a ledger is not created "
+                          "in a new folder by accident: make it first)")
+    if path.exists():
+        try:
+            columns = list(pd.read_csv(path, nrows=0).columns)
+        except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as err:
+            raise ConfigError(f"--ledger {path} is not a ledger CSV ({err})") from None
+        if columns != COLUMNS:
+            raise ConfigError(f"--ledger {path} has the columns {columns}, not the ledger's {COLUMNS}")
+    try:
+        ensure_writable(path.parent)
+    except HighwaySumoError as err:
+        raise ConfigError(f"--ledger {path}: {err}") from None
+    if path.exists() and not os.access(path, os.W_OK):
+        raise ConfigError(f"--ledger {path} cannot be written")
+    return path
+
+
 def record(ledger: str | Path, spec: PolicySpec, command: str, first: int, last: int, episodes: int,
            result: str) -> Path:
     """Append one row (the ledger is rewritten whole, atomically, so a kill leaves it readable)."""
-    path = Path(ledger)
+    path = check(ledger)
     table = pd.read_csv(path) if path.exists() else pd.DataFrame(columns=COLUMNS)
     row = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
            "policy": str(spec.fixed or spec.run), "config_hash": config_hash(spec), "command": command,

@@ -17,6 +17,7 @@ competent driver's, verdict and reasons) and, for every failed sample, its FCD i
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 from typing import Sequence
 
@@ -29,11 +30,11 @@ from highway_sumo.env.scenario_run import (
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
+from highway_sumo.evaluation.ledger import check as check_ledger
 from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import wilson_interval
-from highway_sumo.files import exclusive_folder
+from highway_sumo.files import atomic_write_many, exclusive_folder
 from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE
-from highway_sumo.training.run_files import atomic_write_text
 
 MAX_SAMPLES = 100_000
 
@@ -80,22 +81,43 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
                           "(higher indices are the confirmatory samples: --confirmatory)")
     if confirmatory:
         first_sample += CONFIRMATORY_SAMPLE_BASE
+        ledger = check_ledger(ledger)  # a look that cannot be recorded is not taken
     if not policies:
         raise ConfigError("name at least one --policy")
-    logical = load_scenarios(list(scenarios) if scenarios else None)
+    policies = list(dict.fromkeys(policies))  # a policy named twice is one run, one ledger row
+    logical = load_scenarios(list(dict.fromkeys(scenarios)) if scenarios else None)
+    names = [s.name for s in logical]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ConfigError(f"two scenarios are named {', '.join(twice)} (a file of yours and a shipped one?): "
+                          "give yours a name of its own (its name: key or its file name)")
     loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
     if out_dir is None:
         families, table = _run(loaded, logical, samples, first_sample, None, progress)
-    else:
-        with exclusive_folder(Path(out_dir), "running scenarios"):
-            families, table = _run(loaded, logical, samples, first_sample, Path(out_dir), progress)
-    if confirmatory:
-        for policy in policies:
-            mine = families[families["policy"] == str(policy)]
-            result = ", ".join(f"{r.scenario} {r.passed}/{r.samples}" for r in mine.itertuples())
-            record(ledger, PolicySpec.parse(policy), f"scenarios ({len(mine)} scenarios)", first_sample,
-                   first_sample + samples - 1, int(mine["samples"].sum()), result)
+        if confirmatory:
+            _record(ledger, policies, families, first_sample, samples)
+        return families, table
+    out = Path(out_dir)
+    with exclusive_folder(out, "running scenarios"):
+        shutil.rmtree(out / "fcd", ignore_errors=True)  # the FCD of an earlier run would not match its tables
+        families, table = _run(loaded, logical, samples, first_sample, out, progress)
+        if confirmatory:  # recorded first: a table is written only for a look the ledger holds
+            try:
+                _record(ledger, policies, families, first_sample, samples)
+            except BaseException:
+                shutil.rmtree(out / "fcd", ignore_errors=True)
+                raise
+        atomic_write_many({out / "samples.csv": table.to_csv(index=False).encode(),
+                           out / "families.csv": families.to_csv(index=False).encode()})
     return families, table
+
+
+def _record(ledger: Path, policies: Sequence, families: pd.DataFrame, first_sample: int, samples: int) -> None:
+    for policy in policies:
+        mine = families[families["policy"] == str(policy)]
+        result = ", ".join(f"{r.scenario} {r.passed}/{r.samples}" for r in mine.itertuples())
+        record(ledger, PolicySpec.parse(policy), f"scenarios ({len(mine)} scenarios)", first_sample,
+               first_sample + samples - 1, int(mine["samples"].sum()), result)
 
 
 def _run(loaded: dict[str, LoadedPolicy], logical: list[LogicalScenario], samples: int, first_sample: int,
@@ -119,11 +141,7 @@ def _run(loaded: dict[str, LoadedPolicy], logical: list[LogicalScenario], sample
             bar.update()
     bar.close()
     table = pd.DataFrame(rows)
-    families = summarise_families(table)
-    if out is not None:
-        atomic_write_text(out / "samples.csv", table.to_csv(index=False))
-        atomic_write_text(out / "families.csv", families.to_csv(index=False))
-    return families, table
+    return summarise_families(table), table
 
 
 def rejudge(samples: pd.DataFrame, scenarios: Sequence[str | Path] | None = None) -> pd.DataFrame:

@@ -163,10 +163,11 @@ class RunFolder:
             shutil.rmtree(folder, ignore_errors=True)
 
     @contextlib.contextmanager
-    def lock(self):
-        """Held while a process trains into this folder: a second one fails at once, naming it."""
+    def lock(self, activity: str = "training"):
+        """Held while a process trains (or selects a model) into this folder: a second one fails at once,
+        naming it."""
         try:
-            with exclusive_folder(self.root, "training"):
+            with exclusive_folder(self.root, activity):
                 yield self
         except FolderInUseError as err:
             raise RunFolderError(str(err)) from None

@@ -24,7 +24,8 @@ from highway_sumo.training import selection
 
 
 def _score_candidates(root: Path, tasks, results, episodes: int, hopeless_above: float, ensemble: int) -> None:
-    """The worker process: score each candidate path that ``tasks`` sends, until the trainer ends it."""
+    """The worker process: score each candidate path that ``tasks`` sends, until the trainer ends it (or dies)."""
+    interrupts.end_with_parent()
     import torch
     torch.set_num_threads(1)
     in_full: list[int] = []  # collisions of the candidates scored in full, as selection's bound reads them

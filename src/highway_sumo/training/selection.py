@@ -40,6 +40,7 @@ from highway_sumo.agents.dqn import ensemble_actor_state
 from highway_sumo.agents.reference import Policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
+from highway_sumo import interrupts
 from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenario_run import competent_baseline, play_sample
@@ -208,6 +209,7 @@ def _baseline(concrete) -> dict:
 
 def _start_worker(bound) -> None:
     global _hopeless_bound
+    interrupts.end_with_parent()  # a worker must not outlive a selection killed by SIGKILL
     _hopeless_bound = bound
     import torch
     torch.set_num_threads(1)  # the workers share the cores; a small network gains nothing from more
@@ -233,7 +235,8 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
     try:
         with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_start_worker,
                                  initargs=(bound,)) as pool:
-            futures = {pool.submit(task, *a): k for k, a in enumerate(arguments)}
+            with interrupts.children_ignore_ctrl_c():  # the workers start here: a Ctrl-C is this process's alone
+                futures = {pool.submit(task, *a): k for k, a in enumerate(arguments)}
             results = [None] * len(arguments)
             for future in as_completed(futures):
                 results[futures[future]] = future.result()
