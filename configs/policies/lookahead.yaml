@@ -9,8 +9,9 @@ planner:
   min_gap_m: 2.0
   max_forced_braking_mps2: 3.0
   max_rear_braking_mps2: 3.0
-# The lower level it drives through: a speed grid down to a standstill, and the ACC that keeps IDM's gap
-# and brakes like a car (ego.longitudinal_safety: idm); its tactics (lanes, target speed) are the look-ahead's.
+# The lower level it drives through: a speed grid down to a standstill, and the safety layer's RSS distance
+# (ego.longitudinal_safety: rss; about 1 s at 25 m/s, where IDM's ACC keeps 1.5 s + 5 m); its tactics
+# (lanes, target speed) are the look-ahead's: the frontier of tactics on that layer.
 env_overrides:
   ego.target_speeds_mps: [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]
-  ego.longitudinal_safety: idm
+  ego.longitudinal_safety: rss

@@ -3,9 +3,9 @@ seconds ahead in SUMO itself and takes the fastest one that keeps every criterio
 
 It is privileged (it sees the traffic's future exactly as SUMO will play it) and slow (each decision
 plays every candidate ``horizon_s`` ahead), and it answers one question: how fast can a driver
-that keeps the criteria be in this traffic? It drives through the safer lower level of its config
-(``configs/policies/lookahead.yaml``: a speed grid down to 0 m/s and the ACC of
-``ego.longitudinal_safety: idm``), so it is the frontier of learned tactics on that lower level.
+that keeps the criteria be in this traffic? It drives through the lower level of its config
+(``configs/policies/lookahead.yaml``: a speed grid down to 0 m/s and the safety layer's RSS distance,
+``ego.longitudinal_safety: rss``), so it is the frontier of learned tactics on that layer.
 
 How a decision is made: the planner's own simulation runs in a worker process (libsumo runs one
 simulation per process), on the same config and seed as the episode, and plays every action the

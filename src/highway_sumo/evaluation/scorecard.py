@@ -15,6 +15,7 @@ driver's evaluation tables under ``random/``.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 from typing import Sequence
@@ -23,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from highway_sumo.agents.reference import BASELINES
+from highway_sumo.config import PACKAGED_CONFIGS
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.evaluation.policy import PolicySpec
@@ -64,7 +66,13 @@ def _random_traffic(policy: str | Path | PolicySpec, episodes: int, folder: Path
 
 
 def _baselines_key(episodes: int, samples: int, families: Sequence[str] | None) -> dict:
-    return {"episodes": episodes, "samples": samples, "families": sorted(families or []), "baselines": list(BASELINES)}
+    """What the cached baselines depend on: the sizes, and the baselines' own config files (a tuned reference
+    tuned again, or a planner set otherwise, is computed again)."""
+    digest = hashlib.sha256()
+    for path in sorted((PACKAGED_CONFIGS / "policies").glob("*.yaml")):
+        digest.update(path.name.encode() + path.read_bytes())
+    return {"episodes": episodes, "samples": samples, "families": sorted(families or []), "baselines": list(BASELINES),
+            "policies": digest.hexdigest()[:16]}
 
 
 def _cached_baselines(folder: Path, key: dict) -> bool:
