@@ -105,7 +105,9 @@ def end_with_parent() -> None:
     parent_process = multiprocessing.parent_process()
     if parent_process is None or parent_process.pid is None:
         return
-    parent = parent_process.pid
+    if not _alive(parent_process.pid):  # it died before the signal could be asked for
+        os._exit(1)
+    parent = os.getppid()  # the process that forked this one: the starter, or a forkserver that ends with it
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
         if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:
@@ -117,5 +119,15 @@ def end_with_parent() -> None:
             os._exit(1)
 
         threading.Thread(target=watch, name="parent watch", daemon=True).start()
-    if os.getppid() != parent:  # it died before the signal was asked for
+    if os.getppid() != parent:  # it died while the signal was asked for
         os._exit(1)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True

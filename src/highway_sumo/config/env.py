@@ -461,6 +461,9 @@ ObservationFeature = Literal["presence", "x", "y", "vx", "vy", "gap", "closing_r
 GridFeature = Literal["presence", "vx", "vy", "on_road"]
 
 
+MAX_GRID_CELLS = 100_000  # an occupancy grid of more cells than this is a typo'd step, not an observation
+
+
 class ObservationConfig(Section):
     """What the agent sees: ``type`` kinematics (rows: the ego, then its neighbours; env/observation.py),
     or highway-env's occupancy_grid or time_to_collision (env/grid_observations.py)."""
@@ -515,10 +518,21 @@ class ObservationConfig(Section):
             values = getattr(self, key)
             if not values or len(set(values)) != len(values):
                 raise ValueError(f"{key} must be a non-empty list without repeats")
+        cells = 1
         for (low, high), step, axis in zip(self.grid_size_m, self.grid_step_m, ("along", "across")):
             if step <= 0 or high - low < step:
                 raise ValueError(f"grid_size_m/grid_step_m: the grid {axis} the road ({low:g} to {high:g} m) must "
                                  f"hold at least one cell of {step:g} m (a step > 0)")
+            cells *= math.ceil((high - low) / step)
+        if self.type == "occupancy_grid" and cells > MAX_GRID_CELLS:
+            raise ValueError(f"grid_size_m/grid_step_m make {cells:,} cells, more than {MAX_GRID_CELLS:,}: take a "
+                             "coarser grid_step_m")
+        default = ObservationConfig.model_fields
+        if self.type == "occupancy_grid":  # keys of the kinematics rows that the grid would ignore in silence
+            for key in ("features", "layout", "vehicles"):
+                if getattr(self, key) != default[key].default:
+                    raise ValueError(f"{key} belongs to type kinematics; with type occupancy_grid the grid's are "
+                                     "grid_features, grid_size_m and grid_step_m")
         return self
 
 
@@ -543,6 +557,12 @@ class ActionConfig(Section):
     def _axes(self) -> "ActionConfig":
         if self.type != "meta" and not (self.longitudinal or self.lateral):
             raise ValueError("longitudinal and lateral are both false: the action would control nothing")
+        if self.type == "meta":  # keys of the acceleration actions that the meta-actions would ignore in silence
+            default = ActionConfig.model_fields
+            for key in ("longitudinal", "lateral", "acceleration_range_mps2", "actions_per_axis"):
+                if getattr(self, key) != default[key].default:
+                    raise ValueError(f"{key} belongs to type continuous or discrete; the meta-actions (type meta) "
+                                     "have none")
         low, high = self.acceleration_range_mps2
         if not low < high:
             raise ValueError("acceleration_range_mps2 must be [low, high] with low < high")
@@ -648,6 +668,9 @@ class EnvConfig(Section):
             raise ValueError("traffic.source flows and a road.network other than straight go together: a network's "
                              "traffic comes from flows (the straight road's from idm_mobil, fcd or scripted); "
                              f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
+        if self.road.network == "file" and self.road.lanes != RoadConfig.model_fields["lanes"].default:
+            raise ValueError("road.lanes applies to the straight road and the built-in networks; a network file "
+                             "(road.network: file) has its own lanes")
         if not on_network and self.ego.start_lane is not None and self.ego.start_lane >= lanes:
             raise ValueError(f"ego.start_lane {self.ego.start_lane} does not exist on a {lanes}-lane road")
         if self.ego.preferred_lane >= lanes:

@@ -107,6 +107,10 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                               "{'observation': {'type': 'occupancy_grid'}}")
         merged = make_config(self.config.model_dump(mode="json"), source="configure(...)", **config)
         fcd_output, measure_safety = self._construction
+        # Built once aside first (no SUMO starts before a reset): a config that fails there (a net_file that
+        # is not a network) leaves this env as it was.
+        probe = make_config(merged.model_dump(mode="json"), **{"sumo.backend": "traci"})  # starts no SUMO either way
+        HighwaySumoEnv(probe, fcd_output, None, measure_safety).close()
         self.close()
         EzPickle.__init__(self, merged, fcd_output, self.render_mode, measure_safety)
         self._setup(merged, fcd_output, self.render_mode, measure_safety, {})
@@ -119,8 +123,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                               "none (the scenario is its config: HighwaySumoEnv(config, **overrides))")
         if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
             raise ConfigError(f"reset(seed={seed!r}): a seed is an integer >= 0")
+        seed = None if seed is None else int(seed)  # a numpy integer too (Gymnasium takes a Python int)
         super().reset(seed=seed)
-        self._episode_seed = -1 if seed is None else int(seed)
+        self._episode_seed = -1 if seed is None else seed
         sim = self._simulation()
         self._running = False  # stays so if the reset fails
         sim.reset(self.np_random, seed)
@@ -319,4 +324,15 @@ def make_registered(**kwargs: Any) -> gym.Wrapper:
     ``env.spec.max_episode_steps`` is right whatever ``simulation.episode_s`` is (the env truncates
     there itself; a fixed limit in the registration would cut longer episodes silently)."""
     env = HighwaySumoEnv(**kwargs)
-    return gym.wrappers.TimeLimit(env, env.config.simulation.max_policy_steps)
+    return ConfiguredTimeLimit(env, env.config.simulation.max_policy_steps)
+
+
+class ConfiguredTimeLimit(gym.wrappers.TimeLimit):
+    """Gymnasium's TimeLimit at the env's own episode length as it is at each reset, so that a
+    ``configure({"simulation": {"episode_s": ...}})`` moves it too."""
+
+    def reset(self, **kwargs):
+        steps = self.env.unwrapped.config.simulation.max_policy_steps
+        if steps != self._max_episode_steps:
+            self._max_episode_steps, self._cached_spec = steps, None  # the spec says the new limit too
+        return super().reset(**kwargs)

@@ -19,6 +19,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import sumolib
+
 from highway_sumo.config import EnvConfig, RoadConfig
 from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.files import atomic_write_text, ensure_writable
@@ -201,10 +203,26 @@ def _user_file(value: str, key: str) -> Path:
     return path
 
 
+def _check_user_routes(path: Path) -> None:
+    """A routes file of the user's must not name a vehicle, flow or trip ``ego``: that id is the ego's."""
+    try:
+        for element in ("vehicle", "flow", "trip"):
+            for item in sumolib.xml.parse(str(path), element):
+                if item.id == EGO_ID:
+                    raise ConfigError(f"traffic.routes_file {path}: a <{element}> has the id {EGO_ID!r}, which is the "
+                                      "ego's own: give it another")
+    except ConfigError:
+        raise
+    except Exception as err:  # sumolib raises whatever its XML parser raised
+        raise ConfigError(f"traffic.routes_file {path}: not a readable SUMO routes file ({err})") from None
+
+
 def scenario_files(config: EnvConfig) -> ScenarioFiles:
     """The net and routes for ``config``: the committed net when the road is the paper's, a user's
     ``road.net_file``, else a cached build."""
     user_routes = _user_file(config.traffic.routes_file, "traffic.routes_file") if config.traffic.routes_file else None
+    if user_routes is not None:
+        _check_user_routes(user_routes)
     if config.road.network == "file":
         net = _user_file(config.road.net_file, "road.net_file")
     elif _committed_net_matches(config.road):

@@ -40,6 +40,9 @@ class RoadLane:
     highest: int
 
 
+MIN_ROUTE_M = 100.0  # a route shorter than this cannot hold an episode
+
+
 class NetworkRoad:
     is_network = True
 
@@ -71,10 +74,17 @@ class NetworkRoad:
                 self.lane_spans.setdefault(where.road_lane, []).append((where.offset, where.offset + lane.getLength()))
         self.length = sum(net.getEdge(e).getLength() for e in self.route) + sum(
             self._via_length(net, a, b) for a, b in zip(self.route, self.route[1:]))
+        if self.length < MIN_ROUTE_M:
+            raise ConfigError(f"road.ego_route: the ego's route through {self.net_file} is {self.length:.0f} m long, "
+                              f"too short for an episode (at least {MIN_ROUTE_M:g} m)")
+        if destination_m is not None and destination_m > self.length:
+            raise ConfigError(f"road.destination_m {destination_m:g} lies beyond the end of the ego's route "
+                              f"({self.length:.0f} m along road.ego_route): the ego would leave the network first")
         self.destination = destination_m if destination_m is not None else self.length - 50.0
         self._route_end_offset = {e: self.length - offset[e] for e in self.route}
         first = net.getEdge(self.route[0])
         self.first_edge_lanes = first.getLaneNumber()
+        self.first_edge_length = first.getLength()
         self._calls = FastCalls()
 
     # ----------------------------------------------------------------------------- the map

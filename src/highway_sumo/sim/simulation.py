@@ -39,6 +39,20 @@ from highway_sumo.sim.traffic_source import make_traffic_source
 
 
 ENTRY_WAIT_S = 5.0  # a network's: how long the ego may wait for SUMO to find it room at its start
+SUMO_EXCEPTIONS = ("TraCIException", "FatalTraCIError")  # libsumo's and TraCI's, by name (two modules)
+
+
+@contextmanager
+def sumo_errors_named(doing: str):
+    """SUMO refusing the scenario (a flow's route that does not connect, a departLane beyond an edge's
+    lanes, ...) as one SumoError that says what SUMO said, not a traceback of libsumo's."""
+    try:
+        yield
+    except Exception as err:
+        if type(err).__name__ not in SUMO_EXCEPTIONS:
+            raise
+        raise SumoError(f"SUMO refused the scenario while {doing}: {err} (the network, traffic.flows, "
+                        "traffic.routes_file or the ego's start and route)") from None
 
 
 @dataclass(frozen=True)
@@ -186,6 +200,10 @@ class HighwaySimulation:
 
     def reset(self, rng: np.random.Generator, seed: int | None = None) -> None:
         """A new episode drawn from ``rng``; ``seed`` (the env's reset seed) only names the FCD file."""
+        with sumo_errors_named("starting the episode"):
+            self._reset(rng, seed)
+
+    def _reset(self, rng: np.random.Generator, seed: int | None = None) -> None:
         cfg = self.config
         sumo_seed = int(rng.integers(2**31 - 1))
         self.episode += 1
@@ -238,6 +256,9 @@ class HighwaySimulation:
             raise ConfigError(f"ego.start_lane {lane} does not exist on edge {first!r}, the first of the ego's "
                               f"route ({lanes} lane{'s' if lanes > 1 else ''})")
         front = cfg.ego.start_position_m + cfg.vehicle.length_m
+        if front > self.road.first_edge_length:
+            raise ConfigError(f"ego.start_position_m {cfg.ego.start_position_m:g} puts the ego beyond edge {first!r}, "
+                              f"the first of its route ({self.road.first_edge_length:.0f} m long)")
         # It enters at its drawn speed, or slower where the traffic there is slower (SUMO's highest safe
         # speed: "max", under a top speed lowered to the draw until it is in).
         v.add(EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE, departLane=str(lane), departPos=f"{front:.6f}", departSpeed="max")
@@ -411,7 +432,7 @@ class HighwaySimulation:
 
     def advance(self, steps: int) -> AdvanceResult:
         """Run ``steps`` simulation steps; stops early on an ego collision or arrival."""
-        with self.one_read_per_instant():
+        with self.one_read_per_instant(), sumo_errors_named("running the episode"):
             return self._advance(steps)
 
     def _advance(self, steps: int) -> AdvanceResult:

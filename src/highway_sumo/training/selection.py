@@ -85,6 +85,8 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
                              "drive (--scenario, or training.validation.scenarios of the run)")
     if not 0 <= limit <= 1:
         raise RunFolderError(f"--collision-rate-limit {limit}: a share of the validation episodes, from 0 to 1")
+    if scenario_samples > 0:
+        load_scenarios(list(scenarios))  # a bad scenario file: named here, not as a worker's unpicklable error
     if episodes < 1:
         where = (f"training.validation.episodes of {run.config} is {episodes}; pass --episodes" if given_episodes is None
                  else f"--episodes {episodes}")
