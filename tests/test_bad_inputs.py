@@ -273,7 +273,7 @@ def test_ctrl_c_to_the_process_group_stops_async_training_cleanly(agent_yaml, tm
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode == 130
-    one_line_error(err, "interrupted", "--resume")
+    one_line_error(err, "interrupted at episode", "--resume continues from the last checkpoint, episode")
     assert RunFolder(out).state == "checkpointed"
 
 

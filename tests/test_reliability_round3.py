@@ -106,3 +106,15 @@ def test_select_with_a_bad_scenario_file_names_it(tmp_path, capsys):
     assert main(["select", str(best), "--episodes", "1", "--scenario", str(bad), "--scenario-samples", "1"]) == 2
     err = capsys.readouterr().err
     assert "bad.yaml" in err and "SwigPyObject" not in err and "Traceback" not in err
+
+
+def test_the_help_and_the_scenario_list_read_as_text(capsys):
+    from highway_sumo.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert "``" not in capsys.readouterr().out
+    assert main(["scenarios", "--list"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    cut_in = next(line for line in lines if line.startswith("cut_in "))
+    assert "a slower car cuts in close in front of the ego" in cut_in and "20 s" in cut_in

@@ -148,7 +148,11 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
     from highway_sumo.evaluation.scenarios import run_scenarios
 
     if args.list:
-        print("\n".join(scenario_names()))
+        from highway_sumo.env.scenarios import load_scenario
+
+        for name in scenario_names():
+            scenario = load_scenario(name)
+            print(f"{name:<20} {scenario.family:<20} {scenario.duration_s:>4.0f} s  {scenario.description}")
         return
     families, _ = run_scenarios(args.policy or ["reference"], args.family, samples=args.samples, out_dir=args.out,
                                 progress=not args.no_progress, first_sample=args.first_sample,
@@ -176,7 +180,7 @@ def _cmd_experiment(args: argparse.Namespace) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="highway-sumo", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="highway-sumo", description=__doc__.splitlines()[0].replace("``", ""))
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -329,8 +333,13 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except (KeyboardInterrupt, Terminated) as err:
         what = "interrupted" if isinstance(err, KeyboardInterrupt) else "terminated"
-        print(f"highway-sumo: {what}: every file written so far is whole; a training run continues from its last "
-              "checkpoint with --resume", file=sys.stderr)
+        if hasattr(err, "last_checkpoint"):  # a training run: what the kill costs
+            print(f"highway-sumo: {what} at episode {err.episodes_done}: every file written so far is whole; "
+                  f"--resume continues from the last checkpoint, episode {err.last_checkpoint} (the episodes after "
+                  "it are played again)", file=sys.stderr)
+        else:
+            print(f"highway-sumo: {what}: every file written so far is whole; a training run continues from its "
+                  "last checkpoint with --resume", file=sys.stderr)
         return 130 if isinstance(err, KeyboardInterrupt) else 143
     return 0
 

@@ -226,6 +226,7 @@ class Trainer:
         self.update_debt = 0.0  # gradient steps owed (updates_per_frame may be fractional)
         self.recent: deque = deque(maxlen=50)
         self.t0 = self.last_checkpoint = time.perf_counter()
+        self.checkpointed_episodes = progress.episodes  # what --resume would continue from
         self.show_progress = show_progress
         self.bar = tqdm(total=self.training.episodes, initial=progress.episodes, disable=not show_progress, unit="ep",
                         dynamic_ncols=True, mininterval=2.0, desc=agent_config.name)
@@ -300,6 +301,7 @@ class Trainer:
         atomic_torch_save({"agent": self.agent.state_dict(), "torch_rng": torch.get_rng_state(),
                            "numpy_rng": np.random.get_state(),
                            **self.progress.checkpoint_entries(self.wall_s())}, self.run.checkpoint)
+        self.checkpointed_episodes = self.progress.episodes
         save_model(self.run.model, self.agent, self.env_config, self.progress.episodes)
 
     def finish(self) -> None:
@@ -360,6 +362,9 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
                     if tr.collection == "async":
                         collector.update_policy_weights_()
                     interrupts.check()
+    except (KeyboardInterrupt, interrupts.Terminated) as err:  # what a kill costs: the command line says it
+        err.episodes_done, err.last_checkpoint = trainer.progress.episodes, trainer.checkpointed_episodes
+        raise
     finally:
         trainer.bar.close()
         if trainer.scoring is not None:
