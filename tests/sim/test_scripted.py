@@ -235,3 +235,24 @@ def test_the_safety_layer_refuses_a_lane_change_into_a_follower_s_safe_distance_
         masks.append(bool(info["action_mask"][0] or info["action_mask"][2]))
         _, _, _, _, info = env.step(1)
     assert masks[:9] == [False] * 9 and masks[-1]  # no lane change for 10 s after the last began
+
+
+def test_the_safety_layer_never_closes_on_a_slower_car_beside_faster_than_it_could_shed(make_env):
+    """A car 10 m/s slower, 15 m ahead in the next lane: with cut_in_caution the layer holds the ego's closing
+    speed to what it could brake away (7.59 m/s2) before reaching it, in case that car cut in now."""
+    slow = {"id": "slow", "lane": 2, "position_m": 15.0, "speed_mps": 15.0}
+    closing = {}
+    for caution in (False, True):
+        env = make_env(**scripted(slow, seconds=3.0, longitudinal_safety="rss"), measure_safety=True,
+                       safety_layer={"cut_in_caution": caution}, **{"ego.initial_speed_mps": [25.0, 25.0]})
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(1)
+        closing[caution] = info["speed"] - 15.0
+        env.close()
+    from highway_sumo.config import EnvConfig
+    from highway_sumo.sim.rss import Rss
+
+    rss = Rss.of(EnvConfig())
+    assert closing[False] > 9.0  # it keeps its 25 m/s
+    assert closing[True] < closing[False] - 2.0
+    assert rss.cut_in_safe_speed(2.0, 15.0) == 15.0 and rss.cut_in_safe_speed(20.0, 15.0) > 15.0

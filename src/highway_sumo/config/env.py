@@ -444,6 +444,9 @@ class SafetyLayerConfig(Section):
     min_gap_m: float = Field(2.0, ge=0, description="the bumper gap kept at a standstill")
     follower_braking_mps2: float = Field(3.0, gt=0, description="a lane change may not make the new follower "
                                          "brake harder than this by IDM (R157 5.2.5: 3 m/s2)")
+    cut_in_caution: Bool = Field(False, description="the ego never closes on a slower car ahead in the next lane "
+                                 "faster than it could shed, braking at ego_braking_mps2, before reaching it: a cut-in "
+                                 "of that car stays avoidable")
 
 
 class SafetyMetricsConfig(Section):

@@ -57,12 +57,20 @@ def occupied_leaders(snap: TrafficSnapshot, sim: SimulationView) -> list[Vehicle
     return [leader for leader in leaders if leader is not None]
 
 
-def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float, dt: float) -> float:
+def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float, dt: float,
+              cut_in_caution: bool = False) -> float:
     """The acceleration that brings the ego to RSS's safe speed behind its leaders by the next step (inf:
-    nobody ahead)."""
+    nobody ahead); with ``cut_in_caution`` also to the speed from which it could still match a slower car
+    ahead in the next lane before reaching it, were that car to cut in now."""
     ego = snap.by_id[EGO_ID]
     safe = min((rss.safe_speed(snap.gap(ego, leader), leader.speed) for leader in occupied_leaders(snap, sim)),
                default=math.inf)
+    if cut_in_caution:
+        for lane in (ego.lane - 1, ego.lane + 1):
+            if 0 <= lane < snap.lanes:
+                beside = snap.leader(lane, ego.position, exclude=EGO_ID)
+                if beside is not None and snap.gap(ego, beside) >= 0:
+                    safe = min(safe, rss.cut_in_safe_speed(snap.gap(ego, beside), beside.speed))
     return (safe - speed) / dt
 
 
@@ -73,6 +81,7 @@ class AgentDriver:
         self.keeps_distance = config.ego.longitudinal_safety
         self.needs_snapshot = self.keeps_distance != "none"
         self.rss = Rss.of(config)
+        self.cut_in_caution = config.safety_layer.cut_in_caution
         self.dt = config.simulation.step_s
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
@@ -83,7 +92,8 @@ class AgentDriver:
         if self.keeps_distance == "idm":  # a safety function: it may brake like the car can
             accel = self.low.clip_emergency(min(accel, leaders_accel(self.mobil, snap, sim)))
         elif self.keeps_distance == "rss":  # the safety layer: RSS's safe speed, braking like the car can
-            accel = self.low.clip_emergency(min(accel, rss_accel(self.rss, snap, sim, speed, self.dt)))
+            accel = self.low.clip_emergency(min(accel, rss_accel(self.rss, snap, sim, speed, self.dt,
+                                                                 self.cut_in_caution)))
         return sim.target_lane, accel
 
 

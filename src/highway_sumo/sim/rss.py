@@ -41,6 +41,13 @@ class Rss:
              - front_speed * front_speed / (2.0 * self.front_braking_mps2))
         return self.min_gap_m + max(d, 0.0)
 
+    def cut_in_safe_speed(self, gap: float, front_speed: float) -> float:
+        """The largest ego speed from which, braking at the committed braking from now, it matches a car
+        ``gap`` ahead in the next lane at ``front_speed`` before coming nearer than the standstill gap: what a
+        cut-in of that car now would ask (the layer reacts within a step, so no response time)."""
+        room = max(gap - self.min_gap_m, 0.0)
+        return front_speed + math.sqrt(2.0 * self.rear_braking_mps2 * room)
+
     def safe_speed(self, gap: float, front_speed: float) -> float:
         """The largest ego speed whose d_min fits in ``gap`` (0 where even a standstill does not)."""
         room = gap - self.min_gap_m + front_speed * front_speed / (2.0 * self.front_braking_mps2)
