@@ -94,6 +94,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
                             progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
                             ledger=args.ledger)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    print("ci95: 95 % interval of the mean (Wilson for a rate, else a bootstrap over seeds, then episodes); "
+          "t_low/t_high: Student-t over the episodes pooled (cut at 0 for quantities that cannot be negative); "
+          "n: episodes; seeds: training seeds pooled; per_seed: each seed's mean")
     if args.confirmatory:
         print(f"recorded in {args.ledger}")
     print(f"tables in {out}")

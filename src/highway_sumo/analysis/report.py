@@ -55,13 +55,16 @@ def _table_i(plan) -> pd.DataFrame:
         rows.append({"method": method, "training_time_s": float(np.mean(train_s)),
                      "training_time_h": float(np.mean(train_s)) / 3600, "paper_training_time_h": paper_h,
                      "model_selection_time_s": float(np.mean(selection_s)),
-                     "test_time_10_episodes_s": 10 * per_episode, "paper_testing_time_s": paper_test})
+                     "test_time_10_episodes_s": 10 * per_episode, "paper_testing_time_s": paper_test,
+                     "test_episodes_timed": int(np.mean([t["episodes"] for t in test]))})
     return pd.DataFrame(rows)
 
 
 def _fmt(row) -> str:
     if np.isnan(row["mean"]):
         return "- (no episode)"
+    if np.isnan(row["ci95_low"]):  # one episode: no interval to give
+        return f"{short_number(row['mean'])} (one episode: no interval)"
     return f"{short_number(row['mean'])} [{short_number(row['ci95_low'])}, {short_number(row['ci95_high'])}]"
 
 
@@ -130,7 +133,9 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
                      "-" if m == "reference" else ", ".join(f"{float(x):.0f}" for x in str(d["per_seed"]).split(";"))]
             lines.append(f"| {m} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines += ["## Table I", "", "| method | training (ours) | training (paper) | test, 10 episodes (ours) | "
+    timed = int(table_i["test_episodes_timed"].min()) if len(table_i) else 0
+    scaled = "" if timed == 10 else f", scaled from the {timed} timed"
+    lines += ["## Table I", "", f"| method | training (ours) | training (paper) | test, 10 episodes (ours{scaled}) | "
               "testing (paper) |", "| --- | --- | --- | --- | --- |"]
     def paper(value: float, unit: str) -> str:
         return "-" if np.isnan(value) else f"{value:g} {unit}"  # the paper has no such method

@@ -32,13 +32,18 @@ def _colour(method: str) -> str:
     return COLOURS.get(method, "tab:green")
 
 
+def rolling_window(episodes: int) -> int:
+    """The rolling mean's window: ROLLING episodes, fewer for a short (quick) run."""
+    return max(1, min(ROLLING, episodes // 5 or 1))
+
+
 def _band(ax, tables: list[pd.DataFrame], column: str, label: str, colour: str) -> None:
     if label == "reference":  # it does not learn: its level over the episodes it drove, and their spread
         values = np.concatenate([t[column].astype(float).to_numpy() for t in tables])
         ax.axhline(np.mean(values), color=colour, ls="-.", label=f"reference (mean of {len(values)} episodes)")
         return
     n = min(len(t) for t in tables)
-    window = max(1, min(ROLLING, n // 5 or 1))
+    window = rolling_window(n)
     series = []
     for t in tables:
         x = t[column].astype(float).iloc[:n].reset_index(drop=True)
@@ -60,7 +65,11 @@ def curve_figure(curves, path: Path, panels: list[tuple[str, str]], title: str,
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[-1, 0].set_xlabel("training episode")
-    axes[0, 0].set_title(title + f" (rolling mean over {ROLLING} episodes; band: min-max over seeds)", fontsize=9)
+    learners = [m for m in (methods or curves) if m != "reference"]
+    window = rolling_window(min((len(t) for m in learners for t in curves[m]), default=ROLLING))
+    seeds = max((len(curves[m]) for m in learners), default=1)
+    band = "; band: min-max over seeds" if seeds > 1 else "; one seed: no band"
+    axes[0, 0].set_title(title + f" (rolling mean over {window} episodes{band})", fontsize=9)
     fig.tight_layout()
     save_figure(fig, path)
     return path

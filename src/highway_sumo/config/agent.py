@@ -226,7 +226,7 @@ def load_agent_config(path: str | Path, **overrides: Any) -> tuple[AgentConfig, 
     try:
         agent = AgentConfig.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(format_validation_error(err, str(path))) from None
+        raise ConfigError(format_validation_error(err, str(path), AgentConfig)) from None
     env_path = None if agent.env.config is None else (path.parent / agent.env.config)
     env = load_config(env_path, **agent.env.overrides)
     return agent, env

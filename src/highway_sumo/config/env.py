@@ -800,7 +800,7 @@ def make_config(data: Mapping[str, Any] | None = None, source: str = "overrides"
     try:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:
-        raise ConfigError(format_validation_error(err, source)) from None
+        raise ConfigError(format_validation_error(err, source, EnvConfig)) from None
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:

@@ -3,6 +3,7 @@ that name the file and line, deep merges of overrides, and the shipped configs b
 
 from __future__ import annotations
 
+import difflib
 from pathlib import Path
 from typing import Annotated, Any, Mapping, get_args
 
@@ -74,7 +75,43 @@ def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]
     return out
 
 
-def format_validation_error(err: ValidationError, source: str) -> str:
+# highway-env's config keys, and where their meaning lives here (an unknown key names its equivalent).
+HIGHWAY_ENV_KEYS = {
+    "lanes_count": "road.lanes", "vehicles_count": "traffic.vehicles", "vehicles_density": "traffic.density",
+    "duration": "simulation.episode_s", "policy_frequency": "simulation.policy_period_s (its inverse)",
+    "simulation_frequency": "simulation.step_s (its inverse)", "collision_reward": "reward.collision_weight",
+    "right_lane_reward": "reward.lane_weight", "high_speed_reward": "reward.speed_weight",
+    "lane_change_reward": "reward.lane_change_cost", "normalize_reward": "reward.normalise",
+    "initial_lane_id": "ego.start_lane", "ego_spacing": "traffic.spacing_base_m",
+    "other_vehicles_type": "traffic.source (and mobil, idm)", "controlled_vehicles": "(one ego here)",
+    "reward_speed_range": "ego.max_speed_mps (eq. 27's v_max)",
+}
+
+
+def _fields_at(model: type[BaseModel] | None, loc: tuple) -> dict | None:
+    """The fields of the section at ``loc`` (its parent's, for a key), walking down from ``model``."""
+    for part in loc:
+        if model is None or not isinstance(part, str) or part not in model.model_fields:
+            return None
+        annotation = model.model_fields[part].annotation
+        model = annotation if isinstance(annotation, type) and issubclass(annotation, BaseModel) else None
+    return model.model_fields if model is not None else None
+
+
+def _unknown_key_hint(model: type[BaseModel] | None, loc: tuple) -> str:
+    if not loc:
+        return ""
+    key, parent = str(loc[-1]), tuple(loc[:-1])
+    if not parent and key in HIGHWAY_ENV_KEYS and model is not None and model.__name__ == "EnvConfig":
+        return f" (highway-env's {key} is {HIGHWAY_ENV_KEYS[key]} here)"
+    fields = _fields_at(model, parent)
+    close = difflib.get_close_matches(key, list(fields), n=1, cutoff=0.6) if fields else []
+    return f" (did you mean {'.'.join(map(str, (*parent, close[0])))}?)" if close else ""
+
+
+def format_validation_error(err: ValidationError, source: str, model: type[BaseModel] | None = None) -> str:
+    """One line naming every bad key; ``model`` (the config class validated) lets an unknown key name the key
+    it was probably meant to be."""
     lines = []
     for e in err.errors():
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
@@ -83,7 +120,7 @@ def format_validation_error(err: ValidationError, source: str) -> str:
         if sep and field.isidentifier() and e["type"] == "value_error":  # "delta: ..." raised by a section
             key, msg = (f"{key}.{field}" if e["loc"] else field), rest
         if e["type"] == "extra_forbidden":
-            msg = "unknown key"
+            msg = "unknown key" + _unknown_key_hint(model, tuple(e["loc"]))
         lines.append(f"{key}: {msg}")
     return f"invalid configuration ({source}): " + "; ".join(lines)
 

@@ -35,7 +35,6 @@ from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.seeds import held_out_seeds
-from highway_sumo.training.run_files import RunFolder
 
 log = logging.getLogger(__name__)
 
@@ -105,7 +104,8 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     if not out_dir:  # each scenario (and network file) its own default folder: none replaces another's tables
         network = "" if spec.run is None or spec.model == "model.pt" else "_" + Path(spec.model).stem
         out = out.with_name(out.name + network + label + ("_confirmatory" if confirmatory else ""))
-    _warn_if_unfinished(spec)
+    if (out / "episodes.csv").exists():
+        log.warning("replacing the evaluation tables in %s", out)
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
@@ -119,16 +119,6 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                    f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
         atomic_write_many(files)  # all four or none (a full disk), never a mix of this evaluation's and an older one's
     return summary, out
-
-
-def _warn_if_unfinished(spec: PolicySpec) -> None:
-    """A run that has not finished (a kill, an interrupted selection): say which network drives."""
-    if spec.run is None:
-        return
-    run = RunFolder(spec.run)
-    if run.state != "finished":
-        log.warning("%s has not finished (no %s): %s is the network it last wrote, not a selected one; "
-                    "--resume the run (or highway-sumo select it) first", spec.run, run.summary.name, spec.model)
 
 
 def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict | None) -> str:

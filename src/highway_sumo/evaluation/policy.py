@@ -9,6 +9,7 @@ where its results go.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,8 @@ from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ConfigError
 from highway_sumo.training.run_files import RunFolder
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -63,5 +66,8 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
 
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
+    if run.state != "finished":  # a kill, an interrupted selection: say which network drives
+        log.warning("%s has not finished (no %s): %s is the network it last wrote, not a selected one; "
+                    "--resume the run (or highway-sumo select it) first", spec.run, run.summary.name, spec.model)
     return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},
                         run.root / "evaluation", agent_config.evaluation.episodes)

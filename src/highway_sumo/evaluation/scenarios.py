@@ -17,6 +17,7 @@ competent driver's, verdict and reasons) and, for every failed sample, its FCD i
 
 from __future__ import annotations
 
+import logging
 import shutil
 from pathlib import Path
 from typing import Sequence
@@ -37,6 +38,7 @@ from highway_sumo.files import atomic_write_many, exclusive_folder
 from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE
 
 MAX_SAMPLES = 100_000
+log = logging.getLogger(__name__)
 
 
 def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
@@ -98,6 +100,8 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
             _record(ledger, policies, families, first_sample, samples)
         return families, table
     out = Path(out_dir)
+    if (out / "samples.csv").exists():
+        log.warning("replacing the scenario tables (and failed samples' FCD) in %s", out)
     with exclusive_folder(out, "running scenarios"):
         shutil.rmtree(out / "fcd", ignore_errors=True)  # the FCD of an earlier run would not match its tables
         families, table = _run(loaded, logical, samples, first_sample, out, progress)

@@ -81,6 +81,8 @@ def summarise(per_seed: Sequence[pd.DataFrame], metrics: Sequence[str]) -> pd.Da
         else:
             low, high = hierarchical_bootstrap(groups)
         t_low, t_high = t_interval(pooled)
+        if len(pooled) and pooled.min() >= 0:  # a distance, a speed, a count: never below zero
+            t_low, low = max(t_low, 0.0), max(low, 0.0)
         seed_means = ";".join(f"{g.mean():.4g}" if len(g) else "nan" for g in groups)
         rows.append({"metric": metric, "mean": mean, "ci95_low": low, "ci95_high": high, "t_low": t_low,
                      "t_high": t_high, "n": len(pooled), "seeds": len(groups), "per_seed": seed_means})

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import logging
 import time
 from collections import deque
 from dataclasses import dataclass, field
@@ -39,6 +40,8 @@ from highway_sumo.training.run_files import (
 from highway_sumo.training.scoring_while_training import ScoringWhileTraining
 from highway_sumo.training.selection import select_model
 from highway_sumo.training.train_logs import TrainingLoggers
+
+log = logging.getLogger(__name__)
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 METRIC_COLUMNS = [
@@ -335,6 +338,10 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     device = torch_device(tr.device)  # a GPU that is not there: before any file
     observation_shape, action_spec = env_spaces(env_config)
     state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
+    if state is not None:
+        rows = _rows_in(run.metrics)
+        again = f": episodes {state['episodes'] + 1}-{rows} of metrics.csv are played again" if rows > state["episodes"] else ""
+        log.warning("resuming %s from its checkpoint at episode %d%s", run.root, state["episodes"], again)
     loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
     run.write_config(agent_config, env_config)
 
@@ -375,6 +382,14 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
             env.close()
     trainer.finish()
     return run
+
+
+def _rows_in(metrics: Path) -> int:
+    """Episodes recorded in a metrics.csv (0: none)."""
+    if not metrics.exists():
+        return 0
+    with open(metrics) as handle:
+        return max(sum(1 for _ in handle) - 1, 0)
 
 
 def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
