@@ -29,10 +29,11 @@ def _score_candidates(root: Path, tasks, results, episodes: int, hopeless_above:
     import torch
     torch.set_num_threads(1)
     in_full: list[int] = []  # collisions of the candidates scored in full, as selection's bound reads them
+    bound = selection.HopelessBound()
     while True:
         path = tasks.get()
-        selection._hopeless_bound.value = selection.fewest_collisions_bound(in_full, ensemble)
-        score = selection._random_traffic_score(root, path, episodes, hopeless_above)
+        bound.update(in_full, ensemble)
+        score = selection.random_traffic_score(root, path, episodes, hopeless_above, bound)
         if not score["stopped"]:
             in_full.append(score["collisions"])
         results.put((path, score))
@@ -40,7 +41,7 @@ def _score_candidates(root: Path, tasks, results, episodes: int, hopeless_above:
 
 class ScoringWhileTraining:
     """Hands each new candidate to a worker process (started with the first one) and keeps its scores
-    (``scores``: candidate file name -> the scores selection's ``_random_traffic_score`` gives)."""
+    (``scores``: candidate file name -> the scores selection's ``random_traffic_score`` gives)."""
 
     def __init__(self, root: Path, episodes: int, collision_rate_limit: float, ensemble: int, stop_hopeless: bool):
         self.root, self.episodes, self.ensemble = root, episodes, ensemble

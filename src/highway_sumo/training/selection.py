@@ -142,15 +142,40 @@ def _record(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, se
         write_json(run.summary, summary)
 
 
-def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf) -> dict:
+class HopelessBound:
+    """Collisions above which a candidate is hopeless: the ensemble-th fewest of the candidates scored in full
+    (inf until there are that many). One object per selection: the selecting process updates it as scores
+    come in, and what scores a candidate reads it; across processes it wraps a shared
+    ``multiprocessing.Value``, which a pool's workers receive at their start (the only way to share one)."""
+
+    def __init__(self, shared=None):
+        self._shared = shared  # a multiprocessing.Value, or None: this process's own
+        self._value = math.inf
+
+    @property
+    def value(self) -> float:
+        return self._shared.value if self._shared is not None else self._value
+
+    def set(self, value: float) -> None:
+        if self._shared is not None:
+            self._shared.value = value
+        else:
+            self._value = value
+
+    def update(self, in_full: list[int], ensemble: int) -> None:
+        """From the collisions of the candidates scored in full so far."""
+        self.set(fewest_collisions_bound(in_full, ensemble))
+
+
+def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf,
+           bound: HopelessBound | None = None) -> dict:
     """A policy's scores over the greedy episodes of ``seeds``; it stops once it has collided more often
-    than both ``stop_above`` and the shared hopeless bound (``stopped``: true, the scores of the episodes
-    it drove)."""
+    than both ``stop_above`` and ``bound`` (``stopped``: true, the scores of the episodes it drove)."""
     rows, collisions = [], 0
     for seed in seeds:
         rows.append(run_episode(env, act, seed)[0])
         collisions += rows[-1]["collision"]
-        if collisions > max(stop_above, _hopeless_bound.value):
+        if collisions > max(stop_above, bound.value if bound is not None else math.inf):
             break
     table = pd.DataFrame(rows)
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
@@ -171,22 +196,18 @@ def fewest_collisions_bound(in_full: list[int], ensemble: int) -> float:
     return sorted(in_full)[ensemble - 1] if len(in_full) >= ensemble else math.inf
 
 
-class _Bound:  # the in-process stand-in for a worker's shared multiprocessing.Value
-    value = math.inf
+_worker_bound: HopelessBound | None = None  # a pool worker's, set by its initializer (_start_worker) only
 
 
-# Collisions above which a candidate is hopeless: the ensemble-th fewest of the candidates scored in
-# full (inf until there are that many). Set by the selecting process; a worker's is shared with it.
-_hopeless_bound = _Bound()
-
-
-def _random_traffic_score(root: Path, candidate: Path, episodes: int, hopeless_above: float) -> dict:
-    """One candidate on the first ``episodes`` validation seeds (in a worker process or this one); it
-    stops where it is hopeless (above ``hopeless_above`` collisions and the shared bound)."""
+def random_traffic_score(root: Path, candidate: Path, episodes: int, hopeless_above: float,
+                         bound: HopelessBound | None = None) -> dict:
+    """One candidate on the first ``episodes`` validation seeds; it stops where it is hopeless (above
+    ``hopeless_above`` collisions and ``bound``; in a pool worker, the bound its pool shares)."""
     run = RunFolder(root)
     _, env_config = run.read_config()
     with HighwaySumoEnv(env_config) as env:
-        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes), hopeless_above)
+        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes), hopeless_above,
+                      bound if bound is not None else _worker_bound)
 
 
 def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], samples: int) -> int:
@@ -209,34 +230,35 @@ def _baseline(concrete) -> dict:
     return _baselines[key]
 
 
-def _start_worker(bound) -> None:
-    global _hopeless_bound
+def _start_worker(shared) -> None:
+    global _worker_bound
     interrupts.end_with_parent()  # a worker must not outlive a selection killed by SIGKILL
-    _hopeless_bound = bound
+    _worker_bound = HopelessBound(shared)
     import torch
     torch.set_num_threads(1)  # the workers share the cores; a small network gains nothing from more
 
 
 def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_candidate: int,
-                   finished=None) -> list:
-    """``task(*a)`` for each tuple of ``arguments``, results in order: here, or in ``workers`` spawned
-    processes (libsumo runs one simulation a process, so each worker drives its own SUMO).
-    ``finished(result)`` is told each result as it comes."""
-    global _hopeless_bound
+                   finished=None, bound: HopelessBound | None = None) -> list:
+    """``task(*a)`` for each tuple of ``arguments``, results in order: here (``task(*a, bound)`` where a
+    ``bound`` is given), or in ``workers`` spawned processes (libsumo runs one simulation a process, so each
+    worker drives its own SUMO), which share ``bound``'s value. ``finished(result)`` is told each result as
+    it comes."""
     if workers == 1 or len(arguments) <= 1:
         results = []
         for a in arguments:
-            results.append(task(*a))
+            results.append(task(*a, bound) if bound is not None else task(*a))
             bar.update(per_candidate)
             if finished:
                 finished(results[-1])
         return results
     context = multiprocessing.get_context("spawn")
-    bound, own = context.Value("d", math.inf), _hopeless_bound
-    _hopeless_bound = bound  # finished() sets it here; the workers read it
+    shared = context.Value("d", math.inf if bound is None else bound.value)
+    if bound is not None:
+        bound._shared = shared  # from now on finished() updates the value the workers read
     try:
         with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_start_worker,
-                                 initargs=(bound,)) as pool:
+                                 initargs=(shared,)) as pool:
             with interrupts.children_ignore_ctrl_c():  # the workers start here: a Ctrl-C is this process's alone
                 futures = {pool.submit(task, *a): k for k, a in enumerate(arguments)}
             results = [None] * len(arguments)
@@ -247,7 +269,8 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
                     finished(results[futures[future]])
             return results
     finally:
-        _hopeless_bound = own
+        if bound is not None:
+            bound._value, bound._shared = shared.value, None
 
 
 def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int, progress: bool,
@@ -262,25 +285,22 @@ def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, wor
         if list(saved["episode"]) == numbers and saved["validation_episodes"].eq(episodes).all():
             return saved.drop(columns=["selected", "scenario_samples", "scenario_failures"], errors="ignore")
     in_full: list[int] = []
+    bound = HopelessBound()
 
     def finished(score: dict) -> None:
         if not score["stopped"]:
             in_full.append(score["collisions"])
-            _hopeless_bound.value = fewest_collisions_bound(in_full, ensemble)
+            bound.update(in_full, ensemble)
 
     by_candidate = {k: scored[path.name] for k, path in enumerate(candidates) if path.name in scored}
     latest_first = [k for k in range(len(candidates))[::-1] if k not in by_candidate]  # mostly the better first
-    _hopeless_bound.value = math.inf
     for score in by_candidate.values():
         finished(score)
-    try:
-        with tqdm(total=len(latest_first) * episodes, desc="validate candidates", unit="ep", disable=not progress,
-                  dynamic_ncols=True) as bar:
-            scores = _per_candidate(_random_traffic_score,
-                                    [(run.root, candidates[k], episodes, hopeless_above) for k in latest_first],
-                                    workers, bar, episodes, finished)
-    finally:
-        _hopeless_bound.value = math.inf
+    with tqdm(total=len(latest_first) * episodes, desc="validate candidates", unit="ep", disable=not progress,
+              dynamic_ncols=True) as bar:
+        scores = _per_candidate(random_traffic_score,
+                                [(run.root, candidates[k], episodes, hopeless_above) for k in latest_first],
+                                workers, bar, episodes, finished, bound)
     by_candidate.update(zip(latest_first, scores))
     return pd.DataFrame([{"episode": number, **by_candidate[k]} for k, number in enumerate(numbers)])
 
