@@ -6,7 +6,7 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "highway_sumo"
 LAYER = {"errors": 1, "files": 1, "interrupts": 1, "machine": 1, "config": 1, "seeds": 1, "sim": 2, "env": 3, "agents": 4, "training": 5,
          "evaluation": 6, "analysis": 7, "study": 8, "cli": 9,
-         "__init__": 0}
+         "__init__": 1}  # the package's own __init__: the foundation layer only (interrupts, first thing a worker does)
 
 
 def _layer(module: str) -> int:
@@ -18,7 +18,7 @@ def test_no_import_runs_up_a_layer():
     for path in PACKAGE.rglob("*.py"):
         rel = path.relative_to(PACKAGE.parent).with_suffix("")
         name = ".".join(rel.parts[:-1] if rel.name == "__init__" else rel.parts)
-        own = _layer(name) if name != "highway_sumo" else 0
+        own = _layer(name) if name != "highway_sumo" else LAYER["__init__"]
         for node in ast.walk(ast.parse(path.read_text())):
             targets = [node.module] if isinstance(node, ast.ImportFrom) and node.module else \
                 [a.name for a in node.names] if isinstance(node, ast.Import) else []
