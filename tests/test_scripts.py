@@ -17,6 +17,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
     ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
     ("env_fingerprint.py", ["--episodes", "1", "--configs", "paper", "scenario_cut_in"]),
     ("soak.py", ["--resets", "4", "--every", "2"]),
+    ("bench_rollout.py", ["--episodes", "2", "--episode-s", "3"]),
     ("peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
 ])
 def test_script_runs(script, args):

@@ -92,7 +92,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
                             progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
-                            ledger=args.ledger)
+                            ledger=args.ledger, workers=args.workers)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print("ci95: 95 % interval of the mean (Wilson for a rate, else a bootstrap over seeds, then episodes); "
           "t_low/t_high: Student-t over the episodes pooled (cut at 0 for quantities that cannot be negative); "
@@ -218,6 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "last network of a run whose model.pt was selected on validation seeds)")
     p.add_argument("--confirmatory", action="store_true", help="evaluate on the confirmatory seeds (1.25e9 + k), "
                    "kept for a frozen configuration, and record it in --ledger")
+    p.add_argument("--workers", type=int, default=1, help="processes driving the episodes, each with its own "
+                   "SUMO; the same tables with any number (default: 1)")
     p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "
                    "evaluations (default: %(default)s)")
     p.set_defaults(func=_cmd_evaluate)

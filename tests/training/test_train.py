@@ -168,6 +168,10 @@ def test_evaluation_of_a_checkpoint_and_of_the_reference(agent_yaml, tmp_path):
     actions = pd.read_csv(out / "actions.csv")
     assert len(actions) == episodes["steps"].sum() and actions["action"].between(0, 4).all()
     assert (tmp_path / "fcd" / f"fcd_{TEST_SEED_BASE}.xml").exists()
+    # the run's network loaded in two worker processes drives the very same episodes
+    _, two = evaluate(str(run.root), episodes=2, out_dir=tmp_path / "two", workers=2)
+    for name in ("episodes.csv", "actions.csv"):
+        pd.testing.assert_frame_equal(pd.read_csv(out / name), pd.read_csv(two / name), obj=name)
 
     ref_summary, ref_out = evaluate("reference", episodes=2, out_dir=tmp_path / "ref")
     ref = pd.read_csv(ref_out / "episodes.csv")

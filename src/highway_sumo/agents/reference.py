@@ -54,8 +54,7 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     if name == "idle":
         return (lambda obs, info: int(MetaAction.IDLE)), {}
     if name == "random":
-        rng = np.random.default_rng(seed)
-        return (lambda obs, info: int(rng.integers(len(MetaAction)))), {}
+        return RandomPolicy(seed), {}
     if name == "brake":
         return (lambda obs, info: int(MetaAction.SLOWER)), {"ego.target_speeds_mps": BRAKING_GRID_MPS}
     if name == "crawl":
@@ -69,3 +68,18 @@ def tuned_reference_overrides() -> dict:
     if set(data) != {"reference_driver"}:
         raise ConfigError(f"{TUNED_REFERENCE_FILE}: expected one section, reference_driver")
     return {**REFERENCE_OVERRIDES, "reference_driver": data["reference_driver"]}
+
+
+class RandomPolicy:
+    """Uniformly random meta-actions, drawn from a stream of each episode's own (``seed`` and the episode's
+    reset seed): an episode plays the same whichever process drives it, and after whichever others."""
+
+    def __init__(self, seed: int):
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+
+    def start_episode(self, config, episode_seed: int) -> None:
+        self.rng = np.random.default_rng([self.seed, int(episode_seed)])
+
+    def __call__(self, obs, info) -> int:
+        return int(self.rng.integers(len(MetaAction)))

@@ -25,11 +25,10 @@ from highway_sumo.agents.reference import Policy
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config,
 )
-from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
-from highway_sumo.env.episode import run_episode
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
+from highway_sumo.evaluation import rollout
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
@@ -69,14 +68,15 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
              fcd_format: str = "xml", progress: bool = False, model: str | None = None, confirmatory: bool = False,
-             ledger: str | Path = DEFAULT_LEDGER) -> tuple[pd.DataFrame, Path]:
+             ledger: str | Path = DEFAULT_LEDGER, workers: int = 1) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
     evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
     drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
     ``env_overrides`` change the scenario (e.g. the denser test); ``model`` names the run's network
     file (default model.pt). With ``confirmatory`` the seeds come from the confirmatory range (seeds.py),
     the tables go to ``evaluation_confirmatory`` by default, and the evaluation is recorded in
-    ``ledger``. Returns the summary and the folder."""
+    ``ledger``. ``workers`` processes drive the episodes (the same tables with any number). Returns the
+    summary and the folder."""
     label = _scenario_label(env_config, env_overrides)  # of the scenario asked for, before it is resolved
     spec = PolicySpec.parse(policy, model)
     loaded = load_policy(spec)
@@ -97,6 +97,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                           "which episodes to run")
     if fcd_dir is not None:
         ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
+    rollout.check_workers(workers)
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     if confirmatory:
         ledger = check_ledger(ledger)  # a look that cannot be recorded is not taken
@@ -111,7 +112,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
         summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
-                                        seed_list, fcd, progress)
+                                        seed_list, fcd, progress, workers)
         if confirmatory:  # recorded first: the tables are written only for a look the ledger holds
             means = summary.set_index("metric")["mean"]
             record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
@@ -134,30 +135,29 @@ def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict |
 
 
 def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_config: EnvConfig, overrides: dict,
-                   seed_list: Sequence[int], fcd: Path | None, progress: bool) -> tuple[pd.DataFrame, dict]:
-    """The episodes of ``seed_list``: the summary, and the four tables of the module docstring for ``out``."""
-    env = HighwaySumoEnv(env_config, fcd_output=fcd, **overrides)
+                   seed_list: Sequence[int], fcd: Path | None, progress: bool,
+                   workers: int = 1) -> tuple[pd.DataFrame, dict]:
+    """The episodes of ``seed_list`` (in ``workers`` processes): the summary, and the four tables of the
+    module docstring for ``out``."""
     rows, steps = [], []
     t0 = time.perf_counter()
-    try:
-        bar = tqdm(seed_list, desc=f"evaluate {name}", unit="ep", disable=not progress, dynamic_ncols=True)
-        for k, seed in enumerate(bar):
-            summary, infos = run_episode(env, act, seed)
-            rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
-            bar.set_postfix(collisions=sum(r["collision"] for r in rows), refresh=False)
-            steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
-                       "lane": info["lane"], "distance": info["distance"], "collision": info["collision"],
-                       "time_headway_s": info["time_headway_s"]}
-                      for i, info in enumerate(infos[1:], start=1)]
-    finally:
-        env.close()
+    with tqdm(total=len(seed_list), desc=f"evaluate {name}", unit="ep", disable=not progress,
+              dynamic_ncols=True) as bar:
+        played = rollout.episodes(spec, env_config, overrides, seed_list, fcd, workers, bar, act)
+    for k, (seed, (summary, infos)) in enumerate(zip(seed_list, played)):
+        rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
+        steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
+                   "lane": info["lane"], "distance": info["distance"], "collision": info["collision"],
+                   "time_headway_s": info["time_headway_s"]}
+                  for i, info in enumerate(infos[1:], start=1)]
     test_time = time.perf_counter() - t0
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS)
     about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "episodes": len(seed_list),
              "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,
-             "test_time_per_episode_s": test_time / len(seed_list), "machine": machine_description()}
+             "test_time_per_episode_s": test_time / len(seed_list), "workers": workers,
+             "machine": machine_description()}
     return summary, {
         out / "episodes.csv": table.to_csv(index=False).encode(),
         out / "actions.csv": pd.DataFrame(steps).to_csv(index=False).encode(),

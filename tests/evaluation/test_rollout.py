@@ -1,0 +1,40 @@
+"""Episodes driven in worker processes give the very tables one process gives (evaluation/rollout.py)."""
+
+import pandas as pd
+import pytest
+
+from highway_sumo.errors import ConfigError
+from highway_sumo.evaluation.evaluate import evaluate
+
+SHORT = {"simulation.episode_s": 5.0}
+
+
+def _tables(out):
+    return {name: pd.read_csv(out / name) for name in ("episodes.csv", "actions.csv", "summary.csv")}
+
+
+@pytest.mark.parametrize("policy", ["reference", "random"])
+def test_two_workers_write_the_tables_of_one(tmp_path, policy):
+    # 7 episodes: two chunks of the rollout and a short third, so order and the uneven tail are both tried
+    one = _tables(evaluate(policy, episodes=7, out_dir=tmp_path / "one", env_overrides=SHORT)[1])
+    two = _tables(evaluate(policy, episodes=7, out_dir=tmp_path / "two", env_overrides=SHORT, workers=2)[1])
+    for name in one:
+        pd.testing.assert_frame_equal(one[name], two[name], obj=name)
+    assert one["episodes.csv"]["seed"].is_monotonic_increasing
+    if policy == "random":  # a degenerate control that really acts at random: not one action throughout
+        assert one["actions.csv"]["action"].nunique() > 1
+
+
+def test_a_random_episode_is_the_same_after_any_other(tmp_path):
+    # the random driver draws from each episode's own stream: an episode does not depend on what came first
+    both = _tables(evaluate("random", seeds=[1_000_000_000, 1_000_000_001], out_dir=tmp_path / "a",
+                            env_overrides=SHORT)[1])["actions.csv"]
+    alone = _tables(evaluate("random", seeds=[1_000_000_001], out_dir=tmp_path / "b",
+                             env_overrides=SHORT)[1])["actions.csv"]
+    second = both[both["seed"] == 1_000_000_001].drop(columns="episode").reset_index(drop=True)
+    pd.testing.assert_frame_equal(second, alone.drop(columns="episode"))
+
+
+def test_no_workers_is_refused_by_name(tmp_path):
+    with pytest.raises(ConfigError, match="--workers 0"):
+        evaluate("reference", episodes=1, out_dir=tmp_path, env_overrides=SHORT, workers=0)
