@@ -138,7 +138,7 @@ def _cmd_replay(args: argparse.Namespace) -> None:
     from highway_sumo.analysis.replay import replay
 
     metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation,
-                          progress=True)
+                          progress=True, net=args.net)
     for key, value in metrics.items():
         print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
     print(f"metrics, pictures and animation in {out}")
@@ -261,7 +261,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("replay", help="metrics, a space-time picture and an animation from an FCD file")
     p.add_argument("fcd", help="SUMO FCD output (.xml, .csv or .parquet)")
-    p.add_argument("--out", default=None, help="output folder (default: beside the FCD file)")
+    p.add_argument("--out", default=None, help="output folder (default: replay/STEM/ beside the FCD file)")
+    p.add_argument("--net", default=None, help="a network's net file, for a network's FCD that does not name it "
+                   "(CSV or Parquet)")
     p.add_argument("--actions", default=None, help="actions.csv of 'evaluate', to show the meta-actions")
     p.add_argument("--seed", type=int, default=None, help="with --actions: the episode's seed")
     p.add_argument("--no-animation", action="store_true")

@@ -44,6 +44,17 @@ def test_collision_time_and_partner_from_fcd(make_env, tmp_path):
     assert m["collision"] and m["collision_partner"] == info["collision_partner"]
     assert m["collision_time_s"] == pytest.approx(info["time"])
     assert m["min_gap_m"] < 0.5 and m["min_ttc_s"] < 1.0
+    # the replay, by default in replay/fcd/ beside the FCD, marks the collision in its last frame in red
+    _, out = replay(tmp_path / "fcd.xml")
+    assert out == tmp_path / "replay" / "fcd"
+    from PIL import Image
+
+    with Image.open(out / "episode.gif") as gif:
+        gif.seek(0)
+        first = gif.convert("RGB").getpixel((1, 1))
+        gif.seek(gif.n_frames - 1)
+        last = gif.convert("RGB").getpixel((1, 1))
+    assert last[0] > 200 and last[1] < 60 and first != last
 
 
 def test_replay_writes_metrics_picture_and_animation(make_env, tmp_path):

@@ -12,7 +12,7 @@ from highway_sumo.analysis.replay import fcd_metrics, on_road
 from highway_sumo.config import load_config
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.render import CAR, EGO, GRASS, ROAD
-from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.fcd import _TABLE_NAMES, FcdError, read_fcd
 from highway_sumo.sim.network import sumo_binary
 
 SHORT = {"simulation": {"episode_s": 30.0}, "traffic": {"warmup_s": 20.0}}
@@ -114,6 +114,20 @@ def test_a_network_of_your_own(make_env, tmp_path):
     # the FCD read back in the road's coordinates: the same distance as the environment's
     fcd, _ = on_road(read_fcd(tmp_path / "fcd.xml"), tmp_path / "fcd.xml")
     assert fcd_metrics(fcd)["distance"] == pytest.approx(info["distance"], abs=1e-3)
+    # as CSV the FCD names no net: one line that says to pass it, and with it the same distance
+    as_csv = tmp_path / "fcd.csv"
+    sumo_names = {ours: theirs for theirs, ours in _TABLE_NAMES.items()}  # SUMO's CSV column names
+    table = read_fcd(tmp_path / "fcd.xml").drop(columns="lane_index").rename(columns=sumo_names)
+    table.to_csv(as_csv, sep=";", index=False)
+    with pytest.raises(FcdError, match="pass --net"):
+        on_road(read_fcd(as_csv), as_csv)
+    fcd, _ = on_road(read_fcd(as_csv), as_csv, tmp_path / "my.net.xml")
+    assert fcd_metrics(fcd)["distance"] == pytest.approx(info["distance"], abs=1e-3)
+    # an XML FCD whose net has moved says so, and not in the terms of a config key replay has not got
+    moved = tmp_path / "moved.xml"
+    moved.write_text((tmp_path / "fcd.xml").read_text().replace(str(tmp_path / "my.net.xml"), "/gone/my.net.xml"))
+    with pytest.raises(FcdError, match="/gone/my.net.xml, which is not there"):
+        on_road(read_fcd(moved), moved)
 
 
 def test_check_env_passes_on_a_network():

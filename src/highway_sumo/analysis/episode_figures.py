@@ -64,12 +64,14 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
     ax.set_title(heading if title is None else f"{title}\n{heading}", fontsize=10)
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
-    ax_lane.step(ego["time"], ego["lane_index"], where="post", color=EGO_COLOUR, lw=2)
+    lane_line, = ax_lane.step(ego["time"], ego["lane_index"], where="post", color=EGO_COLOUR, lw=2,
+                              label="ego lane (left axis; 0 the rightmost)")
     ax_lane.set_ylabel("ego lane")
     ax_lane.set_yticks(range(int(fcd["lane_index"].max()) + 1))
     ax_speed = ax_lane.twinx()
-    ax_speed.plot(ego["time"], ego["speed"], color="black", lw=1)
+    speed_line, = ax_speed.plot(ego["time"], ego["speed"], color="black", lw=1, label="ego speed (right axis)")
     ax_speed.set_ylabel("ego speed (m/s)")
+    ax_lane.legend(handles=[lane_line, speed_line], loc="lower left", fontsize=8)
     ax_lane.set_xlabel("time (s)")
     fig.tight_layout()
     save_figure(fig, path)
@@ -77,10 +79,12 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
 
 
 def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFrame | None = None,
-                    fps: int = 5, progress: bool = False, road=None) -> Path:
+                    fps: int = 5, progress: bool = False, road=None, collision: float | None = None) -> Path:
     """The env's own rgb_array frames (env/render.py, numpy) of the recorded cars, with time,
-    speed, lane and the meta-action written on top, saved as a GIF by Pillow. ``road``: a network's
-    road frame (analysis/replay.py's on_road), whose ramps are drawn; its cars sit on their lane's centre."""
+    speed, lane and the meta-action written on top and a key below (the ego's colour, the driving
+    direction), saved as a GIF by Pillow. ``road``: a network's road frame (analysis/replay.py's
+    on_road), whose ramps are drawn; its cars sit on their lane's centre. From ``collision`` (s) on,
+    the frames are marked in red."""
     from PIL import Image, ImageDraw
     from tqdm import tqdm
 
@@ -121,7 +125,12 @@ def animate_episode(fcd: pd.DataFrame, path: Path, footprint, actions: pd.DataFr
             if k < len(action_at):
                 label += f"   {MetaAction(int(action_at[k, 1])).name}"
         image = Image.fromarray(renderer.frame(table))
-        ImageDraw.Draw(image).text((6, 4), label, fill=(255, 255, 255))
+        draw = ImageDraw.Draw(image)
+        draw.text((6, 4), label, fill=(255, 255, 255))
+        draw.text((6, image.height - 14), "orange: the ego    driving direction ->", fill=(255, 255, 255))
+        if collision is not None and t >= collision - 1e-9:
+            draw.rectangle([0, 0, image.width - 1, image.height - 1], outline=(255, 0, 0), width=3)
+            draw.text((image.width - 150, 4), f"COLLISION at {collision:.2f} s", fill=(255, 60, 60))
         images.append(image)
     path = path.with_suffix(".gif")
     atomic_write_with(path, lambda f: images[0].save(f, format="GIF", save_all=True, append_images=images[1:],

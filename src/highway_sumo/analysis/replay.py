@@ -9,6 +9,7 @@ instant the ego's footprint overlaps another vehicle's.
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,20 +61,30 @@ def first_overlap(fcd: pd.DataFrame, footprint: Footprint) -> tuple[float, str] 
     return float(first["time"]), str(first["id"])
 
 
-def on_road(fcd: pd.DataFrame, fcd_path: Path) -> tuple[pd.DataFrame, NetworkRoad | None]:
+def on_road(fcd: pd.DataFrame, fcd_path: Path, net: Path | None = None) -> tuple[pd.DataFrame, NetworkRoad | None]:
     """An FCD of a network in the road's coordinates (sim/network_road.py): ``pos`` the distance along the
     ego's route and ``lane_index`` the road lane, so that the metrics and pictures read it as they read the
-    straight road's (whose FCD is returned as it is, with None). The net is the one SUMO names in the
-    FCD's header; the ego's route, the edges it drove. Rows off the road are dropped."""
+    straight road's (whose FCD is returned as it is, with None). The net is ``net``, else the one SUMO
+    names in an XML FCD's header (a CSV or Parquet FCD has none); the ego's route, the edges it drove.
+    Rows off the road are dropped."""
     edges = fcd["lane"].astype(str).str.rsplit("_", n=1).str[0]
     if edges.nunique() <= 1:
         return fcd, None
-    named = re.search(rb'<net-file value="([^"]+)"', fcd_path.read_bytes()[:4096])
-    if named is None:
-        raise FcdError(f"{fcd_path}: its vehicles drive several edges, but its header names no net-file to map them")
+    if net is None:
+        named = re.search(rb'<net-file value="([^"]+)"', fcd_path.read_bytes()[:4096])
+        if named is None:
+            raise FcdError(f"{fcd_path}: its vehicles drive several edges of a network, and nothing names the "
+                           "network's net file to map them: pass --net NET.net.xml (a CSV or Parquet FCD has no "
+                           "header that names it)")
+        net = Path(named.group(1).decode())
+        if not net.is_file():
+            raise FcdError(f"{fcd_path}: its header names the net file {net}, which is not there (moved, or a "
+                           "temporary file of the run): pass --net NET.net.xml")
+    elif not Path(net).is_file():
+        raise FcdError(f"--net {net}: no such file")
     driven = edges[fcd["id"] == EGO_ID]
     route = tuple(dict.fromkeys(e for e in driven if not e.startswith(":")))
-    road = NetworkRoad(Path(named.group(1).decode()), route)
+    road = NetworkRoad(Path(net), route)
     lanes = fcd["lane"].astype(str).map(road.lanes_by_id)
     kept = lanes.notna()
     fcd, lanes = fcd[kept].copy(), lanes[kept]
@@ -111,26 +122,45 @@ def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
 
 def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
            seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint(),
-           title: str | None = None, progress: bool = False) -> tuple[dict, Path]:
-    """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``.
-    Every input is read and checked, and the output proved writable, before anything is written."""
+           title: str | None = None, progress: bool = False, net: str | Path | None = None) -> tuple[dict, Path]:
+    """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``
+    (default: ``replay/STEM/`` beside the FCD file, so that a folder of FCD files stays one of FCD files).
+    ``net``: the network's net file, for a network's FCD whose header does not name it. Every input is
+    read and checked, and the output proved writable, before anything is written."""
     from highway_sumo.analysis.episode_figures import animate_episode, space_time_diagram
     from highway_sumo.files import ensure_writable
     from highway_sumo.training.run_files import write_json
 
     fcd_path = Path(fcd_path)
-    fcd, road = on_road(read_fcd(fcd_path, require=EGO_ID), fcd_path)
+    fcd, road = on_road(read_fcd(fcd_path, require=EGO_ID), fcd_path, None if net is None else Path(net))
     if actions and seed is None:  # evaluate names each episode's FCD fcd_SEED.xml
         named = re.fullmatch(r"fcd_(\d+)", fcd_path.stem)
         seed = int(named.group(1)) if named else None
     action_table = read_actions(actions, seed) if actions else None
     metrics = fcd_metrics(fcd, footprint)
-    out = ensure_writable(Path(out_dir) if out_dir else fcd_path.with_suffix("").with_name(fcd_path.stem + "_replay"))
+    out = ensure_writable(Path(out_dir) if out_dir else fcd_path.parent / "replay" / fcd_path.stem)
     write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
+    if title is None:
+        title = _title(fcd_path, seed, actions)
     space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"], title=title)
     if animate:
-        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress, road=road)
+        animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress, road=road,
+                        collision=metrics["collision_time_s"])
     return metrics, out
+
+
+def _title(fcd_path: Path, seed: int | None, actions: str | Path | None) -> str:
+    """The file, the episode's seed, and the policy that drove it where evaluate's evaluation.json says."""
+    named = re.fullmatch(r"fcd_(\d+)", fcd_path.stem)
+    seed = seed if seed is not None else int(named.group(1)) if named else None
+    parts = [fcd_path.name] + ([f"seed {seed}"] if seed is not None else [])
+    about = Path(actions).parent / "evaluation.json" if actions else None
+    if about is not None and about.is_file():
+        try:
+            parts.append(f"policy {json.loads(about.read_text())['policy']}")
+        except (ValueError, KeyError):
+            pass  # a hand-made folder: the title does without
+    return ", ".join(parts)
 
 
 def read_actions(path: str | Path, seed: int | None = None) -> pd.DataFrame:
