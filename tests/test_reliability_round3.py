@@ -118,3 +118,23 @@ def test_the_help_and_the_scenario_list_read_as_text(capsys):
     lines = capsys.readouterr().out.strip().splitlines()
     cut_in = next(line for line in lines if line.startswith("cut_in "))
     assert "a slower car cuts in close in front of the ego" in cut_in and "20 s" in cut_in
+
+
+def test_scenarios_refuse_a_run_trained_on_a_network_by_name(tmp_path):
+    import shutil
+
+    import yaml
+
+    from highway_sumo.evaluation.scenarios import run_scenarios
+
+    run = tmp_path / "merge_run"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "models" / "best", run,
+                    ignore=shutil.ignore_patterns("evaluation*", "scenarios*"))
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    config["env"]["road"].update(network="merge", length_m=2500.0)
+    config["env"]["traffic"].update(source="flows", warmup_s=60.0,
+                                    flows=[{"route": ["main_in", "merge", "main_out"], "vehicles_per_hour": 2400}])
+    (run / "config.yaml").write_text(yaml.safe_dump(config))
+    with pytest.raises(ConfigError, match="trained on the network 'merge'.*evaluate on its network"):
+        run_scenarios([str(run)], scenarios=["cut_in"], samples=1, out_dir=tmp_path / "out")
+    assert not (tmp_path / "out").exists()

@@ -94,6 +94,11 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
         raise ConfigError(f"two scenarios are named {', '.join(twice)} (a file of yours and a shipped one?): "
                           "give yours a name of its own (its name: key or its file name)")
     loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
+    for name, policy in loaded.items():
+        if policy.env_config is not None and policy.env_config.road.network != "straight":
+            raise ConfigError(f"--policy {name}: it was trained on the network {policy.env_config.road.network!r}, "
+                              "and the critical scenarios are scripted on the straight three-lane road, not the "
+                              "road it was trained for; judge it with highway-sumo evaluate on its network instead")
     if out_dir is None:
         families, table = _run(loaded, logical, samples, first_sample, None, progress)
         if confirmatory:
