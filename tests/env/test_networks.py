@@ -11,7 +11,7 @@ import highway_sumo  # noqa: F401  (registers the ids)
 from highway_sumo.analysis.replay import fcd_metrics, on_road
 from highway_sumo.config import load_config
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.env.render import CAR, EGO, GRASS, ROAD
+from highway_sumo.env.render import CAR, EGO, GRASS, PART_ROAD, ROAD
 from highway_sumo.sim.fcd import _TABLE_NAMES, FcdError, read_fcd
 from highway_sumo.sim.network import sumo_binary
 
@@ -84,7 +84,9 @@ def test_the_frame_draws_the_deceleration_lane_where_it_exists(make_env):
     column_of = lambda x: int(round((x - ego_x) * 5.0 + 0.3 * 600))  # noqa: E731 (PX_PER_M, EGO_AT)
     drawn = {tuple(frame[row, column_of(x)]) for x in (ego_x - 30, ego_x - 20)} - {CAR, EGO}
     assert drawn == {GRASS}  # before 600 m the deceleration lane is not there yet
-    assert tuple(frame[row, column_of(620.0)]) in {ROAD, CAR, EGO}
+    assert tuple(frame[row, column_of(620.0)]) in {PART_ROAD, CAR, EGO}  # a lane on part of the road: lighter
+    through = renderer.top + int(renderer.lane_px * 1.5)  # the middle lane runs the whole road
+    assert tuple(frame[through, column_of(ego_x - 30)]) in {ROAD, CAR, EGO}
 
 
 def test_a_network_of_your_own(make_env, tmp_path):
