@@ -94,3 +94,26 @@ def test_network_table(tmp_path):
     table = pd.read_csv(out / "networks.csv")
     assert table[["policy", "network", "episodes", "arrived"]].values.tolist() == [["reference", "exit", 2, 2]]
     assert (out / "reference" / "exit" / "episodes.csv").exists() and "| reference | exit |" in proc.stdout
+
+
+def test_the_confirmatory_bars_fail_a_driver_that_brakes(tmp_path):
+    """scripts/confirmatory_bars.py: a degenerate 'run' (the brake driver) fails the bars it can be judged on."""
+    from highway_sumo.evaluation.evaluate import evaluate
+    from highway_sumo.evaluation.scenarios import run_scenarios
+
+    short = {"simulation.episode_s": 8.0}
+    folders = {name: evaluate(name, episodes=3, out_dir=tmp_path / name, env_overrides=short)[1]
+               for name in ("brake", "reference", "tuned_reference")}
+    _, samples = run_scenarios(["brake", "reference", "tuned_reference"], scenarios=["queue_end", "cut_in"],
+                               samples=2, out_dir=tmp_path / "scenarios")
+    # the brake driver stands in for training seed 7: its evaluation names the policy "brake"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "confirmatory_bars.py"), "--run", f"7={folders['brake']}",
+                           "--baseline", f"reference={folders['reference']}",
+                           "--baseline", f"tuned_reference={folders['tuned_reference']}",
+                           "--samples", str(tmp_path / "scenarios" / "samples.csv"), "--seeds-expected", "1",
+                           "--out", str(tmp_path / "bars")], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    bars = {line.split("|")[1].strip(): line.split("|")[4].strip() for line in proc.stdout.splitlines()
+            if line.startswith("| ") and line.split("|")[1].strip()[:1].isdigit()}
+    assert bars["2. families"] == "fails" and bars["5. spread"] == "fails"
+    assert (tmp_path / "bars" / "seed7" / "episodes.csv").exists() and (tmp_path / "bars" / "samples.csv").exists()
