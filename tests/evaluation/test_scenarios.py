@@ -21,6 +21,10 @@ def test_every_family_with_the_reference_and_a_trained_policy(tmp_path):
     on_disk = pd.read_csv(tmp_path / "families.csv")
     assert list(on_disk["scenario"]) == list(families["scenario"])
     assert len(pd.read_csv(tmp_path / "samples.csv")) == 2 * len(names)
+    # a measure a family reports but does not judge is said to be so: cut_in's TTC is the cutter's doing
+    not_judged = families.set_index(["policy", "scenario"])["not_judged"]
+    assert "worst_min_ttc_s" in not_judged["reference", "cut_in"].split()
+    assert "worst_min_ttc_s" not in not_judged["reference", "queue_end"].split()
     for row in families.itertuples():
         assert 0 <= row.pass_ci95_low <= row.pass_rate <= row.pass_ci95_high <= 1
     # the reference model drives every family's first sample without a collision

@@ -41,8 +41,17 @@ MAX_SAMPLES = 100_000
 log = logging.getLogger(__name__)
 
 
-def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
-    """One row per policy and scenario from the per-sample table."""
+# a column of families.csv -> the criterion that judges it; where a scenario sets that criterion null the
+# column is reported only, and ``not_judged`` says so
+JUDGED_BY = {"worst_min_ttc_s": "min_ttc_s", "worst_min_gap_m": "min_gap_m",
+             "hardest_ego_braking_mps2": "max_ego_braking_mps2",
+             "hardest_forced_braking_mps2": "max_forced_braking_mps2"}
+
+
+def summarise_families(samples: pd.DataFrame, scenarios: Sequence[LogicalScenario] = ()) -> pd.DataFrame:
+    """One row per policy and scenario from the per-sample table; with ``scenarios`` (the logical ones
+    played), ``not_judged`` names the columns a scenario reports without judging them."""
+    criteria = {s.name: s.criteria for s in scenarios}
     rows = []
     for (policy, scenario), group in samples.groupby(["policy", "scenario"], sort=False):
         passed, n = int(group["passed"].sum()), len(group)
@@ -64,6 +73,8 @@ def summarise_families(samples: pd.DataFrame) -> pd.DataFrame:
             "mean_progress_ratio": float(group["progress_ratio"].replace(float("inf"), float("nan")).mean()),
             "lane_changes_per_min": float(group["lane_changes_per_min"].mean()),
             "hardest_jerk_mps3": float(group["max_jerk_mps3"].max()),
+            "not_judged": " ".join(column for column, key in JUDGED_BY.items()
+                                   if getattr(criteria[scenario], key) is None) if scenario in criteria else "",
         })
     return pd.DataFrame(rows)
 
@@ -150,7 +161,7 @@ def _run(loaded: dict[str, LoadedPolicy], logical: list[LogicalScenario], sample
             bar.update()
     bar.close()
     table = pd.DataFrame(rows)
-    return summarise_families(table), table
+    return summarise_families(table, logical), table
 
 
 def rejudge(samples: pd.DataFrame, scenarios: Sequence[str | Path] | None = None) -> pd.DataFrame:
