@@ -54,16 +54,22 @@ def judge(runs: dict[str, pd.DataFrame], baselines: dict[str, pd.DataFrame], sam
                  "verdict": "fails" if collisions > MAX_COLLISIONS else pending or "holds"})
     # 2. families: the runs pooled against each baseline on the same samples
     pooled = samples[samples["policy"].isin(run_policies.values())]
-    family_fail = []
+    missing = max(expected - len(runs), 0)
+    family_fail, decided = [], False
     for family, group in pooled.groupby("scenario"):
         rate = group["passed"].mean()
+        per_seed = len(group) // max(len(runs), 1)
+        # the best the missing seeds could make of it: every one of their samples passed
+        best = (group["passed"].sum() + missing * per_seed) / (len(group) + missing * per_seed)
         for base in ("reference", "tuned_reference"):
             theirs = samples[(samples["policy"] == base) & (samples["scenario"] == family)]["passed"].mean()
             if rate < theirs:
                 family_fail.append(f"{family} {rate:.2f} < {base} {theirs:.2f}")
+                decided |= best < theirs
     rows.append({"bar": "2. families", "value": "; ".join(family_fail) or "every family at least both baselines",
                  "bar value": "every family >= reference and tuned_reference",
-                 "verdict": "fails" if family_fail else pending or "holds"})
+                 "verdict": "fails" if decided or (family_fail and not missing) else
+                 "pending" if family_fail or missing else "holds"})
     # 3. progress: a t-interval over the runs' means wholly above tuned_reference's over its episodes
     means = np.array([t["distance"].mean() for t in runs.values()])
     tuned = baselines["tuned_reference"]["distance"].to_numpy(dtype=float)
@@ -71,8 +77,12 @@ def judge(runs: dict[str, pd.DataFrame], baselines: dict[str, pd.DataFrame], sam
     if len(means) >= 2:
         r_low, r_high = t_interval(means)
         value = f"{means.mean():.0f} [{r_low:.0f}, {r_high:.0f}] vs {tuned.mean():.0f} [{t_low:.0f}, {t_high:.0f}]"
-        verdict = "holds" if r_low > t_high else "fails"
-        verdict = pending if (pending and verdict == "fails") else (pending or verdict)
+        if not missing:
+            verdict = "holds" if r_low > t_high else "fails"
+        else:  # fails already if no progress of the missing seeds (all alike, the kindest case) lifts it
+            best = max(t_interval(np.concatenate([means, np.full(missing, x)]))[0]
+                       for x in np.linspace(means.mean(), means.mean() + 5000.0, 501))
+            verdict = "fails" if best <= t_high else "pending"
     else:
         value, verdict = f"{means.mean():.0f} (one run) vs {tuned.mean():.0f} [{t_low:.0f}, {t_high:.0f}]", "pending"
     rows.append({"bar": "3. progress", "value": value, "bar value": "runs' t-interval above tuned_reference's",
