@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import io
+import json
 import os
 import tempfile
 import time
@@ -65,6 +66,11 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
+
+
+def write_json(path: Path, data) -> None:
+    """``data`` as indented JSON, written atomically."""
+    atomic_write_text(path, json.dumps(data, indent=2, default=str) + "\n")
 
 
 def atomic_write_with(path: Path, write: Callable[[BinaryIO], None]) -> Path:

@@ -128,8 +128,7 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     ``net``: the network's net file, for a network's FCD whose header does not name it. Every input is
     read and checked, and the output proved writable, before anything is written."""
     from highway_sumo.analysis.episode_figures import animate_episode, space_time_diagram
-    from highway_sumo.files import ensure_writable
-    from highway_sumo.training.run_files import write_json
+    from highway_sumo.files import ensure_writable, write_json
 
     fcd_path = Path(fcd_path)
     fcd, road = on_road(read_fcd(fcd_path, require=EGO_ID), fcd_path, None if net is None else Path(net))

@@ -33,7 +33,8 @@ from highway_sumo.config import (
     AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
 )
 from highway_sumo.evaluation.evaluate import SCENARIOS
-from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_write_text
+from highway_sumo.files import atomic_write_text
+from highway_sumo.training.run_files import RunFolder, RunFolderError
 
 
 # ------------------------------------------------------------------------------------- jobs

@@ -13,7 +13,6 @@ import contextlib
 import csv
 import hashlib
 import io
-import json
 import os
 import shutil
 from pathlib import Path
@@ -45,10 +44,6 @@ def atomic_torch_save(obj: Any, path: Path) -> None:
     buffer = io.BytesIO()
     torch.save(obj, buffer)
     atomic_write_bytes(path, buffer.getvalue())
-
-
-def write_json(path: Path, data: Any) -> None:
-    atomic_write_text(path, json.dumps(data, indent=2, default=str) + "\n")
 
 
 class MetricsFile:

@@ -45,10 +45,10 @@ from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenario_run import competent_baseline, play_sample
 from highway_sumo.env.scenarios import load_scenarios, sample
-from highway_sumo.files import atomic_write_bytes, atomic_write_text
+from highway_sumo.files import atomic_write_bytes, atomic_write_text, write_json
 from highway_sumo.seeds import VALIDATION_SAMPLE_BASE, validation_seeds
 from highway_sumo.training.greedy import greedy_policy
-from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_torch_save, write_json
+from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_torch_save
 
 
 @dataclass(frozen=True)

@@ -30,12 +30,12 @@ from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
 from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
-from highway_sumo.files import WriteError
+from highway_sumo.files import WriteError, write_json
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
 from highway_sumo.training.collector_start import forked, start_within
 from highway_sumo.training.run_files import (
-    MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics, write_json,
+    MetricsFile, RunFolder, RunFolderError, atomic_torch_save, read_metrics,
 )
 from highway_sumo.training.scoring_while_training import ScoringWhileTraining
 from highway_sumo.training.selection import select_model
