@@ -3,8 +3,9 @@
 The frame follows the ego (it sits at ``EGO_AT`` of the width, the road ahead to its right), the
 leftmost lane on top as seen in the driving direction (left to right); the ego is orange, the
 other cars green, at their true length and width. A lane that exists on part of the road only (a
-merge's acceleration lane, an exit's deceleration lane, a lane that drops) is a lighter grey. Drawing is numpy array slicing, no plotting library: about 5 ms
-a frame on this project's 2-core machine, so recording costs about as much as a few policy steps.
+merge's acceleration lane, an exit's deceleration lane, a lane that drops) is a lighter grey.
+Drawing is numpy array slicing, no plotting library: about 5 ms a frame on this project's 2-core
+machine, so recording costs about as much as a few policy steps.
 """
 
 from __future__ import annotations

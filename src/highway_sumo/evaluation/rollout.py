@@ -43,13 +43,20 @@ def in_order(task: Callable, chunks: list[tuple], workers: int, bar: tqdm, sizes
         return results
     context = multiprocessing.get_context("spawn")
     results: list = [None] * len(chunks)
-    with ProcessPoolExecutor(min(workers, len(chunks)), mp_context=context) as pool:
+    pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=context)
+    try:
         with interrupts.children_ignore_ctrl_c():  # a Ctrl-C to the process group is this process's alone
             futures = {pool.submit(task, *chunk): k for k, chunk in enumerate(chunks)}
         for future in as_completed(futures):
             k = futures[future]
             results[k] = future.result()
             bar.update(sizes[k])
+    except BaseException:
+        # a worker's error or a Ctrl-C: no waiting for the chunks still running; the workers end with
+        # this process (interrupts.end_with_parent)
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
     return results
 
 
@@ -74,6 +81,7 @@ def episodes(spec: PolicySpec, env_config: EnvConfig, overrides: dict, seeds: Se
             out = []
             for seed in seeds:
                 out.append(run_episode(env, act, seed))
+                bar.set_postfix(collisions=sum(summary["collision"] for summary, _ in out), refresh=False)
                 bar.update()
             return out
         finally:
