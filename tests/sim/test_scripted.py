@@ -256,3 +256,20 @@ def test_the_safety_layer_never_closes_on_a_slower_car_beside_faster_than_it_cou
     assert closing[False] > 9.0  # it keeps its 25 m/s
     assert closing[True] < closing[False] - 2.0
     assert rss.cut_in_safe_speed(2.0, 15.0) == 15.0 and rss.cut_in_safe_speed(20.0, 15.0) > 15.0
+
+
+def test_the_caution_with_a_speed_advantage_still_lets_the_ego_overtake(make_env):
+    """cut_in_speed_advantage_mps: coming alongside a slower car in the next lane, the caution alone brings
+    the ego down to that car's speed; with the advantage it keeps that much over it, and passes."""
+    slow = {"id": "slow", "lane": 2, "position_m": 40.0, "speed_mps": 15.0}
+    slowest = {}
+    for advantage in (None, 4.0):
+        env = make_env(**scripted(slow, seconds=8.0, longitudinal_safety="rss"),
+                       safety_layer={"cut_in_caution": True, "cut_in_speed_advantage_mps": advantage},
+                       **{"ego.initial_speed_mps": [25.0, 25.0]})
+        env.reset(seed=0)
+        speeds = [env.step(1)[4]["speed"] for _ in range(7)]
+        slowest[advantage] = min(speeds)
+        env.close()
+    assert slowest[None] < 15.0 + 1.5  # the caution alone: next to no speed over the car it passes
+    assert slowest[4.0] > 15.0 + 3.0  # with the advantage: it keeps about 4 m/s over it

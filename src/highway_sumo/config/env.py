@@ -447,6 +447,10 @@ class SafetyLayerConfig(Section):
     cut_in_caution: Bool = Field(False, description="the ego never closes on a slower car ahead in the next lane "
                                  "faster than it could shed, braking at ego_braking_mps2, before reaching it: a cut-in "
                                  "of that car stays avoidable")
+    cut_in_speed_advantage_mps: float | None = Field(
+        None, ge=0, description="with cut_in_caution: the ego may always be this much faster than the slower car "
+        "ahead in the next lane, so that it can still overtake it (null: the caution's bound alone, which falls "
+        "to that car's speed as the ego comes alongside)")
 
 
 class SafetyMetricsConfig(Section):

@@ -58,10 +58,11 @@ def occupied_leaders(snap: TrafficSnapshot, sim: SimulationView) -> list[Vehicle
 
 
 def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float, dt: float,
-              cut_in_caution: bool = False) -> float:
+              cut_in_caution: bool = False, advantage: float | None = None) -> float:
     """The acceleration that brings the ego to RSS's safe speed behind its leaders by the next step (inf:
     nobody ahead); with ``cut_in_caution`` also to the speed from which it could still match a slower car
-    ahead in the next lane before reaching it, were that car to cut in now."""
+    ahead in the next lane before reaching it, were that car to cut in now, or to that car's speed plus
+    ``advantage`` where that is higher (so that the ego can still overtake it)."""
     ego = snap.by_id[EGO_ID]
     safe = min((rss.safe_speed(snap.gap(ego, leader), leader.speed) for leader in occupied_leaders(snap, sim)),
                default=math.inf)
@@ -70,7 +71,10 @@ def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float
             if 0 <= lane < snap.lanes:
                 beside = snap.leader(lane, ego.position, exclude=EGO_ID)
                 if beside is not None and snap.gap(ego, beside) >= 0:
-                    safe = min(safe, rss.cut_in_safe_speed(snap.gap(ego, beside), beside.speed))
+                    bound = rss.cut_in_safe_speed(snap.gap(ego, beside), beside.speed)
+                    if advantage is not None:
+                        bound = max(bound, beside.speed + advantage)
+                    safe = min(safe, bound)
     return (safe - speed) / dt
 
 
@@ -82,6 +86,7 @@ class AgentDriver:
         self.needs_snapshot = self.keeps_distance != "none"
         self.rss = Rss.of(config)
         self.cut_in_caution = config.safety_layer.cut_in_caution
+        self.advantage = config.safety_layer.cut_in_speed_advantage_mps
         self.dt = config.simulation.step_s
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
@@ -93,7 +98,7 @@ class AgentDriver:
             accel = self.low.clip_emergency(min(accel, leaders_accel(self.mobil, snap, sim)))
         elif self.keeps_distance == "rss":  # the safety layer: RSS's safe speed, braking like the car can
             accel = self.low.clip_emergency(min(accel, rss_accel(self.rss, snap, sim, speed, self.dt,
-                                                                 self.cut_in_caution)))
+                                                                 self.cut_in_caution, self.advantage)))
         return sim.target_lane, accel
 
 
