@@ -6,7 +6,7 @@ Gymnasium, each with the shipped env config of the same name (``configs/env/``).
 
 from highway_sumo.interrupts import end_with_parent as _end_with_parent
 
-_end_with_parent()  # first: a worker process of ours ends with the process that started it (interrupts.py)
+_end_with_parent()  # first: a worker that imports the package as it runs ends with its parent (interrupts.py)
 
 import gymnasium as gym  # noqa: E402 - after the line above, which must come before any slow import
 

@@ -97,9 +97,11 @@ def children_ignore_ctrl_c() -> Iterator[None]:
 def end_with_parent() -> None:
     """In a worker process that multiprocessing started: end when the process that started it dies, even by
     SIGKILL (the OOM killer's), which no ``daemon`` flag or ``finally`` survives. Linux: the kernel sends it
-    SIGKILL (``prctl(PR_SET_PDEATHSIG)``); elsewhere a thread polls the parent's pid once a second. Called
-    when ``highway_sumo`` is imported, the first thing a spawned worker of ours does; elsewhere it does
-    nothing."""
+    SIGKILL (``prctl(PR_SET_PDEATHSIG)``); elsewhere a thread polls the parent's pid once a second. Outside
+    such a worker it does nothing. A worker of ours calls it first thing in its target or its pool's
+    initializer: the call at ``highway_sumo``'s import only counts where the package is first imported
+    once the worker runs (multiprocessing sets the parent after a spawned worker has unpickled its start,
+    which imports the package)."""
     import multiprocessing
 
     parent_process = multiprocessing.parent_process()

@@ -1,5 +1,7 @@
 """Episodes driven in worker processes give the very tables one process gives (evaluation/rollout.py)."""
 
+from pathlib import Path
+
 import pandas as pd
 import pytest
 
@@ -38,3 +40,38 @@ def test_a_random_episode_is_the_same_after_any_other(tmp_path):
 def test_no_workers_is_refused_by_name(tmp_path):
     with pytest.raises(ConfigError, match="--workers 0"):
         evaluate("reference", episodes=1, out_dir=tmp_path, env_overrides=SHORT, workers=0)
+
+
+PROBE = """
+import ctypes
+import signal
+
+from tqdm import tqdm
+
+from highway_sumo.evaluation.rollout import in_order  # the package first, as the highway-sumo command has it
+
+
+def death_signal():
+    value = ctypes.c_int(0)
+    ctypes.CDLL("libc.so.6").prctl(2, ctypes.byref(value), 0, 0, 0)  # PR_GET_PDEATHSIG
+    return value.value
+
+
+if __name__ == "__main__":
+    with tqdm(total=2, disable=True) as bar:
+        print(in_order(death_signal, [(), ()], 2, bar, [1, 1]) == [signal.SIGKILL] * 2)
+"""
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="prctl is Linux's")
+def test_a_rollout_worker_ends_with_the_process_that_started_it(tmp_path):
+    """A worker of a command that imported the package before it started its pool (as every highway-sumo
+    command does) asks the kernel for SIGKILL at its parent's death."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "probe.py"
+    script.write_text(PROBE)
+    proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip() == "True"

@@ -43,7 +43,9 @@ def in_order(task: Callable, chunks: list[tuple], workers: int, bar: tqdm, sizes
         return results
     context = multiprocessing.get_context("spawn")
     results: list = [None] * len(chunks)
-    pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=context)
+    # end_with_parent as the initializer: the call at the package's import comes before multiprocessing knows
+    # its parent (a spawned worker imports the package while it unpickles its start), so it does nothing here
+    pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=context, initializer=interrupts.end_with_parent)
     try:
         with interrupts.children_ignore_ctrl_c():  # a Ctrl-C to the process group is this process's alone
             futures = {pool.submit(task, *chunk): k for k, chunk in enumerate(chunks)}
