@@ -70,8 +70,9 @@ def rss_accel(rss: Rss, snap: TrafficSnapshot, sim: SimulationView, speed: float
         for lane in (ego.lane - 1, ego.lane + 1):
             if 0 <= lane < snap.lanes:
                 beside = snap.leader(lane, ego.position, exclude=EGO_ID)
-                if beside is not None and snap.gap(ego, beside) >= 0:
-                    bound = rss.cut_in_safe_speed(snap.gap(ego, beside), beside.speed)
+                gap = snap.gap(ego, beside) if beside is not None else -1.0
+                if gap >= 0:
+                    bound = rss.cut_in_safe_speed(gap, beside.speed)
                     if advantage is not None:
                         bound = max(bound, beside.speed + advantage)
                     safe = min(safe, bound)

@@ -206,11 +206,10 @@ def _user_file(value: str, key: str) -> Path:
 def _check_user_routes(path: Path) -> None:
     """A routes file of the user's must not name a vehicle, flow or trip ``ego``: that id is the ego's."""
     try:
-        for element in ("vehicle", "flow", "trip"):
-            for item in sumolib.xml.parse(str(path), element):
-                if item.id == EGO_ID:
-                    raise ConfigError(f"traffic.routes_file {path}: a <{element}> has the id {EGO_ID!r}, which is the "
-                                      "ego's own: give it another")
+        for item in sumolib.xml.parse(str(path), ["vehicle", "flow", "trip"]):  # one pass over the file
+            if item.id == EGO_ID:
+                raise ConfigError(f"traffic.routes_file {path}: a <{item.name}> has the id {EGO_ID!r}, which is the "
+                                  "ego's own: give it another")
     except ConfigError:
         raise
     except Exception as err:  # sumolib raises whatever its XML parser raised

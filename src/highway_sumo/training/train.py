@@ -339,7 +339,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     observation_shape, action_spec = env_spaces(env_config)
     state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
     if state is not None:
-        rows = _rows_in(run.metrics)
+        rows = len(read_metrics(run.metrics)) if run.metrics.exists() else 0
         again = f": episodes {state['episodes'] + 1}-{rows} of metrics.csv are played again" if rows > state["episodes"] else ""
         log.warning("resuming %s from its checkpoint at episode %d%s", run.root, state["episodes"], again)
     loggers = TrainingLoggers(tr.loggers, run.root / "logs", agent_config.name)  # a missing package: before any file
@@ -382,14 +382,6 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
             env.close()
     trainer.finish()
     return run
-
-
-def _rows_in(metrics: Path) -> int:
-    """Episodes recorded in a metrics.csv (0: none)."""
-    if not metrics.exists():
-        return 0
-    with open(metrics) as handle:
-        return max(sum(1 for _ in handle) - 1, 0)
 
 
 def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
