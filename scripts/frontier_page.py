@@ -23,7 +23,7 @@ import pandas as pd
 
 from highway_sumo.evaluation.scorecard import family_rows, random_traffic_row
 from highway_sumo.evaluation.statistics import wilson_interval
-from highway_sumo.files import atomic_write_bytes, atomic_write_text
+from highway_sumo.files import atomic_write_text
 
 REPO = Path(__file__).resolve().parents[1]
 CRITICAL_ROWS = REPO / "docs" / "results" / "critical_scenarios"
@@ -86,13 +86,8 @@ def committed_rows() -> list[dict]:
     return rows
 
 
-def picture(table: pd.DataFrame) -> bytes:
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def picture(table: pd.DataFrame, path: Path) -> Path:
+    from highway_sumo.analysis.episode_figures import plt, save_figure  # the Agg backend, and a whole file
 
     fig, axes = plt.subplots(1, 2, figsize=(13, 5.2))
     cmap = plt.get_cmap("tab20")
@@ -117,10 +112,7 @@ def picture(table: pd.DataFrame) -> bytes:
     fig.suptitle("The paper scenario's frontier: right is faster; up (left) and down (right) is safer; 95 % intervals",
                  fontsize=10)
     fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
-    plt.close(fig)
-    return buffer.getvalue()
+    return save_figure(fig, path)
 
 
 def markdown(table: pd.DataFrame) -> str:
@@ -158,7 +150,7 @@ def main() -> None:
     out = Path(args.out)
     atomic_write_text(out / "frontier.csv", table.to_csv(index=False))
     atomic_write_text(out / "table.md", markdown(table) + "\n")
-    atomic_write_bytes(out / "frontier.png", picture(table))
+    picture(table, out / "frontier.png")
     print(markdown(table))
 
 
