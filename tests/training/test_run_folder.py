@@ -19,6 +19,18 @@ from highway_sumo.training.run_files import MetricsFile, RunFolder, RunFolderErr
 from highway_sumo.training.train import train
 
 
+def _train_in_background(config: Path, out: Path) -> subprocess.Popen:
+    """``highway-sumo train`` of ``config`` into ``out`` in a process of its own, its output dropped."""
+    return subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(config), "--out",
+                             str(out), "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _wait_until(ready, seconds: float) -> None:
+    deadline = time.time() + seconds
+    while not ready() and time.time() < deadline:
+        time.sleep(0.1)
+
+
 def test_a_start_that_never_checkpointed_is_redone_and_cannot_be_resumed(agent_yaml, tmp_path):
     agent, env = load_agent_config(agent_yaml())
     run = RunFolder(tmp_path / "run")
@@ -57,9 +69,7 @@ def test_a_second_evaluate_into_the_same_folder_is_refused(tmp_path):
                "--no-progress"]
     first = subprocess.Popen(command + ["--episodes", "40"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        deadline = time.time() + 60
-        while not ((out / ".lock").exists() and (out / ".lock").read_text()) and time.time() < deadline:
-            time.sleep(0.1)
+        _wait_until(lambda: (out / ".lock").exists() and (out / ".lock").read_text(), 60)
         second = subprocess.run(command + ["--episodes", "1"], capture_output=True, text=True)
         assert second.returncode == 2
         assert f"is in use: process {first.pid} has been evaluating into it" in second.stderr
@@ -72,12 +82,9 @@ def test_a_second_evaluate_into_the_same_folder_is_refused(tmp_path):
 def test_a_second_process_training_into_the_same_folder_is_refused(agent_yaml, tmp_path):
     path = agent_yaml(training={"episodes": 400})
     out = tmp_path / "run"
-    first = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
-                              "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = _train_in_background(path, out)
     try:
-        deadline = time.time() + 60
-        while not (out / "metrics.csv").exists() and time.time() < deadline:
-            time.sleep(0.1)
+        _wait_until(lambda: (out / "metrics.csv").exists(), 60)
         for extra in ([], ["--resume"]):
             second = subprocess.run([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
                                      "--out", str(out), "--no-progress", *extra], capture_output=True, text=True)
@@ -158,12 +165,9 @@ def test_resume_of_a_finished_run_says_so(agent_yaml, tmp_path):
 def test_select_is_refused_while_train_writes_the_run(agent_yaml, tmp_path):
     path = agent_yaml(training={"episodes": 400, "validation": {"episodes": 2, "every_episodes": 4}})
     out = tmp_path / "run"
-    first = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
-                              "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = _train_in_background(path, out)
     try:
-        deadline = time.time() + 90
-        while not (out / "candidates").is_dir() and time.time() < deadline:
-            time.sleep(0.1)
+        _wait_until(lambda: (out / "candidates").is_dir(), 90)
         second = subprocess.run([sys.executable, "-m", "highway_sumo.cli", "select", str(out), "--episodes", "2",
                                  "--no-progress"], capture_output=True, text=True)
         assert second.returncode == 2
@@ -202,9 +206,7 @@ def test_the_scoring_process_ends_with_a_trainer_killed_by_sigkill(agent_yaml, t
     path = agent_yaml(training={"episodes": 400, "validation": {"episodes": 2, "every_episodes": 2,
                                                                  "while_training": True}})
     out = tmp_path / "run"
-    trainer = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "train", "--config", str(path),
-                                "--out", str(out), "--no-progress"], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
+    trainer = _train_in_background(path, out)
     try:
         deadline, children = time.time() + 120, set()
         while time.time() < deadline and not (children and any((out / "candidates").glob("*.pt"))):
