@@ -24,6 +24,7 @@ The test seeds never take part, so a held-out evaluation of the chosen model sta
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import multiprocessing
@@ -31,7 +32,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import Iterator, Mapping
 
 import pandas as pd
 from tqdm import tqdm
@@ -166,6 +167,16 @@ class HopelessBound:
         """From the collisions of the candidates scored in full so far."""
         self.set(fewest_collisions_bound(in_full, ensemble))
 
+    @contextlib.contextmanager
+    def shared(self, context) -> Iterator:
+        """Its value in a ``multiprocessing.Value`` of ``context`` while the block runs (what a pool's workers
+        are given): updates here reach them, and the last value stays this object's afterwards."""
+        self._shared = context.Value("d", self._value)
+        try:
+            yield self._shared
+        finally:
+            self._value, self._shared = self._shared.value, None
+
 
 def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf,
            bound: HopelessBound | None = None) -> dict:
@@ -253,10 +264,7 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
                 finished(results[-1])
         return results
     context = multiprocessing.get_context("spawn")
-    shared = context.Value("d", math.inf if bound is None else bound.value)
-    if bound is not None:
-        bound._shared = shared  # from now on finished() updates the value the workers read
-    try:
+    with (bound if bound is not None else HopelessBound()).shared(context) as shared:  # finished() updates it
         with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_start_worker,
                                  initargs=(shared,)) as pool:
             with interrupts.children_ignore_ctrl_c():  # the workers start here: a Ctrl-C is this process's alone
@@ -268,9 +276,6 @@ def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_ca
                 if finished:
                     finished(results[futures[future]])
             return results
-    finally:
-        if bound is not None:
-            bound._value, bound._shared = shared.value, None
 
 
 def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int, progress: bool,
