@@ -1,9 +1,11 @@
-"""Wall time of one evaluation driven by 1 and by N worker processes, side by side, and the speed-up.
+"""Wall time of one evaluation (or one critical-scenario run) driven by 1 and by N worker processes, side by
+side, and the speed-up.
 
 The two take turns round by round (a busy machine slows both alike) and their tables are compared:
-the same episodes with any number of workers, or the script exits 1.
+the same episodes (samples and verdicts) with any number of workers, or the script exits 1.
 
     python scripts/bench_rollout.py [--policy reference] [--episodes 50] [--workers 2] [--rounds 1]
+    python scripts/bench_rollout.py --scenarios [--policy reference] [--samples 5] [--family cut_in ...]
 """
 
 from __future__ import annotations
@@ -17,13 +19,21 @@ from pathlib import Path
 import pandas as pd
 
 from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.evaluation.scenarios import run_scenarios
 from highway_sumo.machine import machine_description
 
 
-def timed(policy: str, episodes: int, workers: int, out: Path, overrides: dict) -> tuple[float, pd.DataFrame]:
+def timed_evaluation(args: argparse.Namespace, workers: int, out: Path) -> tuple[float, pd.DataFrame]:
+    overrides = {} if args.episode_s is None else {"simulation.episode_s": args.episode_s}
     start = time.perf_counter()
-    _, folder = evaluate(policy, episodes=episodes, out_dir=out, workers=workers, env_overrides=overrides)
-    return time.perf_counter() - start, pd.read_csv(folder / "episodes.csv")
+    _, folder = evaluate(args.policy, episodes=args.episodes, out_dir=out, workers=workers, env_overrides=overrides)
+    return time.perf_counter() - start, pd.read_csv(folder / "episodes.csv").drop(columns="wall_s", errors="ignore")
+
+
+def timed_scenarios(args: argparse.Namespace, workers: int, out: Path) -> tuple[float, pd.DataFrame]:
+    start = time.perf_counter()
+    _, table = run_scenarios([args.policy], args.family, args.samples, out_dir=out, workers=workers)
+    return time.perf_counter() - start, table.drop(columns="fcd")  # the FCD paths name the output folder
 
 
 def main() -> None:
@@ -33,23 +43,26 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--rounds", type=int, default=1)
     parser.add_argument("--episode-s", type=float, default=None, help="shorter episodes (simulation.episode_s)")
+    parser.add_argument("--scenarios", action="store_true", help="time highway-sumo scenarios instead of evaluate")
+    parser.add_argument("--samples", type=int, default=5, help="with --scenarios: samples of every family")
+    parser.add_argument("--family", action="append", default=None, help="with --scenarios: only these (repeatable)")
     args = parser.parse_args()
-    overrides = {} if args.episode_s is None else {"simulation.episode_s": args.episode_s}
+    timed = timed_scenarios if args.scenarios else timed_evaluation
     times: dict[int, list[float]] = {1: [], args.workers: []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(args.rounds):
             tables = {}
             for workers in times:
-                elapsed, tables[workers] = timed(args.policy, args.episodes, workers, Path(tmp) / f"{workers}_{r}",
-                                                 overrides)
+                elapsed, tables[workers] = timed(args, workers, Path(tmp) / f"{workers}_{r}")
                 times[workers].append(elapsed)
-            if not tables[1].drop(columns="wall_s", errors="ignore").equals(
-                    tables[args.workers].drop(columns="wall_s", errors="ignore")):
+            if not tables[1].equals(tables[args.workers]):
                 sys.exit(f"{args.workers} workers drove other episodes than 1: the rollout is not deterministic")
     one, many = min(times[1]), min(times[args.workers])
-    print(pd.DataFrame([{"policy": args.policy, "episodes": args.episodes, "1 worker s": one,
-                         f"{args.workers} workers s": many, "speed-up": one / many}]).to_string(index=False))
-    print(f"the same episodes.csv with 1 and {args.workers} workers; {machine_description()}")
+    size = {"samples": len(tables[1])} if args.scenarios else {"episodes": args.episodes}
+    print(pd.DataFrame([{"command": "scenarios" if args.scenarios else "evaluate", "policy": args.policy, **size,
+                         "1 worker s": one, f"{args.workers} workers s": many, "speed-up": one / many}]).to_string(index=False))
+    print(f"the same {'samples.csv' if args.scenarios else 'episodes.csv'} with 1 and {args.workers} workers; "
+          f"{machine_description()}")
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ parameters to configs/policies/tuned_reference.yaml.
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 from pathlib import Path
 
 import numpy as np
@@ -28,11 +27,12 @@ import yaml
 from tqdm import tqdm
 
 from highway_sumo.config import PACKAGED_CONFIGS
-from highway_sumo.env.episode import run_episode
-from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.env.scenario_run import competent_baseline, play_sample
 from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.files import atomic_write_text
+from highway_sumo.rollout.episode import drive
+from highway_sumo.rollout.pool import in_order
+from highway_sumo.rollout.runner import competent_baselines
+from highway_sumo.rollout.samples import play_sample
 from highway_sumo.seeds import held_out_seeds
 
 # The search space: (low, high) drawn uniformly; the traffic's values are inside every range.
@@ -70,15 +70,7 @@ def score(args: tuple) -> dict:
     """One candidate on ``episodes`` paper seeds and the samples (with their competent baselines)."""
     index, params, episodes, concretes, baselines = args
     overrides = overrides_of(params)
-    env = HighwaySumoEnv(None, **overrides)
-    rows = []
-    try:
-        for seed in held_out_seeds(episodes):
-            summary, _ = run_episode(env, _idle, seed)
-            rows.append(summary)
-    finally:
-        env.close()
-    paper = pd.DataFrame(rows)
+    paper = pd.DataFrame([summary for summary, _ in drive(None, _idle, held_out_seeds(episodes), overrides=overrides)])
     result = {"candidate": index, "progress_m": float(paper["distance"].mean()),
               "collisions": int(paper["collision"].sum()), "lane_changes": float(paper["lane_changes"].mean())}
     for c in concretes:
@@ -90,11 +82,11 @@ def score(args: tuple) -> dict:
 
 def run_stage(candidates: dict[int, dict], episodes: int, samples: int, workers: int, desc: str) -> pd.DataFrame:
     concretes = [sample(s, k) for s in load_scenarios() for k in range(samples)]
-    baselines = {c.label: competent_baseline(c) for c in tqdm(concretes, desc="competent baselines", leave=False)}
-    tasks = [(i, p, episodes, concretes, baselines) for i, p in candidates.items()]
-    context = multiprocessing.get_context("spawn")
-    with context.Pool(workers) as pool:
-        results = list(tqdm(pool.imap_unordered(score, tasks), total=len(tasks), desc=desc))
+    with tqdm(total=len(concretes), desc="competent baselines", leave=False) as bar:
+        baselines = dict(zip([c.label for c in concretes], competent_baselines(concretes, workers, bar)))
+    tasks = [((i, p, episodes, concretes, baselines),) for i, p in candidates.items()]
+    with tqdm(total=len(tasks), desc=desc) as bar:
+        results = in_order(score, tasks, workers, bar, [1] * len(tasks))
     return pd.DataFrame(results).sort_values("candidate").reset_index(drop=True)
 
 

@@ -4,8 +4,8 @@ import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "highway_sumo"
-LAYER = {"errors": 1, "files": 1, "interrupts": 1, "machine": 1, "config": 1, "seeds": 1, "sim": 2, "env": 3, "agents": 4, "training": 5,
-         "evaluation": 6, "analysis": 7, "study": 8, "cli": 9,
+LAYER = {"errors": 1, "files": 1, "interrupts": 1, "machine": 1, "config": 1, "seeds": 1, "sim": 2, "env": 3, "agents": 4, "rollout": 5,
+         "training": 6, "evaluation": 7, "analysis": 8, "study": 9, "cli": 10,
          "__init__": 1}  # the package's own __init__: the foundation layer only (interrupts, first thing a worker does)
 
 

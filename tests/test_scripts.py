@@ -18,6 +18,7 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
     ("env_fingerprint.py", ["--episodes", "1", "--configs", "paper", "scenario_cut_in"]),
     ("soak.py", ["--resets", "4", "--every", "2"]),
     ("bench_rollout.py", ["--episodes", "2", "--episode-s", "3"]),
+    ("bench_rollout.py", ["--scenarios", "--samples", "1", "--family", "cut_in", "--family", "stopped_vehicle"]),
     ("peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
 ])
 def test_script_runs(script, args):

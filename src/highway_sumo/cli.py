@@ -106,7 +106,8 @@ def _cmd_scorecard(args: argparse.Namespace) -> None:
     from highway_sumo.evaluation.scorecard import scorecard
 
     out = scorecard(args.policy, episodes=args.episodes, samples=args.samples, out_dir=args.out,
-                    baselines_dir=args.baselines, families=args.family, progress=not args.no_progress)
+                    baselines_dir=args.baselines, families=args.family, progress=not args.no_progress,
+                    workers=args.workers)
     print((out / "scorecard.md").read_text())
     print(f"scorecard in {out / 'scorecard.md'} and {out / 'scorecard.png'}")
 
@@ -159,7 +160,7 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
         return
     families, _ = run_scenarios(args.policy or ["reference"], args.family, samples=args.samples, out_dir=args.out,
                                 progress=not args.no_progress, first_sample=args.first_sample,
-                                confirmatory=args.confirmatory, ledger=args.ledger)
+                                confirmatory=args.confirmatory, ledger=args.ledger, workers=args.workers)
     shown = families[["policy", "scenario", "samples", "passed", "pass_rate", "pass_ci95_low", "pass_ci95_high",
                       "collisions", "ego_fault_collisions", "unavoidable_collisions", "mean_progress_ratio",
                       "lane_changes_per_min"]]
@@ -235,6 +236,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: runs/scorecard_NAME)")
     p.add_argument("--baselines", default="runs/scorecard_baselines", help="where the baselines' results are kept "
                    "and reused by the next scorecard of the same size (default: %(default)s)")
+    p.add_argument("--workers", type=int, default=1, help="processes driving the episodes and samples, each with its "
+                   "own SUMO; the same tables with any number (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_scorecard)
 
@@ -283,6 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "configuration), each policy's run recorded in --ledger")
     p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "
                    "runs (default: %(default)s)")
+    p.add_argument("--workers", type=int, default=1, help="processes playing the samples, each with its own SUMO; "
+                   "the same tables with any number (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_scenarios)
 

@@ -8,7 +8,7 @@ from highway_sumo.agents.lookahead import LANE_CHANGES, LookaheadSettings, _Outc
 from highway_sumo.agents.reference import fixed_policy, tuned_reference_overrides
 from highway_sumo.config import EnvConfig, make_config
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.env.episode import run_episode
+from highway_sumo.rollout.episode import run_episode
 from highway_sumo.env.scenarios import load_scenario, sample, scenario_config
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.idm import Idm

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from highway_sumo.env.scenarios import Criteria, load_scenarios
-from highway_sumo.env.scenario_run import judge
+from highway_sumo.rollout.samples import judge
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.scenarios import check_policy, rejudge, run_scenarios
 from highway_sumo.sim.fcd import read_fcd

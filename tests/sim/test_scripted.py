@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from highway_sumo.env.episode import run_episode
+from highway_sumo.rollout.episode import run_episode
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.safety import collision_fault
 

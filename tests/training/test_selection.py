@@ -12,7 +12,7 @@ from highway_sumo.agents.dqn_loss import q_network
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import load_agent_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.env.episode import run_episode
+from highway_sumo.rollout.episode import run_episode
 from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.seeds import validation_seeds
 from highway_sumo.training.run_files import RunFolderError
@@ -144,7 +144,7 @@ def test_within_the_limit_fewer_failed_scenario_samples_rank_first():
 
 
 def test_candidates_are_scored_on_critical_scenarios_as_the_scenarios_command_judges(agent_yaml, tmp_path):
-    from highway_sumo.env.scenario_run import play_sample
+    from highway_sumo.rollout.samples import play_sample
     from highway_sumo.env.scenarios import load_scenario, sample
     from highway_sumo.seeds import VALIDATION_SAMPLE_BASE
 

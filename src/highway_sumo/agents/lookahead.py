@@ -232,7 +232,7 @@ def _serve(conn, settings: LookaheadSettings) -> None:
 
 class LookaheadPolicy:
     """``policy(obs, info) -> action`` that plans by look-ahead; ``start_episode`` (called by
-    env/episode.py's ``run_episode``) tells it the episode's config and seed."""
+    rollout/episode.py's ``run_episode``) tells it the episode's config and seed."""
 
     def __init__(self, settings: LookaheadSettings | None = None):
         self.settings = settings or load_settings()[0]

@@ -25,12 +25,12 @@ import numpy as np
 
 from highway_sumo.config import PACKAGED_CONFIGS, load_yaml
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.env.scenario_run import COMPETENT_OVERRIDES
 from highway_sumo.errors import ConfigError
 
 Policy = Callable[[np.ndarray, dict], int]
 
 REFERENCE_OVERRIDES = {"ego.driver": "reference"}
+COMPETENT_OVERRIDES = {"ego.driver": "competent"}  # also the judge's baseline of every sample (rollout/samples.py)
 BRAKING_GRID_MPS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)  # brake's: down to a standstill
 TUNED_REFERENCE_FILE = PACKAGED_CONFIGS / "policies" / "tuned_reference.yaml"
 FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl")

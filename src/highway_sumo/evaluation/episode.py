@@ -7,9 +7,8 @@ from pathlib import Path
 import pandas as pd
 
 from highway_sumo.agents.reference import fixed_policy
-from highway_sumo.env.episode import run_episode
-from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError
+from highway_sumo.rollout.episode import drive
 
 
 def run_episodes(config: str | Path | None, policy: str = "reference", episodes: int = 1, seed: int = 0,
@@ -19,12 +18,6 @@ def run_episodes(config: str | Path | None, policy: str = "reference", episodes:
     if seed < 0:
         raise ConfigError(f"--seed {seed}: a reset seed is an integer >= 0")
     act, overrides = fixed_policy(policy, seed)
-    env = HighwaySumoEnv(config, fcd_output=fcd_output, **overrides)
-    rows = []
-    try:
-        for k in range(episodes):
-            summary, _ = run_episode(env, act, seed + k)
-            rows.append({"policy": policy, "seed": seed + k, **summary})
-    finally:
-        env.close()
-    return pd.DataFrame(rows)
+    seeds = range(seed, seed + episodes)
+    played = drive(config, act, seeds, fcd_output, overrides)  # first in zip: run out, it closes its simulation
+    return pd.DataFrame([{"policy": policy, "seed": k, **summary} for (summary, _), k in zip(played, seeds)])

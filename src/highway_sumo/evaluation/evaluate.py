@@ -15,6 +15,7 @@ import json
 import logging
 import re
 import time
+from functools import partial
 from pathlib import Path
 from typing import Sequence
 
@@ -28,11 +29,12 @@ from highway_sumo.config import (
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
-from highway_sumo.evaluation import rollout
-from highway_sumo.evaluation.policy import PolicySpec, load_policy
+from highway_sumo.evaluation.policy import PolicySpec, load_policy, policy_act
 from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
+from highway_sumo.rollout import runner
+from highway_sumo.rollout.pool import check_workers
 from highway_sumo.seeds import held_out_seeds
 
 log = logging.getLogger(__name__)
@@ -97,7 +99,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                           "which episodes to run")
     if fcd_dir is not None:
         ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
-    rollout.check_workers(workers)
+    check_workers(workers)
     seed_list = held_out_seeds(loaded.default_episodes if episodes is None else episodes, seeds, confirmatory)
     if confirmatory:
         ledger = check_ledger(ledger)  # a look that cannot be recorded is not taken
@@ -143,7 +145,7 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
     t0 = time.perf_counter()
     with tqdm(total=len(seed_list), desc=f"evaluate {name}", unit="ep", disable=not progress,
               dynamic_ncols=True) as bar:
-        played = rollout.episodes(spec, env_config, overrides, seed_list, fcd, workers, bar, act)
+        played = runner.episodes(partial(policy_act, spec), env_config, overrides, seed_list, fcd, workers, bar, act)
     for k, (seed, (summary, infos)) in enumerate(zip(seed_list, played)):
         rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
         steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],

@@ -71,3 +71,9 @@ def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
                     "--resume the run (or highway-sumo select it) first", spec.run, run.summary.name, spec.model)
     return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},
                         run.root / "evaluation", agent_config.evaluation.episodes)
+
+
+def policy_act(spec: PolicySpec) -> Policy:
+    """The function that acts for ``spec``: what a rollout worker makes for itself (``functools.partial(policy_act,
+    spec)`` travels between processes, a policy function does not)."""
+    return load_policy(spec).act

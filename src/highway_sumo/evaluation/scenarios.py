@@ -3,7 +3,7 @@
 For each policy and scenario: ``samples`` concrete samples (env/scenarios.py), each one episode
 with the safety measures on (sim/safety.py), judged on the scenario's criteria. The calibrated
 competent driver of UN R157 drives every sample first: the progress it makes and what it asks of the
-car behind are the sample's baseline (env/scenario_run.py), and where it collides braking alone
+car behind are the sample's baseline (rollout/samples.py), and where it collides braking alone
 could not avoid the collision, which the tables say instead of hiding it.
 
 Writes into the output folder: ``families.csv`` (one row per policy and scenario: pass rate with
@@ -12,29 +12,31 @@ worst minimum TTC and gap, the hardest braking of the ego, of the car it cut in 
 car behind it, the worst rear TTC, the mean progress against the competent driver's, lane changes a
 minute and the hardest jerk), ``samples.csv`` (one row per sample: parameters, measures, the
 competent driver's, verdict and reasons) and, for every failed sample, its FCD in
-``fcd/POLICY/LABEL.xml`` for ``highway-sumo replay``.
+``fcd/POLICY/LABEL.xml`` for ``highway-sumo replay``. With ``workers`` > 1 the samples are played in that
+many processes (rollout/runner.py), with the same tables.
 """
 
 from __future__ import annotations
 
 import logging
 import shutil
+from functools import partial
 from pathlib import Path
 from typing import Sequence
 
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.env.scenario_run import (
-    BASELINE_COLUMNS, baseline_of, competent_baseline, judged, play_sample, violations,
-)
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
-from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy
+from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy, policy_act
 from highway_sumo.evaluation.statistics import wilson_interval
 from highway_sumo.files import atomic_write_many, exclusive_folder
+from highway_sumo.rollout import runner
+from highway_sumo.rollout.pool import check_workers
+from highway_sumo.rollout.samples import BASELINE_COLUMNS, baseline_of, judged, violations
 from highway_sumo.seeds import CONFIRMATORY_SAMPLE_BASE
 
 MAX_SAMPLES = 100_000
@@ -82,11 +84,13 @@ def summarise_families(samples: pd.DataFrame, scenarios: Sequence[LogicalScenari
 def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequence[str] | None = None,
                   samples: int = 20, out_dir: str | Path | None = "runs/scenarios", progress: bool = False,
                   first_sample: int = 0, confirmatory: bool = False,
-                  ledger: str | Path = DEFAULT_LEDGER) -> tuple[pd.DataFrame, pd.DataFrame]:
+                  ledger: str | Path = DEFAULT_LEDGER, workers: int = 1) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every policy on samples ``first_sample`` ... ``first_sample + samples - 1`` of each scenario
     (default: every shipped one); with ``confirmatory``, counted from the confirmatory samples
     (seeds.py), each policy's run then recorded in ``ledger``. Returns the family table and the
-    sample table; with ``out_dir`` also writes them there, and the FCD of each failed sample."""
+    sample table; with ``out_dir`` also writes them there, and the FCD of each failed sample. ``workers``:
+    processes that play the samples (the tables are the same with any number)."""
+    check_workers(workers)
     if not 1 <= samples <= MAX_SAMPLES:
         raise ConfigError(f"--samples {samples}: must be between 1 and {MAX_SAMPLES}")
     if not 0 <= first_sample <= CONFIRMATORY_SAMPLE_BASE - samples:
@@ -104,14 +108,15 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
     if twice:
         raise ConfigError(f"two scenarios are named {', '.join(twice)} (a file of yours and a shipped one?): "
                           "give yours a name of its own (its name: key or its file name)")
-    loaded = {str(p): load_policy(PolicySpec.parse(p)) for p in policies}
+    specs = {str(p): PolicySpec.parse(p) for p in policies}
+    loaded = {name: load_policy(spec) for name, spec in specs.items()}
     for name, policy in loaded.items():
         if policy.env_config is not None and policy.env_config.road.network != "straight":
             raise ConfigError(f"--policy {name}: it was trained on the network {policy.env_config.road.network!r}, "
                               "and the critical scenarios are scripted on the straight three-lane road, not the "
                               "road it was trained for; judge it with highway-sumo evaluate on its network instead")
     if out_dir is None:
-        families, table = _run(loaded, logical, samples, first_sample, None, progress)
+        families, table = _run(loaded, specs, logical, samples, first_sample, None, progress, workers)
         if confirmatory:
             _record(ledger, policies, families, first_sample, samples)
         return families, table
@@ -120,7 +125,7 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
         log.warning("replacing the scenario tables (and failed samples' FCD) in %s", out)
     with exclusive_folder(out, "running scenarios"):
         shutil.rmtree(out / "fcd", ignore_errors=True)  # the FCD of an earlier run would not match its tables
-        families, table = _run(loaded, logical, samples, first_sample, out, progress)
+        families, table = _run(loaded, specs, logical, samples, first_sample, out, progress, workers)
         if confirmatory:  # recorded first: a table is written only for a look the ledger holds
             try:
                 _record(ledger, policies, families, first_sample, samples)
@@ -140,26 +145,18 @@ def _record(ledger: Path, policies: Sequence, families: pd.DataFrame, first_samp
                first_sample + samples - 1, int(mine["samples"].sum()), result)
 
 
-def _run(loaded: dict[str, LoadedPolicy], logical: list[LogicalScenario], samples: int, first_sample: int,
-         out: Path | None, progress: bool) -> tuple[pd.DataFrame, pd.DataFrame]:
+def _run(loaded: dict[str, LoadedPolicy], specs: dict[str, PolicySpec], logical: list[LogicalScenario], samples: int,
+         first_sample: int, out: Path | None, progress: bool, workers: int = 1) -> tuple[pd.DataFrame, pd.DataFrame]:
     concretes = [sample(s, first_sample + k) for s in logical for k in range(samples)]
     total = len(concretes) * (len(loaded) + 1)
-    bar = tqdm(total=total, desc="scenarios", unit="ep", disable=not progress, dynamic_ncols=True)
-    baselines = {}
-    for c in concretes:  # the competent driver first: each sample's baseline
-        baselines[c.label] = competent_baseline(c)
-        bar.update()
     rows = []
-    for name, policy in loaded.items():
-        folder = None if out is None else out / "fcd" / _safe_name(name)
-        for c in concretes:
-            fcd = None if folder is None else folder / f"{c.label}.xml"
-            row = play_sample(policy.act, c, policy.env_config, policy.env_overrides, fcd, baselines[c.label])
-            if fcd is not None and row["passed"]:
-                fcd.unlink(missing_ok=True)
-            rows.append({"policy": name, **row, "fcd": "" if fcd is None or row["passed"] else str(fcd)})
-            bar.update()
-    bar.close()
+    with tqdm(total=total, desc="scenarios", unit="ep", disable=not progress, dynamic_ncols=True) as bar:
+        baselines = runner.competent_baselines(concretes, workers, bar)  # the competent driver first
+        for name, policy in loaded.items():
+            folder = None if out is None else out / "fcd" / _safe_name(name)
+            played = runner.samples(partial(policy_act, specs[name]), concretes, policy.env_config,
+                                    policy.env_overrides, baselines, folder, workers, bar, policy.act)
+            rows += [{"policy": name, **row} for row in played]
     table = pd.DataFrame(rows)
     return summarise_families(table, logical), table
 

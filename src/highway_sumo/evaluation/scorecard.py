@@ -31,6 +31,7 @@ from highway_sumo.evaluation.policy import PolicySpec
 from highway_sumo.evaluation.scenarios import run_scenarios
 from highway_sumo.evaluation.statistics import t_interval, wilson_interval
 from highway_sumo.files import atomic_write_bytes, atomic_write_text, exclusive_folder
+from highway_sumo.rollout.pool import check_workers
 
 SHORT_HEADWAY_S = 1.0  # a time headway below this counts as following too close
 
@@ -60,8 +61,8 @@ def random_traffic_row(name: str, episodes: pd.DataFrame, steps: pd.DataFrame) -
 
 
 def _random_traffic(policy: str | Path | PolicySpec, episodes: int, folder: Path,
-                    progress: bool) -> tuple[pd.DataFrame, pd.DataFrame]:
-    evaluate(policy, episodes=episodes, out_dir=folder, progress=progress)
+                    progress: bool, workers: int) -> tuple[pd.DataFrame, pd.DataFrame]:
+    evaluate(policy, episodes=episodes, out_dir=folder, progress=progress, workers=workers)
     return pd.read_csv(folder / "episodes.csv"), pd.read_csv(folder / "actions.csv")
 
 
@@ -83,9 +84,10 @@ def _cached_baselines(folder: Path, key: dict) -> bool:
 
 def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir: str | Path | None = None,
               baselines_dir: str | Path = "runs/scorecard_baselines", families: Sequence[str] | None = None,
-              progress: bool = False) -> Path:
+              progress: bool = False, workers: int = 1) -> Path:
     """The scorecard of ``policy`` (a run folder or a fixed policy) into ``out_dir`` (default
-    ``runs/scorecard_NAME``); returns the folder."""
+    ``runs/scorecard_NAME``), its episodes and samples driven in ``workers`` processes; returns the folder."""
+    check_workers(workers)
     if episodes < 2:
         raise ConfigError(f"--episodes {episodes}: a scorecard needs at least 2 episodes (intervals)")
     if samples < 1:
@@ -96,14 +98,14 @@ def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir
     cache, key = Path(baselines_dir), _baselines_key(episodes, samples, families)
     baselines = [b for b in BASELINES if b != own]
     with exclusive_folder(out, "writing a scorecard"):
-        episode_table, steps = _random_traffic(spec, episodes, out / "random" / "policy", progress)
+        episode_table, steps = _random_traffic(spec, episodes, out / "random" / "policy", progress, workers)
         rows = [random_traffic_row(own, episode_table, steps)]
         if not _cached_baselines(cache, key):  # the baselines once, for every later scorecard of this size
             with exclusive_folder(cache, "computing the scorecard's baselines"):
                 for name in BASELINES:
-                    _random_traffic(name, episodes, cache / "random" / name, progress)
+                    _random_traffic(name, episodes, cache / "random" / name, progress, workers)
                 _, table = run_scenarios(list(BASELINES), families, samples, out_dir=cache / "scenarios",
-                                         progress=progress)
+                                         progress=progress, workers=workers)
                 atomic_write_text(cache / "samples.csv", table.to_csv(index=False))
                 atomic_write_text(cache / "baselines.json", json.dumps(key))
         for name in baselines:
@@ -113,7 +115,8 @@ def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir
         random_table = pd.DataFrame(rows)
         baseline_samples = pd.read_csv(cache / "samples.csv")
         baseline_samples = baseline_samples[baseline_samples["policy"].isin(baselines)]
-        _, mine = run_scenarios([policy], families, samples, out_dir=out / "scenarios", progress=progress)
+        _, mine = run_scenarios([policy], families, samples, out_dir=out / "scenarios", progress=progress,
+                                workers=workers)
         table = pd.concat([mine.assign(policy=own), baseline_samples], ignore_index=True)
         drivers = [own] + baselines
         family_table = family_rows(table, drivers)

@@ -29,6 +29,7 @@ from typing import Any, Callable
 import pandas as pd
 from tqdm import tqdm
 
+from highway_sumo import interrupts
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
 )
@@ -70,22 +71,16 @@ def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, ov
 def reference_curve_job(env_data: dict, run_seed: int, episodes: int, out: str) -> str:
     """The reference model on the training seed stream of ``run_seed`` (one row per episode)."""
     from highway_sumo.agents.reference import fixed_policy
+    from highway_sumo.rollout.episode import drive
     from highway_sumo.seeds import training_seed
-    from highway_sumo.env.highway_env import HighwaySumoEnv
-    from highway_sumo.env.episode import run_episode
 
     if Path(out).exists():
         return f"{out}: reused"
     act, overrides = fixed_policy("reference", 0)
-    env = HighwaySumoEnv(EnvConfig.model_validate(env_data), **overrides)
-    rows = []
-    try:
-        for k in range(episodes):
-            seed = training_seed(run_seed, 0, 1, k)
-            summary, _ = run_episode(env, act, seed)
-            rows.append({"episode": k + 1, "seed": seed, **summary})
-    finally:
-        env.close()
+    seeds = [training_seed(run_seed, 0, 1, k) for k in range(episodes)]
+    # first in zip: run out, it closes its simulation
+    played = drive(EnvConfig.model_validate(env_data), act, seeds, overrides=overrides)
+    rows = [{"episode": k + 1, "seed": seed, **summary} for k, ((summary, _), seed) in enumerate(zip(played, seeds))]
     atomic_write_text(Path(out), pd.DataFrame(rows).to_csv(index=False))
     return f"{out}: ran"
 
@@ -100,7 +95,9 @@ class LocalRunner:
     """A pool of spawned processes (each job may start its own environment workers)."""
 
     def __init__(self, jobs: int):
-        self.pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"))
+        # a job process ends with the study (SIGKILL at its parent's death), as a rollout worker does
+        self.pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
+                                                           initializer=interrupts.end_with_parent)
 
     def run(self, calls: list[tuple[Callable, tuple]], stage: str) -> list[str]:
         """Every call's result line, in the order they finish."""

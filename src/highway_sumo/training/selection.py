@@ -29,7 +29,6 @@ import json
 import math
 import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator, Mapping
@@ -42,11 +41,11 @@ from highway_sumo.agents.reference import Policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo import interrupts
-from highway_sumo.env.episode import run_episode
-from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.env.scenario_run import competent_baseline, play_sample
 from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.files import atomic_write_bytes, atomic_write_text, write_json
+from highway_sumo.rollout.episode import drive
+from highway_sumo.rollout.pool import in_order, runs_here
+from highway_sumo.rollout.samples import competent_baseline, play_sample
 from highway_sumo.seeds import VALIDATION_SAMPLE_BASE, validation_seeds
 from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.training.run_files import RunFolder, RunFolderError, atomic_torch_save
@@ -116,8 +115,7 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     run.model_validation.unlink(missing_ok=True)  # a former model.pt's check
     if check_episodes:
         seeds = validation_seeds(episodes + check_episodes)[episodes:]  # none of those it was chosen on
-        with HighwaySumoEnv(env_config) as env:
-            scored = _score(env, greedy_policy(run), seeds)
+        scored = _score(env_config, greedy_policy(run), seeds)
         check = {"validation_seeds": f"{seeds[0]}..{seeds[-1]}", **{k: v for k, v in scored.items() if k != "stopped"}}
         write_json(run.model_validation, check)
     selection = Selection(scores, [int(scores.loc[i, "episode"]) for i in chosen], check)
@@ -178,16 +176,17 @@ class HopelessBound:
             self._value, self._shared = self._shared.value, None
 
 
-def _score(env: HighwaySumoEnv, act: Policy, seeds: list[int], stop_above: float = math.inf,
+def _score(env_config: EnvConfig, act: Policy, seeds: list[int], stop_above: float = math.inf,
            bound: HopelessBound | None = None) -> dict:
     """A policy's scores over the greedy episodes of ``seeds``; it stops once it has collided more often
     than both ``stop_above`` and ``bound`` (``stopped``: true, the scores of the episodes it drove)."""
     rows, collisions = [], 0
-    for seed in seeds:
-        rows.append(run_episode(env, act, seed)[0])
-        collisions += rows[-1]["collision"]
-        if collisions > max(stop_above, bound.value if bound is not None else math.inf):
-            break
+    with contextlib.closing(drive(env_config, act, seeds)) as episodes:
+        for summary, _ in episodes:
+            rows.append(summary)
+            collisions += summary["collision"]
+            if collisions > max(stop_above, bound.value if bound is not None else math.inf):
+                break
     table = pd.DataFrame(rows)
     return {"validation_episodes": len(table), "collisions": int(table["collision"].sum()),
             "stranded": int(table["stranded"].sum()),  # a network's: ended at a lane's end off the route
@@ -216,9 +215,8 @@ def random_traffic_score(root: Path, candidate: Path, episodes: int, hopeless_ab
     ``hopeless_above`` collisions and ``bound``; in a pool worker, the bound its pool shares)."""
     run = RunFolder(root)
     _, env_config = run.read_config()
-    with HighwaySumoEnv(env_config) as env:
-        return _score(env, greedy_policy(run, candidate), validation_seeds(episodes), hopeless_above,
-                      bound if bound is not None else _worker_bound)
+    return _score(env_config, greedy_policy(run, candidate), validation_seeds(episodes), hopeless_above,
+                  bound if bound is not None else _worker_bound)
 
 
 def _scenario_failures(root: Path, candidate: Path, scenarios: tuple[str, ...], samples: int) -> int:
@@ -251,31 +249,16 @@ def _start_worker(shared) -> None:
 
 def _per_candidate(task, arguments: list[tuple], workers: int, bar: tqdm, per_candidate: int,
                    finished=None, bound: HopelessBound | None = None) -> list:
-    """``task(*a)`` for each tuple of ``arguments``, results in order: here (``task(*a, bound)`` where a
-    ``bound`` is given), or in ``workers`` spawned processes (libsumo runs one simulation a process, so each
-    worker drives its own SUMO), which share ``bound``'s value. ``finished(result)`` is told each result as
-    it comes."""
-    if workers == 1 or len(arguments) <= 1:
-        results = []
-        for a in arguments:
-            results.append(task(*a, bound) if bound is not None else task(*a))
-            bar.update(per_candidate)
-            if finished:
-                finished(results[-1])
-        return results
+    """``task(*a)`` for each tuple of ``arguments`` in order, through rollout/pool.py: here (``task(*a, bound)``
+    where a ``bound`` is given), or in ``workers`` spawned processes that share ``bound``'s value.
+    ``finished(result)`` is told each result as it comes."""
+    sizes = [per_candidate] * len(arguments)
+    if runs_here(workers, len(arguments)):
+        here = [a + (bound,) for a in arguments] if bound is not None else arguments
+        return in_order(task, here, workers, bar, sizes, finished)
     context = multiprocessing.get_context("spawn")
     with (bound if bound is not None else HopelessBound()).shared(context) as shared:  # finished() updates it
-        with ProcessPoolExecutor(min(workers, len(arguments)), mp_context=context, initializer=_start_worker,
-                                 initargs=(shared,)) as pool:
-            with interrupts.children_ignore_ctrl_c():  # the workers start here: a Ctrl-C is this process's alone
-                futures = {pool.submit(task, *a): k for k, a in enumerate(arguments)}
-            results = [None] * len(arguments)
-            for future in as_completed(futures):
-                results[futures[future]] = future.result()
-                bar.update(per_candidate)
-                if finished:
-                    finished(results[futures[future]])
-            return results
+        return in_order(task, arguments, workers, bar, sizes, finished, initializer=_start_worker, initargs=(shared,))
 
 
 def _candidate_scores(run: RunFolder, candidates: list[Path], episodes: int, workers: int, progress: bool,

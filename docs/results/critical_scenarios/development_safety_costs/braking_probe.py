@@ -18,7 +18,7 @@ import libsumo
 
 from highway_sumo.config import make_config
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.env.scenario_run import play_sample
+from highway_sumo.rollout.samples import play_sample
 from highway_sumo.env.scenarios import load_scenario, sample
 from highway_sumo.sim.network import EGO_ID
 

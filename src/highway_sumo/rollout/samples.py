@@ -1,6 +1,6 @@
 """One critical-scenario sample played by a policy, and judged on the scenario's criteria.
 
-Shared by the ``scenarios`` command (evaluation/scenarios.py) and model selection
+Shared by the ``scenarios`` command (evaluation/scenarios.py, through runner.py) and model selection
 (training/selection.py), so that a candidate is scored exactly as it is later tested.
 
 A sample is judged against what UN R157's careful and competent driver (``ego.driver: competent``,
@@ -16,18 +16,11 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
-
-import numpy as np
-
+from highway_sumo.agents.reference import COMPETENT_OVERRIDES
 from highway_sumo.config import EnvConfig
-from highway_sumo.env.episode import run_episode
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenarios import ConcreteScenario, Criteria, scenario_config
-
-Policy = Callable[[np.ndarray, dict], int]
-
-COMPETENT_OVERRIDES = {"ego.driver": "competent"}
+from highway_sumo.rollout.episode import Policy, run_episode
 # What the baseline row contributes to a judged row, under these names.
 BASELINE_COLUMNS = {"distance": "competent_distance", "rear_braking_mps2": "competent_rear_braking_mps2",
                     "min_rear_ttc_s": "competent_min_rear_ttc_s", "collision": "competent_collision"}

@@ -1,11 +1,15 @@
-"""One whole episode of a policy (any ``policy(obs, info) -> action``) and its summary row."""
+"""One whole episode of a policy (any ``policy(obs, info) -> action``) and its summary row, and the
+episodes of many seeds in one simulation."""
 
 from __future__ import annotations
 
-from typing import Callable
+from pathlib import Path
+from typing import Iterable, Iterator
 
 import numpy as np
 
+from highway_sumo.agents.reference import Policy
+from highway_sumo.config import EnvConfig
 from highway_sumo.env.highway_env import HighwaySumoEnv
 
 
@@ -27,7 +31,7 @@ def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
     }
 
 
-def run_episode(env: HighwaySumoEnv, policy: Callable[[np.ndarray, dict], int], seed: int) -> tuple[dict, list[dict]]:
+def run_episode(env: HighwaySumoEnv, policy: Policy, seed: int) -> tuple[dict, list[dict]]:
     """One episode of ``policy`` from ``seed``. A policy that plans (agents/lookahead.py) is first told the
     episode's config and seed through its ``start_episode``."""
     start = getattr(policy, "start_episode", None)
@@ -42,3 +46,16 @@ def run_episode(env: HighwaySumoEnv, policy: Callable[[np.ndarray, dict], int], 
         infos.append(info)
         done = terminated or truncated
     return summarise_episode(rewards, infos), infos
+
+
+def drive(config: EnvConfig | str | Path | None, policy: Policy, seeds: Iterable[int], fcd: str | Path | None = None,
+          overrides: dict | None = None, **env_options) -> Iterator[tuple[dict, list[dict]]]:
+    """The episodes of ``seeds`` in order, in one simulation of ``config`` (with ``overrides``, the policy's
+    needs of the env, and ``fcd`` its FCD file pattern), each as :func:`run_episode` gives it. The
+    simulation closes when the episodes run out or the caller stops early (``contextlib.closing``)."""
+    env = HighwaySumoEnv(config, fcd_output=fcd, **(overrides or {}), **env_options)
+    try:
+        for seed in seeds:
+            yield run_episode(env, policy, seed)
+    finally:
+        env.close()

@@ -1,4 +1,4 @@
-"""Episodes driven in worker processes give the very tables one process gives (evaluation/rollout.py)."""
+"""Episodes driven in worker processes give the very tables one process gives (rollout/pool.py)."""
 
 from pathlib import Path
 
@@ -48,7 +48,7 @@ import signal
 
 from tqdm import tqdm
 
-from highway_sumo.evaluation.rollout import in_order  # the package first, as the highway-sumo command has it
+from highway_sumo.rollout.pool import in_order  # the package first, as the highway-sumo command has it
 
 
 def death_signal():
