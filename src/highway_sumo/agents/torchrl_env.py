@@ -19,21 +19,20 @@ from highway_sumo.agents.dqn import ACTION_MASK_KEY
 from highway_sumo.config import EnvConfig, ScenarioMixConfig
 from highway_sumo.errors import ConfigError
 from highway_sumo.env.actions import N_ACTIONS
+from highway_sumo.env.metrics import NUMERIC
 from highway_sumo.env.observation import Observer
 from highway_sumo.seeds import training_seed
 
-# info keys copied into the tensordict (info "action", the executed action, becomes "executed_action").
+TORCH_DTYPES = {"float": torch.float32, "int": torch.int64, "bool": torch.bool}
+# tensordict key -> (info key, dtype): what a step carries besides the reward, for training's metrics.csv: the
+# step's own (the seed, speed, lane, and the meta-action that ran: info "action" becomes "executed_action")
+# and every numeric episode metric's info (env/metrics.py), which training aggregates as the table says
 INFO_KEYS: dict[str, tuple[str, torch.dtype]] = {
     "seed": ("seed", torch.int64),
     "speed": ("speed", torch.float32),
-    "mean_speed": ("mean_speed", torch.float32),
-    "distance": ("distance", torch.float32),
     "lane": ("lane", torch.int64),
-    "collision": ("collision", torch.bool),
-    "arrived": ("arrived", torch.bool),
-    "lane_changes": ("lane_changes", torch.int64),
-    "normalised_reward": ("normalised_reward", torch.float32),
     "executed_action": ("action", torch.int64),
+    **{m.info: (m.info, TORCH_DTYPES[m.dtype]) for m in NUMERIC if m.info is not None},
 }
 
 

@@ -26,6 +26,7 @@ from highway_sumo.agents.reference import Policy
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config,
 )
+from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
@@ -39,7 +40,7 @@ from highway_sumo.seeds import held_out_seeds
 
 log = logging.getLogger(__name__)
 
-SUMMARY_METRICS = ["return", "normalised_return", "mean_speed", "distance", "collision", "lane_changes", "steps"]
+SUMMARY_METRICS = SUMMARISED  # the episode metrics of env/metrics.py that summary.csv gives with intervals
 REFERENCE = "reference"  # the reference model's name, as a policy and in a study's tables
 # The test scenarios of a study: the paper's, on held-out seeds, and the denser, slower one beyond it.
 SCENARIOS = ("paper", "adaptability")

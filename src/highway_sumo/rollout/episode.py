@@ -1,34 +1,15 @@
-"""One whole episode of a policy (any ``policy(obs, info) -> action``) and its summary row, and the
-episodes of many seeds in one simulation."""
+"""One whole episode of a policy (any ``policy(obs, info) -> action``) and its summary row (env/metrics.py),
+and the episodes of many seeds in one simulation."""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Iterable, Iterator
 
-import numpy as np
-
 from highway_sumo.agents.reference import Policy
 from highway_sumo.config import EnvConfig
 from highway_sumo.env.highway_env import HighwaySumoEnv
-
-
-def summarise_episode(rewards: list[float], infos: list[dict]) -> dict:
-    last = infos[-1]
-    steps = len(infos) - 1  # infos[0] is the reset info
-    return {
-        "return": float(np.sum(rewards)),
-        "normalised_return": float(np.sum([i["normalised_reward"] for i in infos[1:]])),
-        "steps": steps,
-        "mean_speed": last["mean_speed"],  # time average over every simulation step
-        "distance": last["distance"],
-        "collision": bool(last["collision"]),
-        "collision_partner": last["collision_partner"],
-        "collision_type": last["collision_type"],
-        "arrived": bool(last["arrived"]),
-        "stranded": bool(last["stranded"]),  # a network's: at the end of a lane off its route
-        "lane_changes": int(np.sum([i["lane_changes"] for i in infos[1:]])),
-    }
+from highway_sumo.env.metrics import summarise_episode
 
 
 def run_episode(env: HighwaySumoEnv, policy: Policy, seed: int) -> tuple[dict, list[dict]]:
