@@ -123,6 +123,14 @@ def test_a_full_disk_leaves_whole_rows(tmp_path, monkeypatch):
     assert (tmp_path / "metrics.csv").read_text() == "episode,return\n1,2.5\n"
 
 
+def test_a_metrics_file_of_another_version_keeps_its_columns(tmp_path):
+    # a run begun before a metric was added, resumed after: its rows stay under its own header, readable
+    path = tmp_path / "metrics.csv"
+    path.write_text("episode,return\n1,2.5\n")
+    MetricsFile(path, ["episode", "return", "stranded"]).append({"episode": 2, "return": 3.5, "stranded": True})
+    assert path.read_text() == "episode,return\n1,2.5\n2,3.5\n"
+
+
 def test_unwritable_output_fails_before_any_episode(agent_yaml, tmp_path):
     blocker = tmp_path / "a_file"  # a folder cannot be made under a file (as under a read-only mount)
     blocker.write_text("")

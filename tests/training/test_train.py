@@ -39,6 +39,18 @@ def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path
     assert saved_agent == agent and saved_env == env
 
 
+def test_a_stranding_on_a_network_is_recorded_in_the_metrics(agent_yaml, tmp_path):
+    # the ego starts in the left lane of the exit network, which leads past the exit: the first episode
+    # (random actions) ends stranded at the end of the deceleration lane, as the env's info says
+    agent, env = load_agent_config(agent_yaml(
+        env={"config": "exit", "overrides": {"ego": {"start_lane": 2, "longitudinal_safety": "idm"},
+                                             "traffic": {"warmup_s": 20.0}}},
+        dqn={"mask_actions": True}, training={"episodes": 2}))
+    metrics = pd.read_csv(train(agent, env, tmp_path / "run", progress=False).metrics)
+    assert list(metrics["stranded"]) == [True, False]
+    assert not (metrics["stranded"] & (metrics["arrived"] | metrics["collision"])).any()
+
+
 @pytest.mark.parametrize("workers", [1, 2])
 def test_async_collection_trains_the_same_seed_stream(agent_yaml, tmp_path, workers):
     # A collector process steps the env(s) while this one learns; the episodes and their seeds are

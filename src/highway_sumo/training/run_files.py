@@ -13,6 +13,7 @@ import contextlib
 import csv
 import hashlib
 import io
+import logging
 import os
 import shutil
 from pathlib import Path
@@ -26,6 +27,7 @@ from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.errors import HighwaySumoError
 from highway_sumo.files import FolderInUseError, atomic_write_bytes, atomic_write_text, exclusive_folder
 
+log = logging.getLogger(__name__)
 
 CONFIG_DIGEST_PREFIX = "# sha256 of the lines below: "
 
@@ -53,6 +55,13 @@ class MetricsFile:
         self.path, self.columns = path, columns
         if not path.exists() or path.stat().st_size == 0:
             atomic_write_text(path, self._line(columns))
+            return
+        with path.open(newline="") as f:
+            header = next(csv.reader(f), [])
+        if header != columns:  # a run begun by another version, resumed: its rows keep the file's columns
+            log.warning("%s has the columns of another version (%s); a resume writes those", path,
+                        ", ".join(sorted(set(header) ^ set(columns))) or "in another order")
+            self.columns = header
 
     def _line(self, values: Iterable[Any]) -> str:
         out = io.StringIO()

@@ -30,6 +30,7 @@ from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
 from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
+from highway_sumo.env.metrics import CAST, NUMERIC
 from highway_sumo.files import WriteError, write_json
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
@@ -44,10 +45,11 @@ from highway_sumo.training.train_logs import TrainingLoggers
 log = logging.getLogger(__name__)
 
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
+# an episode's numeric metrics (env/metrics.py) by the tensordict key they are read from ("return": the reward)
+TRACKED = {m.name: (m.info or "reward") for m in NUMERIC if m.aggregation != "count"}
 METRIC_COLUMNS = [
-    "episode", "worker", "seed", "frames", "steps", "return", "normalised_return", "mean_speed", "distance",
-    "collision", "arrived", "lane_changes", *ACTION_COLUMNS, "mean_abs_td_error", "mean_loss", "epsilon",
-    "wall_time_s",
+    "episode", "worker", "seed", "frames", *[m.name for m in NUMERIC], *ACTION_COLUMNS, "mean_abs_td_error",
+    "mean_loss", "epsilon", "wall_time_s",
 ]
 
 
@@ -59,23 +61,16 @@ class EpisodeTracker:
 
     @staticmethod
     def _empty() -> dict:
-        return {"steps": 0, "return": 0.0, "normalised_return": 0.0, "lane_changes": 0,
-                "actions": np.zeros(N_ACTIONS, dtype=np.int64), "td": [], "loss": []}
+        sums = {m.name: CAST[m.dtype](0) for m in NUMERIC if m.aggregation == "sum"}
+        return {"steps": 0, **sums, "actions": np.zeros(N_ACTIONS, dtype=np.int64), "td": [], "loss": []}
 
     def consume(self, batch, mean_abs_td: float | None, mean_loss: float | None) -> list[dict]:
         nxt = batch["next"]
-        arrays = {
-            "action": batch["action"].numpy(),
-            "reward": nxt["reward"].squeeze(-1).numpy(),
-            "normalised_reward": nxt["normalised_reward"].numpy(),
-            "mean_speed": nxt["mean_speed"].numpy(),
-            "distance": nxt["distance"].numpy(),
-            "collision": nxt["collision"].numpy(),
-            "arrived": nxt["arrived"].numpy(),
-            "lane_changes": nxt["lane_changes"].numpy(),
-            "done": nxt["done"].squeeze(-1).numpy(),
-            "seed": nxt["seed"].numpy(),
-        }
+        arrays = {key: nxt[key].numpy() for key in TRACKED.values() if key != "reward"}
+        arrays.update(action=batch["action"].numpy(), reward=nxt["reward"].squeeze(-1).numpy(),
+                      done=nxt["done"].squeeze(-1).numpy(), seed=nxt["seed"].numpy())
+        sums = [m for m in NUMERIC if m.aggregation == "sum"]
+        lasts = [m for m in NUMERIC if m.aggregation == "last"]
         finished = []
         workers, steps = arrays["done"].shape
         for w in range(workers):
@@ -86,18 +81,14 @@ class EpisodeTracker:
                     ep["td"].append(mean_abs_td)
                     ep["loss"].append(mean_loss)
                 ep["steps"] += 1
-                ep["return"] += float(arrays["reward"][w, t])
-                ep["normalised_return"] += float(arrays["normalised_reward"][w, t])
-                ep["lane_changes"] += int(arrays["lane_changes"][w, t])
+                for m in sums:
+                    ep[m.name] += CAST[m.dtype](arrays[TRACKED[m.name]][w, t])
                 ep["actions"][int(arrays["action"][w, t])] += 1
                 if arrays["done"][w, t]:
                     seed = int(arrays["seed"][w, t])
                     finished.append({
-                        "worker": w, "seed": seed, "steps": ep["steps"],
-                        "return": ep["return"], "normalised_return": ep["normalised_return"],
-                        "mean_speed": float(arrays["mean_speed"][w, t]), "distance": float(arrays["distance"][w, t]),
-                        "collision": bool(arrays["collision"][w, t]), "arrived": bool(arrays["arrived"][w, t]),
-                        "lane_changes": ep["lane_changes"],
+                        "worker": w, "seed": seed, **{m.name: ep[m.name] for m in sums}, "steps": ep["steps"],
+                        **{m.name: CAST[m.dtype](arrays[TRACKED[m.name]][w, t]) for m in lasts},
                         **{c: int(n) for c, n in zip(ACTION_COLUMNS, ep["actions"])},
                         "mean_abs_td_error": float(np.mean(ep["td"])) if ep["td"] else float("nan"),
                         "mean_loss": float(np.mean(ep["loss"])) if ep["loss"] else float("nan"),
