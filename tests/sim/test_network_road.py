@@ -64,3 +64,20 @@ def test_network_config_errors_name_the_key(tmp_path):
                           traffic={"source": "flows", "flows": [{"route": ["a"], "vehicles_per_hour": 100}]})
     with pytest.raises(ConfigError, match="road.net_file: no such file"):
         scenario_files(missing)
+
+
+@pytest.mark.parametrize("network", ["straight", "merge"])
+def test_every_road_offers_the_road_protocol(network):
+    """Callers never ask which road they have (sim/road_frame.py's ``Road``): each offers all of it."""
+    from highway_sumo.sim.road_frame import Road, StraightRoad
+
+    if network == "straight":
+        road = StraightRoad(make_config())
+    else:
+        road = NetworkRoad(scenario_files(network_config("merge")).net, ("main_in", "merge", "main_out"), 4.0)
+    members = {name for name in vars(Road) if not name.startswith("_")} | set(Road.__annotations__)
+    missing = sorted(name for name in members if not hasattr(road, name))
+    assert not missing, missing
+    if network == "straight":  # no lane of the straight road ends, and it has one edge
+        assert road.lane_ends(None, "ego") == {k: (math.inf, 0) for k in range(3)}
+        assert not road.entered_edge(None, "ego")

@@ -29,7 +29,7 @@ PRIORITY_KEY = "td_error"  # the squared TD error, where DQNLoss writes it and t
 class DqnAgent:
     config: AgentConfig
     actor: QValueActor  # greedy
-    greedy: EGreedyModule
+    epsilon_greedy: EGreedyModule  # epsilon and its schedule
     explore: TensorDictSequential  # actor then epsilon-greedy
     loss: DQNLoss
     target_updater: HardUpdate | SoftUpdate
@@ -77,14 +77,14 @@ class DqnAgent:
         return {
             "loss": self.loss.state_dict(),  # online and target networks
             "optimizer": self.optimizer.state_dict(),
-            "greedy": self.greedy.state_dict(),  # epsilon
+            "greedy": self.epsilon_greedy.state_dict(),  # epsilon (the key of every checkpoint written so far)
             "replay": self.replay.state_dict(),
         }
 
     def load_state_dict(self, state: dict) -> None:
         self.loss.load_state_dict(state["loss"])
         self.optimizer.load_state_dict(state["optimizer"])
-        self.greedy.load_state_dict(state["greedy"])
+        self.epsilon_greedy.load_state_dict(state["greedy"])
         self.replay.load_state_dict(to_device(state["replay"], self.loss_device))
 
     @property
@@ -161,7 +161,7 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     the replay buffer and the gradient steps."""
     dqn = config.dqn
     actor = build_actor(config, observation_shape, action_spec).to(device)
-    greedy = build_exploration(config, action_spec).to(device)
+    epsilon_greedy = build_exploration(config, action_spec).to(device)
     loss = DQNLoss(actor, loss_function=dqn.loss, delay_value=True, double_dqn=dqn.double_dqn,
                    action_space=action_spec)
     loss.make_value_estimator(gamma=dqn.gamma)
@@ -183,5 +183,5 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     compute_loss = torch.compile(tensor_loss.terms, dynamic=False) if dqn.compile else tensor_loss.terms
     # the replay buffer keeps what the loss reads (a sample of fewer keys is cheaper; the same indices are drawn)
     replayed_keys = [*sorted(loss.in_keys, key=str), *([STEPS_KEY] if multistep is not None else [])]
-    return DqnAgent(config, actor, greedy, TensorDictSequential(actor, greedy), loss, updater, optimizer,
+    return DqnAgent(config, actor, epsilon_greedy, TensorDictSequential(actor, epsilon_greedy), loss, updater, optimizer,
                     replay, multistep, tensor_loss, compute_loss, replayed_keys)

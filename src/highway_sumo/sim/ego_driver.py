@@ -120,21 +120,21 @@ class ReferenceDriver:
         accel = leaders_accel(self.mobil, snap, sim)
         if sim.step_index == 0:
             self.seeking_gap = False
-        ends = sim.road.lane_ends(sim.traci.vehicle, EGO_ID) if sim.road.is_network else {}
+        ends = sim.road.lane_ends(sim.traci.vehicle, EGO_ID)  # a straight road's lanes all lead on
         lane_end, _ = ends.get(ego.lane, (math.inf, 0))
         if lane_end < math.inf:  # the end of its lane is a stopped car to IDM
             wall = VehicleState("lane end", ego.lane, ego.position + lane_end + snap.vehicle_length, 0.0, 0.0)
             accel = min(accel, self.mobil.own_accel(snap, ego, wall))
         target_lane = ego.lane
         if sim.step_index % self.decision_period == 0 and EGO_ID not in sim.maneuvers:
-            decided = self._network_lane(snap, ends) if sim.road.is_network else self.mobil.decide(snap, EGO_ID)
+            decided = self._route_lane(snap, ends)
             target_lane = ego.lane if decided is None else decided
         if self.seeking_gap:
             accel = min(accel, -self.gap_seeking_decel)
         return target_lane, self.low.clip_emergency(accel)  # IDM brakes as hard as it needs, as the car can
 
-    def _network_lane(self, snap: TrafficSnapshot, ends: dict[int, tuple[float, int]]) -> int | None:
-        """On a network: a strategic change where its lane ends within the lookahead (per change it needs),
+    def _route_lane(self, snap: TrafficSnapshot, ends: dict[int, tuple[float, int]]) -> int | None:
+        """A strategic change where its lane ends within the lookahead (per change it needs),
         else MOBIL's choice among the lanes that do not, and never away from the lane its route needs
         (None: stay). Where the strategic change is not safe yet, it drops back to find a gap, as LC2013
         adapts its speed: a car alongside at its own speed would block it to the lane's end."""

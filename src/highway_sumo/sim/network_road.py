@@ -44,7 +44,7 @@ MIN_ROUTE_M = 100.0  # a route shorter than this cannot hold an episode
 
 
 class NetworkRoad:
-    is_network = True
+    """A SUMO network's road along the ego's route (a sim/road_frame.py ``Road``)."""
 
     def __init__(self, net_file: Path, ego_route: tuple[str, ...], lane_width: float | None = None,
                  destination_m: float | None = None):
@@ -86,6 +86,7 @@ class NetworkRoad:
         self.first_edge_lanes = first.getLaneNumber()
         self.first_edge_length = first.getLength()
         self._calls = FastCalls()
+        self._ego_edge = ""  # the edge the ego was on at the last entered_edge
 
     # ----------------------------------------------------------------------------- the map
     def _check_route(self, net) -> None:
@@ -199,6 +200,16 @@ class NetworkRoad:
     def lane_end_ahead(self, v, vid: str) -> float:
         """How far ahead ``vid``'s lane stops leading along its route (inf: it leads to the route's end)."""
         return self.lane_ends(v, vid).get(self.lane(v, vid), (math.inf, 0))[0]
+
+    def start_episode(self) -> None:
+        self._ego_edge = ""
+
+    def entered_edge(self, v, vid: str) -> bool:
+        edge = v.getRoadID(vid)
+        if edge == self._ego_edge or edge.startswith(":"):
+            return False  # the same edge, or a junction's internal lane between two
+        self._ego_edge = edge
+        return True
 
     def lane_ends(self, v, vid: str) -> dict[int, tuple[float, int]]:
         """For each road lane of ``vid``'s edge: how far ahead it stops leading along ``vid``'s route

@@ -2,15 +2,16 @@
 
 Everything above SUMO (snapshots for MOBIL, the observation, the reward, the ego's lane targets)
 works in these coordinates: a *position* is the front bumper's distance along the road and a
-*road lane* counts the road's lanes from the rightmost. :class:`StraightRoad` is the one-edge
-highway, where both are SUMO's own lane position and lane index. The road of a network
+*road lane* counts the road's lanes from the rightmost. :class:`Road` is what every road offers, so
+that no caller asks which road it has. :class:`StraightRoad` is the one-edge highway, where both are
+SUMO's own lane position and lane index, and no lane ever ends. The road of a network
 (sim/network_road.py) maps every lane of the net onto them.
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -28,10 +29,41 @@ class VehicleReads(NamedTuple):
     speed: list[float]
 
 
+class Road(Protocol):
+    """A road in its own coordinates (``v``: libsumo's or TraCI's vehicle domain)."""
+
+    lanes: int  # road lanes in all
+    length: float  # along the ego's route
+    destination: float  # the road position where the ego arrives
+    lane_width: float
+    lane_spans: dict[int, list[tuple[float, float]]]  # road lane -> the stretches of road position it covers
+
+    def read(self, v) -> VehicleReads: ...
+    def desired_speeds(self, v, ids: list[str], desired_speed: dict[str, float]) -> list[float]: ...
+    def lateral(self, v, reads: VehicleReads) -> list[float]: ...
+    def lane(self, v, vid: str) -> int: ...
+    def position(self, v, vid: str) -> float: ...
+    def lane_from_right(self, v, vid: str) -> int: ...
+    def lane_bounds(self, v, vid: str) -> tuple[int, int]: ...
+    def change_lane(self, v, vid: str, road_lane: int, duration_s: float) -> None: ...
+
+    def lane_end_ahead(self, v, vid: str) -> float:
+        """How far ahead ``vid``'s lane stops leading along its route (inf: it does not)."""
+
+    def lane_ends(self, v, vid: str) -> dict[int, tuple[float, int]]:
+        """For each road lane beside ``vid``: how far ahead it stops leading along the route (inf: it does not),
+        and the lane changes from it to the nearest lane that leads on."""
+
+    def start_episode(self) -> None:
+        """Forget the episode before (the edge the ego was on)."""
+
+    def entered_edge(self, v, vid: str) -> bool:
+        """Whether ``vid`` is on another edge than at the last call: a lane change under way is then said
+        again in the new edge's lane numbering."""
+
+
 class StraightRoad:
     """One straight edge: position = SUMO's lane position, road lane = SUMO's lane index."""
-
-    is_network = False
 
     def __init__(self, config: EnvConfig):
         self.lanes = config.road.lanes
@@ -42,6 +74,7 @@ class StraightRoad:
         # road lane -> the stretches of road position where it exists (what the grid's on_road layer and
         # the rendered frame show)
         self.lane_spans = {k: [(0.0, self.length)] for k in range(self.lanes)}
+        self._through = {k: (math.inf, 0) for k in range(self.lanes)}  # every lane leads to the road's end
         self._calls = FastCalls()
 
     def read(self, v) -> VehicleReads:
@@ -80,6 +113,15 @@ class StraightRoad:
     def lane_end_ahead(self, v, vid: str) -> float:
         """How far ahead ``vid``'s lane stops leading along its route (inf: it does not)."""
         return math.inf
+
+    def lane_ends(self, v, vid: str) -> dict[int, tuple[float, int]]:
+        return dict(self._through)
+
+    def start_episode(self) -> None:
+        pass
+
+    def entered_edge(self, v, vid: str) -> bool:
+        return False  # one edge
 
 
 def lanes_present(road, lane: int, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:

@@ -165,7 +165,7 @@ class HighwaySimulation:
         # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
         self.lane_change_starts: dict[str, list[tuple[int, int]]] = {}
         self.traffic_plan: list[SpawnedVehicle] = []
-        self._ego_edge = ""  # a network's: the edge the ego was on after the last step
+        self.road.start_episode()
         self.target_lane = 0
         self.target_speed = 0.0
         self.target_accel: float | None = None
@@ -216,7 +216,7 @@ class HighwaySimulation:
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
-        if self.road.is_network:
+        if cfg.road.network != "straight":  # its flows warm up first; the ego then waits for a gap
             self._enter_network(ego_speed)
             return
         ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m, ego_speed)
@@ -282,7 +282,7 @@ class HighwaySimulation:
         v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
         v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
         self.ego_start = self.road.position(v, EGO_ID)
-        self._ego_edge = v.getRoadID(EGO_ID)
+        self.road.entered_edge(v, EGO_ID)  # the edge it entered on
         self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
 
     def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
@@ -403,8 +403,7 @@ class HighwaySimulation:
             rows = [ego] + rows[:ego] + rows[ego + 1:]
         (lateral_speed,) = self._calls(v, "getLateralSpeed")
         lateral = self.road.lateral(v, reads)
-        ends = ({k: end for k, (end, _) in self.road.lane_ends(v, EGO_ID).items() if end < math.inf}
-                if self.road.is_network else {})
+        ends = {k: end for k, (end, _) in self.road.lane_ends(v, EGO_ID).items() if end < math.inf}
         return VehicleTable(
             ids=[ids[k] for k in rows],
             x=np.array([reads.position[k] for k in rows], dtype=np.float64),
@@ -469,20 +468,16 @@ class HighwaySimulation:
             if road.position(v, EGO_ID) >= destination:
                 out.arrived = True
                 break
-            if road.is_network:
+            if road.entered_edge(v, EGO_ID):
                 self._follow_edges(v)
-                if road.lane_end_ahead(v, EGO_ID) <= self.config.road.lane_end_margin_m:
-                    out.stranded = True
-                    break
+            if road.lane_end_ahead(v, EGO_ID) <= self.config.road.lane_end_margin_m:
+                out.stranded = True
+                break
         return out
 
     def _follow_edges(self, v) -> None:
         """A lane change under way names its lane in the numbering of the edge it began on: onto a new
         edge, say it again in the new edge's (the road lane stays)."""
-        edge = v.getRoadID(EGO_ID)
-        if edge == self._ego_edge or edge.startswith(":"):
-            return
-        self._ego_edge = edge
         change = self.maneuvers.get(EGO_ID)
         if change is not None:
             left_s = (change.end_step - self.step_index) * self.dt

@@ -242,7 +242,7 @@ class Trainer:
         self.agent.store(batch)
         n = batch.numel()
         self.progress.frames += n
-        self.agent.greedy.step(n)
+        self.agent.epsilon_greedy.step(n)
         mean_td, mean_loss = self._learn(n)
         for row in self.tracker.consume(batch, mean_td, mean_loss):
             self._record(row)
@@ -270,7 +270,7 @@ class Trainer:
         p, tr = self.progress, self.training
         p.episodes += 1
         wall = self.wall_s()
-        row.update(episode=p.episodes, frames=p.frames, epsilon=float(self.agent.greedy.eps), wall_time_s=wall)
+        row.update(episode=p.episodes, frames=p.frames, epsilon=float(self.agent.epsilon_greedy.eps), wall_time_s=wall)
         self.metrics.append(row)
         self.loggers.log(row, p.episodes)
         p.next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
@@ -315,7 +315,7 @@ class Trainer:
         write_json(self.run.summary, {
             "name": self.agent_config.name, "episodes": p.episodes, "frames": p.frames, "updates": p.updates,
             "training_wall_time_s": wall, "frames_per_s": p.frames / wall if wall else None,
-            "final_epsilon": float(self.agent.greedy.eps), "device": str(self.agent.loss_device),
+            "final_epsilon": float(self.agent.epsilon_greedy.eps), "device": str(self.agent.loss_device),
             "last_100_collision_rate": float(table["collision"].tail(100).mean()),
             "last_100_mean_speed": float(table["mean_speed"].tail(100).mean()),
             **selected, "machine": machine_description(),
