@@ -169,3 +169,22 @@ def test_forced_braking_cost_charges_the_worst_excess_once():
     assert measured[True] > 3.0 and measured[False] == pytest.approx(measured[True])  # as the scenarios judge it
     assert shaping[:2] == [0.0, 0.0] and shaping[3:] == [0.0, 0.0]
     assert shaping[2] == pytest.approx(2.0 * (measured[True] - 3.0))
+
+
+def test_the_reward_object_keeps_its_episode_state_and_returns_its_parts():
+    """Reward.step is all the env asks: the forced-braking term charges only the growth of the episode's
+    worst, reset() starts it over, and the parts add up to the reward the agent gets."""
+    from highway_sumo.sim.simulation import VehicleTable
+
+    table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
+                         vy=np.zeros(1), lane=np.zeros(1, int))
+    r = Reward(make_config(reward={"forced_braking_weight": 0.5, "forced_braking_threshold_mps2": 2.0}))
+    first = r.step(False, 30.0, 0, table, False, False, 3.0, False, 10)
+    assert first.shaping == pytest.approx(0.5 * 1.0)
+    assert first.reward == pytest.approx(first.normalised - first.shaping)
+    assert r.step(False, 30.0, 0, table, False, False, 3.0, False, 9).shaping == 0.0  # no new worst
+    r.reset()
+    assert r.step(False, 30.0, 0, table, False, False, 3.0, False, 10).shaping == pytest.approx(0.5)
+    arrived = r.step(False, 30.0, 0, table, False, False, 3.0, True, 4)
+    assert arrived.arrival_bonus == pytest.approx(4 * arrived.normalised)
+    assert arrived.reward == pytest.approx(5 * arrived.normalised)

@@ -32,7 +32,7 @@ from highway_sumo.env.action_types import AccelerationActions
 from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, nearest_speed_index
 from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer
-from highway_sumo.env.reward import Reward, RewardTerms, needs_safety_measures
+from highway_sumo.env.reward import Reward, StepReward, needs_safety_measures
 from highway_sumo.sim.session import display_available
 from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 
@@ -86,7 +86,6 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         modes = [m for m in self.metadata["render_modes"] if m != "human" or display_available()]
         self.metadata = {**self.metadata, "render_modes": modes, "render_fps": 1.0 / config.simulation.policy_period_s}
         self.upper = UpperLevel(self.sim.road.lanes, config.ego.target_speeds_mps)
-        self._forced_braking_excess = 0.0  # the episode's so far, for reward.forced_braking_weight
         self._construction = (fcd_output, measure_safety)  # what configure() builds again with
         self._policy_steps = 0
         self._episode_seed = -1
@@ -133,7 +132,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.upper.reset(sim.ego_lane(), sim.ego_speed())
         sim.set_ego_targets(self.upper.lane, self.upper.target_speed)
         self._policy_steps = 0
-        self._forced_braking_excess = 0.0
+        self.reward_model.reset()
         with sim.one_read_per_instant():
             self._read_unsafe_lanes()
             table = sim.vehicle_table()
@@ -168,30 +167,20 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         with sim.one_read_per_instant():  # the table and the unsafe lanes' snapshot: one read of SUMO
             speed = sim.ego_speed()
             table = sim.vehicle_table()
-            terms = self.reward_model.terms(result.collision is not None, speed, sim.ego_lane_from_right())
-            reward = self.reward_model.step_reward(terms)
-            shaping = 0.0
-            if self.reward_model.shaped:
-                length = self.config.vehicle.length_m
-                started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
-                unsafe = started and self.upper.lane in risky_lanes  # the lane it set out for
-                growth = 0.0
-                if self.reward_model.needs_safety_measures:
-                    excess = self.reward_model.forced_braking_excess(sim.safety.record.forced_braking_mps2)
-                    growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
-                shaping = self.reward_model.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
-                                                            started, unsafe, table.ego_time_to_collision(length), growth)
-                reward -= shaping
+            started = executed in (MetaAction.LANE_LEFT, MetaAction.LANE_RIGHT)
             remaining = self.config.simulation.max_policy_steps - self._policy_steps
-            arrival_bonus = self.reward_model.arrival_bonus(reward, remaining) if result.arrived else 0.0
+            step = self.reward_model.step(
+                result.collision is not None, speed, sim.ego_lane_from_right(), table, started,
+                started and self.upper.lane in risky_lanes,  # the lane it set out for
+                sim.safety.record.forced_braking_mps2 if self.reward_model.needs_safety_measures else 0.0,
+                result.arrived, remaining)
             terminated = result.collision is not None or result.arrived or result.stranded
             truncated = not terminated and remaining <= 0
             self._running = not (terminated or truncated)
             self._read_unsafe_lanes()
             obs = self.observer.observe(table, sim.ego_start, self._speed_index())
-        info = self._info(executed, result, terms, arrival_bonus, shaping,
-                          table.ego_time_gap(self.config.vehicle.length_m))
-        return obs, float(reward + arrival_bonus), terminated, truncated, info
+        info = self._info(executed, result, step, table.ego_time_gap(self.config.vehicle.length_m))
+        return obs, step.reward, terminated, truncated, info
 
     def render(self):
         """An RGB frame (H, W, 3) of the road around the ego, with ``render_mode="rgb_array"``."""
@@ -283,10 +272,11 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             return MetaAction.SLOWER
         return MetaAction.IDLE
 
-    def _info(self, executed: MetaAction | None, result: AdvanceResult, terms: RewardTerms | None,
-              arrival_bonus: float = 0.0, shaping: float = 0.0, time_headway: float = float("inf")) -> dict:
+    def _info(self, executed: MetaAction | None, result: AdvanceResult, step: StepReward | None,
+              time_headway: float = float("inf")) -> dict:
         sim = self._simulation()
         c = result.collision
+        terms = None if step is None else step.terms
         info = {
             "seed": self._episode_seed,  # the reset seed of this episode (-1: reset without one)
             "time": sim.time,
@@ -305,9 +295,9 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             "arrived": result.arrived,
             "stranded": result.stranded,  # a network's: at the end of a lane off its route (a merge, exit missed)
             "lane_changes": len(result.lane_changes),
-            "normalised_reward": 0.0 if terms is None else self.reward_model.normalised(terms),
-            "arrival_bonus": arrival_bonus,
-            "shaping": shaping,  # the training-only terms taken from the reward (0 with the paper's)
+            "normalised_reward": 0.0 if step is None else step.normalised,
+            "arrival_bonus": 0.0 if step is None else step.arrival_bonus,
+            "shaping": 0.0 if step is None else step.shaping,  # the training-only terms (0 with the paper's)
             "reward_terms": {  # zeros at reset, so that every info has the same keys and types
                 "collision": 0.0 if terms is None else terms.collision,
                 "speed": 0.0 if terms is None else terms.speed,

@@ -29,6 +29,11 @@ below ``ttc_threshold_s`` (the headway terms see a close car, this one a fast-cl
 ``forced_braking_weight`` charges each m/s2 by which the braking the ego forces on a vehicle it moved
 in front of exceeds ``forced_braking_threshold_mps2``, as the critical scenarios measure it
 (sim/safety.py), once, where the episode's worst grows. The sum of the six is ``info["shaping"]``.
+
+:class:`Reward` is the one object the env asks (highway-env's ``_reward``/``_rewards``): ``reset()`` at
+each episode's start, then ``step(...)`` with what the step measured, which returns the reward and its
+parts (:class:`StepReward`) and keeps the running state itself (the episode's forced braking so far). A new
+term is a weight in ``RewardConfig`` and a line here; the env passes what it measures.
 """
 
 from __future__ import annotations
@@ -36,6 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.simulation import VehicleTable
 
 
 @dataclass(frozen=True)
@@ -47,6 +53,15 @@ class RewardTerms:
     @property
     def raw(self) -> float:
         return self.collision + self.speed + self.lane
+
+
+@dataclass(frozen=True)
+class StepReward:
+    reward: float  # what the agent gets: eq. (27) (normalised or raw), less the shaping, plus the arrival bonus
+    normalised: float  # eq. (27) alone, normalised: what every reported return sums
+    terms: RewardTerms
+    shaping: float  # the training-only terms taken from it
+    arrival_bonus: float
 
 
 def needs_safety_measures(config: EnvConfig) -> bool:
@@ -67,6 +82,34 @@ class Reward:
         self.needs_safety_measures = needs_safety_measures(config)
         w = self.weights
         self.worst = -(w.collision_weight + w.speed_weight * self.v_max**2 + w.lane_weight * farthest**2)
+        self.vehicle_length = config.vehicle.length_m
+        self._forced_braking_excess = 0.0  # the episode's so far, for forced_braking_weight
+
+    def reset(self) -> None:
+        """A new episode: no forced braking yet."""
+        self._forced_braking_excess = 0.0
+
+    def step(self, collided: bool, speed: float, lane: int, table: VehicleTable, lane_change_started: bool,
+             unsafe_lane_change: bool, forced_braking_mps2: float, arrived: bool, remaining_steps: int) -> StepReward:
+        """One policy step's reward from what it measured: the collision, the ego's speed and lane from the right
+        (eq. 27); for the shaping, this instant's vehicle ``table``, whether the step's action started a lane
+        change and whether into a lane where it was unsafe, and the episode's worst forced braking so far;
+        whether it arrived and how many steps the episode had left (the arrival bonus)."""
+        terms = self.terms(collided, speed, lane)
+        reward = self.step_reward(terms)
+        shaping = 0.0
+        if self.shaped:
+            length = self.vehicle_length
+            growth = 0.0
+            if self.needs_safety_measures:
+                excess = self.forced_braking_excess(forced_braking_mps2)
+                growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
+            shaping = self.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
+                                           lane_change_started, unsafe_lane_change, table.ego_time_to_collision(length),
+                                           growth)
+            reward -= shaping
+        bonus = self.arrival_bonus(reward, remaining_steps) if arrived else 0.0
+        return StepReward(float(reward + bonus), self.normalised(terms), terms, shaping, bonus)
 
     def terms(self, collided: bool, speed: float, lane: int) -> RewardTerms:
         w = self.weights
