@@ -10,16 +10,16 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
 
 
 @pytest.mark.parametrize("script,args", [
-    ("bench_env.py", ["--seconds", "1", "--highway-env-seconds", "1"]),
-    ("bench_cli.py", ["--rounds", "1"]),
-    ("start_braking.py", ["--seeds", "2"]),
-    ("bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
-    ("bench_train.py", ["--frames", "300", "--episodes", "3"]),
-    ("env_fingerprint.py", ["--episodes", "1", "--configs", "paper", "scenario_cut_in"]),
-    ("soak.py", ["--resets", "4", "--every", "2"]),
-    ("bench_rollout.py", ["--episodes", "2", "--episode-s", "3"]),
-    ("bench_rollout.py", ["--scenarios", "--samples", "1", "--family", "cut_in", "--family", "stopped_vehicle"]),
-    ("peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
+    ("bench/bench_env.py", ["--seconds", "1", "--highway-env-seconds", "1"]),
+    ("bench/bench_cli.py", ["--rounds", "1"]),
+    ("bench/start_braking.py", ["--seeds", "2"]),
+    ("bench/bench_fcd.py", ["--seconds", "5", "--vehicles-per-lane", "2"]),
+    ("bench/bench_train.py", ["--frames", "300", "--episodes", "3"]),
+    ("guards/env_fingerprint.py", ["--episodes", "1", "--configs", "paper", "scenario_cut_in"]),
+    ("bench/soak.py", ["--resets", "4", "--every", "2"]),
+    ("bench/bench_rollout.py", ["--episodes", "2", "--episode-s", "3"]),
+    ("bench/bench_rollout.py", ["--scenarios", "--samples", "1", "--family", "cut_in", "--family", "stopped_vehicle"]),
+    ("bench/peak_memory.py", ["--every", "0.1", "--", sys.executable, "-c", "import time; time.sleep(0.5)"]),
 ])
 def test_script_runs(script, args):
     proc = subprocess.run([sys.executable, str(SCRIPTS / script), *args], capture_output=True, text=True, timeout=300)
@@ -36,7 +36,7 @@ def test_critical_table(tmp_path):
     # the shipped files only: a local evaluation_*/scenarios_* beside them would be reused by the script
     shutil.copytree(SCRIPTS.parent / "models" / "best", run, ignore=shutil.ignore_patterns("evaluation*", "scenarios*"))
     out = tmp_path / "table"
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "critical_table.py"), "--row", f"best={run}", "--episodes", "2",
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "critical_table.py"), "--row", f"best={run}", "--episodes", "2",
                            "--samples", "1", "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     families = pd.read_csv(out / "families.csv")
@@ -50,17 +50,17 @@ def test_an_ablation_manifest_trains_what_is_missing_then_tabulates(agent_yaml, 
     manifest = tmp_path / "round.yaml"
     manifest.write_text(f"runs: {tmp_path / 'runs'}\ntest_episodes: 2\nrows:\n"
                         f"  - label: smoke\n    config: {config.name}\n    seeds: [3]\n")
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "ablation.py"), "--manifest", str(manifest)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert (tmp_path / "runs" / "smoke_seed3" / "train_summary.json").exists()
     table = (tmp_path / "ablation_table.md").read_text()
     assert "| reference |" in table and "| smoke | 3 |" in table
-    again = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+    again = subprocess.run([sys.executable, str(SCRIPTS / "results" / "ablation.py"), "--manifest", str(manifest)],
                            capture_output=True, text=True, timeout=300)
     assert again.returncode == 0 and "training smoke" not in again.stdout  # finished runs are reused
     manifest.write_text("rows: []\n")
-    bad = subprocess.run([sys.executable, str(SCRIPTS / "ablation.py"), "--manifest", str(manifest)],
+    bad = subprocess.run([sys.executable, str(SCRIPTS / "results" / "ablation.py"), "--manifest", str(manifest)],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "non-empty list of rows" in bad.stderr and "Traceback" not in bad.stderr
 
@@ -78,7 +78,7 @@ def test_every_shipped_ablation_manifest_names_configs_that_load():
 def test_bench_recipe_times_each_stage(agent_yaml, tmp_path):
     config = agent_yaml(training={"validation": {"episodes": 2, "every_episodes": 3, "check_episodes": 1,
                                                  "workers": 2}})
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "bench_recipe.py"), "--config", str(config), "--seed", "3",
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "bench" / "bench_recipe.py"), "--config", str(config), "--seed", "3",
                            "--out", str(tmp_path / "run")], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "training" in proc.stdout and "model selection" in proc.stdout and "peak RSS" in proc.stdout
@@ -89,7 +89,7 @@ def test_network_table(tmp_path):
     import pandas as pd
 
     out = tmp_path / "networks"
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "network_table.py"), "--policy", "reference", "--network", "exit",
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "network_table.py"), "--policy", "reference", "--network", "exit",
                            "--episodes", "2", "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     table = pd.read_csv(out / "networks.csv")
@@ -98,7 +98,7 @@ def test_network_table(tmp_path):
 
 
 def test_the_confirmatory_bars_fail_a_driver_that_brakes(tmp_path):
-    """scripts/confirmatory_bars.py: a degenerate 'run' (the brake driver) fails the bars it can be judged on."""
+    """scripts/results/confirmatory_bars.py: a degenerate 'run' (the brake driver) fails the bars it can be judged on."""
     from highway_sumo.evaluation.evaluate import evaluate
     from highway_sumo.evaluation.scenarios import run_scenarios
 
@@ -108,7 +108,7 @@ def test_the_confirmatory_bars_fail_a_driver_that_brakes(tmp_path):
     _, samples = run_scenarios(["brake", "reference", "tuned_reference"], scenarios=["queue_end", "cut_in"],
                                samples=2, out_dir=tmp_path / "scenarios")
     # the brake driver stands in for training seed 7: its evaluation names the policy "brake"
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "confirmatory_bars.py"), "--run", f"7={folders['brake']}",
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "confirmatory_bars.py"), "--run", f"7={folders['brake']}",
                            "--baseline", f"reference={folders['reference']}",
                            "--baseline", f"tuned_reference={folders['tuned_reference']}",
                            "--samples", str(tmp_path / "scenarios" / "samples.csv"), "--seeds-expected", "1",

@@ -1,5 +1,5 @@
 # The reference model (IDM + MOBIL) with the ego's own parameters, tuned on the development seeds
-# by scripts/tune_reference.py (candidate 33 of 40, search seed 0; docs/results/tuned_reference/).
+# by scripts/results/tune_reference.py (candidate 33 of 40, search seed 0; docs/results/tuned_reference/).
 # Null keeps the traffic's value. Keys: reference_driver in src/highway_sumo/config/env.py.
 reference_driver:
   desired_speed_mps: 38.16

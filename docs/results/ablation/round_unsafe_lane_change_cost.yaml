@@ -1,5 +1,5 @@
 # The round "unsafe-lane-change cost and the closing-rate feature" of README.md (1000 training
-# episodes, the same 50 test seeds), as one manifest: python scripts/ablation.py --manifest THIS
+# episodes, the same 50 test seeds), as one manifest: python scripts/results/ablation.py --manifest THIS
 # trains every run that is missing (runs/ablation/NAME_seedS), then writes the table beside it
 # (--out to put it elsewhere). The row resumed to 2000 episodes is not in it (train --resume
 # --episodes 2000 on its seed-0 run, then --row).

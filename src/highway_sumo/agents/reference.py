@@ -4,7 +4,7 @@ checked against (always IDLE, always braking, crawling, uniformly random).
 
 The reference model is the ego driven by IDM + MOBIL with the traffic's parameters (paper Fig. 3);
 ``tuned_reference`` is the same model with the ego's own parameters, tuned on the development seeds as
-hard as the learner was (scripts/tune_reference.py, configs/policies/tuned_reference.yaml);
+hard as the learner was (scripts/results/tune_reference.py, configs/policies/tuned_reference.yaml);
 ``lookahead`` plans each decision by playing every meta-action ahead in SUMO (agents/lookahead.py).
 Its upper level lives in the simulation (sim/simulation.py, ``ego.driver: reference``) because IDM
 acts at every 20 Hz step, not once a second; through the environment it is then a policy whose

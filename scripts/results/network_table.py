@@ -1,6 +1,6 @@
 """Policies on the road networks (the merge, the merge from the ramp, the lane drop, the exit): one table.
 
-    python scripts/network_table.py --policy reference --policy models/best --episodes 50 \\
+    python scripts/results/network_table.py --policy reference --policy models/best --episodes 50 \\
         --out docs/results/networks
 
 Each policy drives each network's shipped config (``configs/env/NAME.yaml``) on the held-out test
@@ -17,9 +17,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from highway_sumo.analysis.tables import markdown
 from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.evaluation.statistics import t_interval, wilson_interval
-from highway_sumo.training.run_files import atomic_write_text
+from highway_sumo.files import atomic_write_text
 
 NETWORKS = ("merge", "merge_from_ramp", "lane_drop", "exit")
 
@@ -48,12 +49,6 @@ def row(policy: str, network: str, table: pd.DataFrame) -> dict:
             "normalised_return": mean(table["normalised_return"])}
 
 
-def markdown(table: pd.DataFrame) -> str:
-    lines = ["| " + " | ".join(table.columns) + " |", "|" + " --- |" * len(table.columns)]
-    lines += ["| " + " | ".join(str(v) for v in r) + " |" for r in table.itertuples(index=False)]
-    return "\n".join(lines) + "\n"
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--policy", action="append", required=True,
@@ -67,8 +62,8 @@ def main() -> None:
     table = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "networks.csv", table.to_csv(index=False))
-    atomic_write_text(args.out / "table.md", markdown(table))
-    print(markdown(table))
+    atomic_write_text(args.out / "table.md", markdown(table) + "\n")
+    print(markdown(table) + "\n")
 
 
 if __name__ == "__main__":

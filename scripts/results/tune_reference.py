@@ -1,7 +1,7 @@
 """Tune the reference model's own parameters (IDM + MOBIL for the ego, ``reference_driver``) as hard as the
 learner was tuned, on the same development seeds: the ``tuned_reference`` baseline.
 
-    python scripts/tune_reference.py --candidates 40 --out docs/results/tuned_reference --write-policy
+    python scripts/results/tune_reference.py --candidates 40 --out docs/results/tuned_reference --write-policy
 
 A random search, seeded, over the ego's IDM (v0, T, s0, a, b) and MOBIL (politeness, a_th, b_safe); the
 traffic keeps the paper's parameters. Candidate 0 is the untuned reference. Stage 1 runs every candidate
@@ -26,6 +26,7 @@ import pandas as pd
 import yaml
 from tqdm import tqdm
 
+from highway_sumo.analysis.tables import markdown
 from highway_sumo.config import PACKAGED_CONFIGS
 from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.files import atomic_write_text
@@ -97,13 +98,6 @@ def feasible(table: pd.DataFrame) -> pd.Series:
     return (table["collisions"] == 0) & (table[families] >= untuned).all(axis=1)
 
 
-def markdown(table: pd.DataFrame) -> str:
-    lines = ["| " + " | ".join(map(str, table.columns)) + " |", "|" + " --- |" * len(table.columns)]
-    lines += ["| " + " | ".join(f"{v:.2f}" if isinstance(v, float) else str(v) for v in row) + " |"
-              for row in table.itertuples(index=False)]
-    return "\n".join(lines)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--candidates", type=int, default=40)
@@ -137,16 +131,16 @@ def main() -> None:
     shown = full.copy()
     shown.insert(1, "winner", shown["candidate"] == winner)
     text = (f"# Tuning the reference: {args.candidates} candidates, search seed {args.seed}\n\n"
-            f"`python scripts/tune_reference.py --candidates {args.candidates} --seed {args.seed} "
+            f"`python scripts/results/tune_reference.py --candidates {args.candidates} --seed {args.seed} "
             f"--out {args.out}`\n\nStage 2 ({args.episodes} development seeds from 1e9, {args.samples} development "
-            f"samples a family):\n\n{markdown(shown)}\n\nThe winner, candidate {winner}: "
+            f"samples a family):\n\n{markdown(shown, '.2f')}\n\nThe winner, candidate {winner}: "
             f"`{yaml.safe_dump(candidates[winner], default_flow_style=True).strip()}`\n")
     atomic_write_text(out / "README.md", text)
     print(text)
     if args.write_policy:
         path = PACKAGED_CONFIGS / "policies" / "tuned_reference.yaml"
         header = ("# The reference model (IDM + MOBIL) with the ego's own parameters, tuned on the development seeds\n"
-                  f"# by scripts/tune_reference.py (candidate {winner} of {args.candidates}, search seed {args.seed}; "
+                  f"# by scripts/results/tune_reference.py (candidate {winner} of {args.candidates}, search seed {args.seed}; "
                   "docs/results/tuned_reference/).\n# Null keeps the traffic's value. Keys: reference_driver "
                   "in src/highway_sumo/config/env.py.\n")
         atomic_write_text(path, header + yaml.safe_dump({"reference_driver": candidates[winner]}, sort_keys=False))

@@ -2,7 +2,7 @@
 without ``traffic.safe_start``, and the per-lane rows) beside highway-env's highway-v0 configured like
 the paper (3 lanes, 30 cars, 20 Hz; ``pip install -e '.[bench]'``), on the same 50 seeds.
 
-    python scripts/start_braking.py [--seeds 50]
+    python scripts/bench/start_braking.py [--seeds 50]
 
 Each SUMO variant runs in its own process (libsumo: one simulation per process).
 """

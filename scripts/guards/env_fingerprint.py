@@ -1,10 +1,10 @@
 """Hashes of what the environment returns (observations, rewards, infos) over short random-action
 episodes on a range of configurations: run before and after a restructuring and diff the output
-(identical = the environment behaves the same). scripts/fingerprint.sh covers training, evaluation,
+(identical = the environment behaves the same). scripts/guards/fingerprint.sh covers training, evaluation,
 FCD and replay on the paper road; this covers the observation types, the reference driver, the
 safety options, the networks and the critical scenarios.
 
-    python scripts/env_fingerprint.py [--episodes 8] [--configs paper merge ...] > before.txt
+    python scripts/guards/env_fingerprint.py [--episodes 8] [--configs paper merge ...] > before.txt
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ Runs, in one process and one after the other on the same machine:
 and prints frames (or updates) per second and the ratios, plus an estimate of the paper
 protocol's wall time from the measured rate.
 
-    python scripts/bench_train.py [--config configs/agent/dqn.yaml] [--frames 3000] [--episodes 150] [--rounds 1]
+    python scripts/bench/bench_train.py [--config configs/agent/dqn.yaml] [--frames 3000] [--episodes 150] [--rounds 1]
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 # 10 paper episodes of a random policy, and the share of them that is SUMO's own step: valgrind's
 # callgrind counts 12 and 2 episodes, and the difference leaves out Python's and torch's start-up.
 # Takes ~3 minutes (both counts run at once).  Needs valgrind (Debian: apt install valgrind).
-#   PYTHON=.venv/bin/python scripts/bench_env_instructions.sh
+#   PYTHON=.venv/bin/python scripts/bench/bench_env_instructions.sh
 set -e
 PY=${PYTHON:-python}
 command -v valgrind > /dev/null || { echo "valgrind is not installed (apt install valgrind)"; exit 1; }

@@ -3,7 +3,7 @@ changes lane and presses SLOWER whenever the leader is close or closing in (the 
 it needs at the leader's current braking), on the development samples of a scenario, with the
 ddqn_critical speed grid down to 0 m/s.
 
-    python docs/results/critical_scenarios/development_safety_costs/braking_probe.py \\
+    python scripts/results/braking_probe.py \\
         [--scenario decelerating_leader] [--samples 20] [--policy-period 1.0]
 
 Reads the traffic through libsumo (it is a probe of the interface, not a driver: it knows the
@@ -18,8 +18,8 @@ import libsumo
 
 from highway_sumo.config import make_config
 from highway_sumo.env.actions import MetaAction
-from highway_sumo.rollout.samples import play_sample
 from highway_sumo.env.scenarios import load_scenario, sample
+from highway_sumo.rollout.samples import play_sample
 from highway_sumo.sim.network import EGO_ID
 
 GRID = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]  # ddqn_critical's

@@ -1,7 +1,7 @@
 """The critical-scenario headline table: trained runs (several training seeds a row) against the
 reference model, in the paper scenario (held-out test seeds) and in every critical scenario.
 
-    python scripts/critical_table.py --row "ddqn_critical=runs/ddqn_critical_seed0,runs/ddqn_critical_seed1" \\
+    python scripts/results/critical_table.py --row "ddqn_critical=runs/ddqn_critical_seed0,runs/ddqn_critical_seed1" \\
         --episodes 50 --samples 20 --out docs/results/critical_scenarios/development
 
 Development by default: the test seeds from 1e9 and the scenario samples from 0. ``--confirmatory``
@@ -24,12 +24,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.analysis.tables import markdown
+from highway_sumo.evaluation.evaluate import REFERENCE, evaluate
 from highway_sumo.evaluation.scenarios import run_scenarios
 from highway_sumo.evaluation.statistics import summarise, t_interval, wilson_interval
-from highway_sumo.training.run_files import atomic_write_text
+from highway_sumo.files import atomic_write_text
 
-REFERENCE = "reference"
 
 
 def paper_episodes(run: str, kind: str, episodes: int, confirmatory: bool, out: Path) -> pd.DataFrame:
@@ -44,12 +44,6 @@ def scenario_samples(run: str, kind: str, samples: int, confirmatory: bool, out:
     if not (folder / "samples.csv").exists():
         run_scenarios([run], samples=samples, out_dir=folder, confirmatory=confirmatory)
     return pd.read_csv(folder / "samples.csv")
-
-
-def markdown(table: pd.DataFrame) -> str:
-    lines = ["| " + " | ".join(table.columns) + " |", "|" + " --- |" * len(table.columns)]
-    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in table.itertuples(index=False)]
-    return "\n".join(lines)
 
 
 def interval(low: float, high: float) -> str:
@@ -117,7 +111,7 @@ def main() -> None:
     paper, families = pd.DataFrame(paper), pd.DataFrame(families)
     atomic_write_text(out / "paper.csv", paper.to_csv(index=False))
     atomic_write_text(out / "families.csv", families.to_csv(index=False))
-    text = (f"# Critical-scenario table ({kind})\n\n`python scripts/critical_table.py "
+    text = (f"# Critical-scenario table ({kind})\n\n`python scripts/results/critical_table.py "
             + " ".join(f'--row "{r}"' for r in args.row)
             + f" --episodes {args.episodes} --samples {args.samples}{' --confirmatory' if args.confirmatory else ''}"
             f" --out {args.out}`\n\n## Paper scenario\n\n{markdown(paper)}\n\n"

@@ -4,7 +4,7 @@ Records one long episode (the reference model, 73 vehicles for 700 s at 20 Hz: a
 rows) as XML, CSV and Parquet with SUMO's own writers, then times ``read_fcd`` on each and prints
 rows per second and the ratios.
 
-    python scripts/bench_fcd.py [--seconds 700] [--vehicles-per-lane 10] [--keep DIR]
+    python scripts/bench/bench_fcd.py [--seconds 700] [--vehicles-per-lane 10] [--keep DIR]
 """
 
 from __future__ import annotations

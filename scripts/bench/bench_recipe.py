@@ -6,7 +6,7 @@ train_summary.json (training; model selection: scoring the candidates and the ch
 validation seeds) and the peak resident memory of the run (the training process and its worker
 processes, as the kernel reports the largest of them). Run it alone on the machine.
 
-    python scripts/bench_recipe.py [--config ddqn_best] [--seed 5] [--episodes N] [--out runs/bench_recipe]
+    python scripts/bench/bench_recipe.py [--config ddqn_best] [--seed 5] [--episodes N] [--out runs/bench_recipe]
 """
 
 from __future__ import annotations

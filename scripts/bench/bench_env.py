@@ -14,7 +14,7 @@ Prints policy steps per second, for a random policy and for IDLE (long, fixed ep
 and the ratios. Targets: >= 150x highway-env and >= 0.9x the floor (issue 22). Runs 1-3 take turns
 episode by episode in one SUMO, so that a slow spell of a shared machine slows each of them alike.
 
-    python scripts/bench_env.py [--seconds 10] [--highway-env-seconds 20] [--policies random idle]
+    python scripts/bench/bench_env.py [--seconds 10] [--highway-env-seconds 20] [--policies random idle]
 """
 
 from __future__ import annotations

@@ -5,12 +5,12 @@ Each run is evaluated greedily into RUN/eval_paper (reused when there), then eve
 intervals of highway_sumo.evaluation.statistics (Wilson for collisions, hierarchical bootstrap
 over seeds and episodes otherwise) and the training wall time per seed.
 
-    python scripts/ablation.py --row "paper ddqn=runs/ddqn_seed0" \\
+    python scripts/results/ablation.py --row "paper ddqn=runs/ddqn_seed0" \\
         --row "ddqn_best=runs/ddqn_best_seed0,runs/ddqn_best_seed1" --out docs/results/ablation
 
 A round can instead be one manifest beside its table, so that every row can be rerun from nothing:
 
-    python scripts/ablation.py --manifest docs/results/ablation/round_unsafe_lane_change_cost.yaml
+    python scripts/results/ablation.py --manifest docs/results/ablation/round_unsafe_lane_change_cost.yaml
 
     runs: runs/ablation            # where the run folders go (RUNS/NAME_seedS)
     test_episodes: 50
@@ -37,7 +37,8 @@ import pandas as pd
 from highway_sumo.config import config_path, load_agent_config, load_yaml
 from highway_sumo.errors import ConfigError, HighwaySumoError
 from highway_sumo.evaluation.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
-from highway_sumo.training.run_files import RunFolder, atomic_write_text
+from highway_sumo.files import atomic_write_text
+from highway_sumo.training.run_files import RunFolder
 from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise
 from highway_sumo.training.train import train
 

@@ -1,8 +1,8 @@
 #!/bin/bash
 # Fingerprints of a short training run, its evaluation, the reference, an FCD and a log replay of it:
 # run before and after a restructuring and diff the output (identical = behaviour unchanged).
-#   PYTHON=.venv/bin/python scripts/fingerprint.sh /tmp/fp_before > before.txt   # then change the code, and
-#   PYTHON=.venv/bin/python scripts/fingerprint.sh /tmp/fp_after > after.txt; diff before.txt after.txt
+#   PYTHON=.venv/bin/python scripts/guards/fingerprint.sh /tmp/fp_before > before.txt   # then change the code, and
+#   PYTHON=.venv/bin/python scripts/guards/fingerprint.sh /tmp/fp_after > after.txt; diff before.txt after.txt
 # metrics.csv is compared without its wall-time column, FCD without its header (date, paths).
 set -e
 out=$1; rm -rf $out; mkdir -p $out

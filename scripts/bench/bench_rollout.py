@@ -4,8 +4,8 @@ side, and the speed-up.
 The two take turns round by round (a busy machine slows both alike) and their tables are compared:
 the same episodes (samples and verdicts) with any number of workers, or the script exits 1.
 
-    python scripts/bench_rollout.py [--policy reference] [--episodes 50] [--workers 2] [--rounds 1]
-    python scripts/bench_rollout.py --scenarios [--policy reference] [--samples 5] [--family cut_in ...]
+    python scripts/bench/bench_rollout.py [--policy reference] [--episodes 50] [--workers 2] [--rounds 1]
+    python scripts/bench/bench_rollout.py --scenarios [--policy reference] [--samples 5] [--family cut_in ...]
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ Each command runs in a fresh interpreter, so its imports count. With ``--against
 folder of another checkout, e.g. a ``git worktree`` of an older commit) the two take turns command
 by command, and the ratio is printed: a busy machine slows both alike.
 
-    python scripts/bench_cli.py [--rounds 2] [--against /tmp/old/src]
+    python scripts/bench/bench_cli.py [--rounds 2] [--against /tmp/old/src]
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ reset, or one descriptor, ends such a run. For each backend this resets one High
 own, and prints the resident memory and the open descriptors after every ``--every`` resets, and
 the growth per 1,000 resets after the first block (the first block warms caches and allocators).
 
-    python scripts/soak.py [--resets 3000] [--every 500] [--backends libsumo traci]
+    python scripts/bench/soak.py [--resets 3000] [--every 500] [--backends libsumo traci]
 
 Last measured (2-core AMD EPYC, 3,000 resets): libsumo +1.3 MiB per 1,000 resets, descriptors flat;
 traci flat.

@@ -2,7 +2,7 @@
 (what sim/simulation.py does) against variable subscriptions read with one
 ``getAllSubscriptionResults`` call, side by side on the paper scenario.
 
-    python scripts/bench_reads.py [--reads 5000]
+    python scripts/bench/bench_reads.py [--reads 5000]
 
 Both read lane index, lane position and speed of the 31 vehicles (a TrafficSnapshot's worth).
 """

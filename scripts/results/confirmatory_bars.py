@@ -3,7 +3,7 @@ its looks' tables: each run's and each baseline's random-traffic episodes.csv, a
 samples.csv. Prints the verdict table and, with ``--out``, copies the per-episode and per-sample CSVs
 there with it, so that every interval recomputes.
 
-    python scripts/confirmatory_bars.py --run 10=runs/confirm/looks/seed10/random ... \\
+    python scripts/results/confirmatory_bars.py --run 10=runs/confirm/looks/seed10/random ... \\
         --baseline reference=runs/confirm/looks/reference/random \\
         --baseline tuned_reference=runs/confirm/looks/tuned_reference/random \\
         --samples runs/confirm/looks/baselines_scenarios/samples.csv --samples runs/confirm/looks/scenarios_D/samples.csv \\
@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from highway_sumo.analysis.tables import markdown
 from highway_sumo.evaluation.statistics import t_interval, wilson_interval
 
 MAX_COLLISIONS = 3  # in the 500 episodes of five runs
@@ -113,15 +114,6 @@ def judge(runs: dict[str, pd.DataFrame], baselines: dict[str, pd.DataFrame], sam
     return pd.DataFrame(rows), pd.DataFrame(seeds)
 
 
-def markdown(table: pd.DataFrame) -> str:
-    def cell(x) -> str:
-        return f"{x:.2f}" if isinstance(x, float) else str(x)
-
-    lines = ["| " + " | ".join(map(str, table.columns)) + " |", "|" + " --- |" * len(table.columns)]
-    lines += ["| " + " | ".join(cell(x) for x in row) + " |" for row in table.itertuples(index=False)]
-    return "\n".join(lines)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--run", action="append", required=True, metavar="SEED=EVAL_DIR")
@@ -143,8 +135,8 @@ def main() -> None:
             raise SystemExit(f"--run {seed}: no samples of {run_policies[seed]} (its evaluation.json's run) in "
                              f"--samples, which hold {sorted(set(samples['policy']))}")
     bars, per_seed = judge(runs, baselines, samples, run_policies, args.seeds_expected)
-    text = (markdown(bars) + "\n\nPer seed (family columns: pass rate on the 20 samples):\n\n"
-            + markdown(per_seed) + "\n")
+    text = (markdown(bars, ".2f") + "\n\nPer seed (family columns: pass rate on the 20 samples):\n\n"
+            + markdown(per_seed, ".2f") + "\n")
     print(text)
     if args.out:
         out = Path(args.out)

@@ -1,7 +1,7 @@
 """The frontier page of the paper scenario: every driver as a point of progress against safety, with its
 intervals, in one picture and one table (docs/results/frontier/).
 
-    python scripts/frontier_page.py --scorecard runs/frontier/models_best --scorecard runs/frontier/best_safe \\
+    python scripts/results/frontier_page.py --scorecard runs/frontier/models_best --scorecard runs/frontier/best_safe \\
         --label "runs/best_safe=models/best, safer lower level" \\
         --evaluated "ddqn_rss=runs/driver_dev/rss_nohw_seed0/evaluation,runs/driver_dev/scenarios/samples.csv,POLICY" \\
         --out docs/results/frontier
@@ -25,7 +25,7 @@ from highway_sumo.evaluation.scorecard import family_rows, random_traffic_row
 from highway_sumo.evaluation.statistics import wilson_interval
 from highway_sumo.files import atomic_write_text
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CRITICAL_ROWS = REPO / "docs" / "results" / "critical_scenarios"
 NUMBER = r"(-?[0-9.]+)"
 

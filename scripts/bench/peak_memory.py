@@ -1,6 +1,6 @@
 """Peak memory of a command and every process it starts (training workers, experiment jobs).
 
-    python scripts/peak_memory.py -- highway-sumo experiment best --jobs 3
+    python scripts/bench/peak_memory.py -- highway-sumo experiment best --jobs 3
 
 Samples /proc every ``--every`` seconds while the command runs and prints the peak of the whole
 process tree's resident memory, both as the sum of each process's RSS (shared pages, such as
