@@ -44,11 +44,11 @@ def test_missing_libsumo_is_a_clear_error(monkeypatch):
 def test_missing_sumo_binary_is_a_clear_error(monkeypatch, tmp_path):
     import sumo
 
-    from highway_sumo.sim import network
+    from highway_sumo.sim import sumo_files
 
     monkeypatch.setattr(sumo, "SUMO_HOME", str(tmp_path))
     with pytest.raises(SumoError, match="netconvert.*missing"):
-        network.sumo_binary("netconvert")
+        sumo_files.sumo_binary("netconvert")
 
 
 def test_replay_of_a_truncated_fcd_is_one_line_error(tmp_path):

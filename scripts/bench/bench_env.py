@@ -26,7 +26,7 @@ import numpy as np
 
 from highway_sumo.config import load_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
-from highway_sumo.sim.network import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
+from highway_sumo.sim.sumo_files import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
 from highway_sumo.sim.session import sumo_arguments
 from highway_sumo.sim.traffic import EgoStart, plan_traffic
 

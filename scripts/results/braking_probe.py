@@ -20,7 +20,7 @@ from highway_sumo.config import make_config
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.scenarios import load_scenario, sample
 from highway_sumo.rollout.samples import play_sample
-from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.sumo_files import EGO_ID
 
 GRID = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]  # ddqn_critical's
 

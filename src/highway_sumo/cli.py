@@ -20,7 +20,7 @@ from highway_sumo.interrupts import Terminated, handled_signals
 
 def _cmd_build_net(args: argparse.Namespace) -> None:
     from highway_sumo.config import load_config
-    from highway_sumo.sim.network import write_committed_files
+    from highway_sumo.sim.sumo_files import write_committed_files
 
     config = load_config(args.config)
     for path in write_committed_files(config, Path(args.out)):
@@ -28,7 +28,7 @@ def _cmd_build_net(args: argparse.Namespace) -> None:
 
 
 def _cmd_episode(args: argparse.Namespace) -> None:
-    from highway_sumo.evaluation.episode import run_episodes
+    from highway_sumo.evaluation.fixed_episodes import run_episodes
     from highway_sumo.files import atomic_write_text, ensure_writable
 
     if args.json:  # a folder that cannot take the file: now, not after the episodes

@@ -4,7 +4,7 @@ import pytest
 
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.sim.fcd import read_fcd
-from highway_sumo.sim.network import strip_generated_header
+from highway_sumo.sim.sumo_files import strip_generated_header
 
 
 def _drive(make_env, fcd, actions, seed, **overrides):

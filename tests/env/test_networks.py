@@ -13,7 +13,7 @@ from highway_sumo.config import load_config
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.render import CAR, EGO, GRASS, PART_ROAD, ROAD
 from highway_sumo.sim.fcd import _TABLE_NAMES, FcdError, read_fcd
-from highway_sumo.sim.network import sumo_binary
+from highway_sumo.sim.sumo_files import sumo_binary
 
 SHORT = {"simulation": {"episode_s": 30.0}, "traffic": {"warmup_s": 20.0}}
 

@@ -3,7 +3,7 @@
 import sumolib
 
 from highway_sumo.config import EnvConfig, make_config
-from highway_sumo.sim.network import (
+from highway_sumo.sim.sumo_files import (
     REPO_NET_DIR, build_network, gui_config, network_sources, routes_xml, scenario_files, strip_generated_header,
 )
 

@@ -18,8 +18,8 @@ import numpy as np
 import pandas as pd
 
 from highway_sumo.sim.fcd import FcdError, read_fcd
-from highway_sumo.sim.network import EGO_ID
-from highway_sumo.sim.network_road import NetworkRoad
+from highway_sumo.sim.sumo_files import EGO_ID
+from highway_sumo.sim.road.network import NetworkRoad
 
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
 
@@ -62,7 +62,7 @@ def first_overlap(fcd: pd.DataFrame, footprint: Footprint) -> tuple[float, str] 
 
 
 def on_road(fcd: pd.DataFrame, fcd_path: Path, net: Path | None = None) -> tuple[pd.DataFrame, NetworkRoad | None]:
-    """An FCD of a network in the road's coordinates (sim/network_road.py): ``pos`` the distance along the
+    """An FCD of a network in the road's coordinates (sim/road/network.py): ``pos`` the distance along the
     ego's route and ``lane_index`` the road lane, so that the metrics and pictures read it as they read the
     straight road's (whose FCD is returned as it is, with None). The net is ``net``, else the one SUMO
     names in an XML FCD's header (a CSV or Parquet FCD has none); the ego's route, the edges it drove.

@@ -21,7 +21,7 @@ from highway_sumo.errors import ConfigError
 
 class RoadConfig(Section):
     """The road: the paper's straight highway of one edge (``network: straight``), a built-in network
-    made with netconvert (``merge``, ``lane_drop``, ``exit``: sim/road_networks.py) or a SUMO network of
+    made with netconvert (``merge``, ``lane_drop``, ``exit``: sim/road/built_in_nets.py) or a SUMO network of
     your own (``file``: ``net_file`` and ``ego_route``). SUMO lane 0 is the rightmost."""
 
     network: Literal["straight", "merge", "lane_drop", "exit", "file"] = Field(
@@ -110,7 +110,7 @@ class VehicleConfig(Section):
 
 
 class IdmConfig(Section):
-    """IDM, eq. (1)-(2). Mapped onto SUMO's carFollowModel="IDM" attributes (see sim/network.py).
+    """IDM, eq. (1)-(2). Mapped onto SUMO's carFollowModel="IDM" attributes (see sim/sumo_files.py).
 
     SUMO's ``minGap`` is a bumper-to-bumper distance. The paper's d0 = 10 m comes from highway-env,
     where DISTANCE_WANTED = 10 m is measured centre to centre of 5 m cars, i.e. 5 m bumper to bumper;
@@ -544,7 +544,7 @@ class ObservationConfig(Section):
 
 
 class ActionConfig(Section):
-    """How the agent drives the ego (env/action_types.py): highway-env's DiscreteMetaAction (meta, the
+    """How the agent drives the ego (env/highway_env_actions.py): highway-env's DiscreteMetaAction (meta, the
     paper's), ContinuousAction or DiscreteAction."""
 
     type: Literal["meta", "continuous", "discrete"] = Field(

@@ -1,6 +1,6 @@
 """The five meta-actions and the upper level that turns one into a target lane and speed.
 
-Lanes are road lanes (sim/road_frame.py), counted as SUMO counts them: 0 is the rightmost, so
+Lanes are road lanes (sim/road/frame.py), counted as SUMO counts them: 0 is the rightmost, so
 LANE_LEFT raises the index. FASTER and
 SLOWER step along the target-speed grid. An action that cannot do anything (a lane change off the
 road or during a lane change, FASTER at the top of the grid, SLOWER at its bottom, and with

@@ -26,13 +26,13 @@ import numpy as np
 from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.sim.road_frame import StraightRoad, lanes_present
+from highway_sumo.sim.road.frame import StraightRoad, lanes_present
 from highway_sumo.sim.simulation import VehicleTable
 
 
 class OccupancyGridObserver:
     def __init__(self, config: EnvConfig, road=None):
-        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's)."""
+        """``road``: the simulation's road frame (sim/road/frame.py; default the straight road's)."""
         self.config = config
         self.road = road or StraightRoad(config)
         obs = config.observation
@@ -80,7 +80,7 @@ class TimeToCollisionObserver:
     LANES = 3  # left, own, right
 
     def __init__(self, config: EnvConfig, road=None):
-        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's)."""
+        """``road``: the simulation's road frame (sim/road/frame.py; default the straight road's)."""
         self.config = config
         self.lanes = (road or StraightRoad(config)).lanes
         self.period = config.simulation.policy_period_s

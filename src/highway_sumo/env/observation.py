@@ -31,7 +31,7 @@ from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
-from highway_sumo.sim.road_frame import StraightRoad
+from highway_sumo.sim.road.frame import StraightRoad
 from highway_sumo.sim.simulation import VehicleTable
 
 
@@ -42,7 +42,7 @@ _SLOT_OF = {(1, True): 0, (1, False): 1, (0, True): 2, (0, False): 3, (-1, True)
 
 class Observer:
     def __init__(self, config: EnvConfig, road=None):
-        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's), whose
+        """``road``: the simulation's road frame (sim/road/frame.py; default the straight road's), whose
         lanes ``y`` spans."""
         self.config = config
         obs = config.observation

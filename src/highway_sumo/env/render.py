@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.sim.road_frame import StraightRoad, lanes_present
+from highway_sumo.sim.road.frame import StraightRoad, lanes_present
 from highway_sumo.sim.simulation import VehicleTable
 
 WIDTH_PX, HEIGHT_PX = 600, 150  # highway-env's default screen
@@ -26,7 +26,7 @@ CAR, EGO = (50, 200, 80), (255, 128, 0)
 
 class FrameRenderer:
     def __init__(self, config: EnvConfig, road=None):
-        """``road``: the simulation's road frame (sim/road_frame.py; default the straight road's): a lane is
+        """``road``: the simulation's road frame (sim/road/frame.py; default the straight road's): a lane is
         drawn where it exists, so a ramp's lane appears beside the road and an ending lane ends."""
         self.road = road or StraightRoad(config)
         self.lanes, self.lane_width = self.road.lanes, config.road.lane_width_m

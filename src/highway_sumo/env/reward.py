@@ -71,7 +71,7 @@ def needs_safety_measures(config: EnvConfig) -> bool:
 
 class Reward:
     def __init__(self, config: EnvConfig, lanes: int | None = None):
-        """``lanes``: the road's lanes in all (sim/road_frame.py; default ``road.lanes``), at least as many as
+        """``lanes``: the road's lanes in all (sim/road/frame.py; default ``road.lanes``), at least as many as
         any edge has: on a network the lane term counts lanes from the rightmost lane of the ego's edge
         that leads on, and the worst step, which the normalisation needs, is on the farthest lane."""
         self.weights = config.reward

@@ -19,7 +19,7 @@ import numpy as np
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.fcd import read_fcd
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
-from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.view import SimulationView

@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.idm import Idm
-from highway_sumo.sim.network import EGO_ID
+from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 
 

@@ -21,7 +21,7 @@ from sumolib.miscutils import getFreeSocketPort
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
-from highway_sumo.sim.network import ScenarioFiles
+from highway_sumo.sim.sumo_files import ScenarioFiles
 
 _active_session: "SumoSession | None" = None
 

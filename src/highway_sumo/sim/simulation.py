@@ -25,11 +25,11 @@ from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.fcd import looks_whole
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
-from highway_sumo.sim.network import (
+from highway_sumo.sim.sumo_files import (
     EGO_ID, EGO_ROUTE_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, ego_route, scenario_files,
 )
-from highway_sumo.sim.network_road import NetworkRoad
-from highway_sumo.sim.road_frame import StraightRoad, VehicleReads
+from highway_sumo.sim.road.network import NetworkRoad
+from highway_sumo.sim.road.frame import StraightRoad, VehicleReads
 from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments

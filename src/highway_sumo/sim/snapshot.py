@@ -1,7 +1,7 @@
 """A read of every vehicle's lane, position and speed at one instant, with leader/follower lookup.
 
 "Position" is the front bumper's distance along the road: along the straight road's one edge, or
-along the ego's route on a network (sim/network_road.py lines the lanes up across edges), so a gap is
+along the ego's route on a network (sim/road/network.py lines the lanes up across edges), so a gap is
 ``leader.position - vehicle_length - follower.position`` on either. A vehicle in the middle of a lane change
 is listed in both its lanes, so nobody plans to move into the space it is sweeping.
 """

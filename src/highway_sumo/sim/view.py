@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 from highway_sumo.sim.ego import LaneChange
-from highway_sumo.sim.road_frame import Road
+from highway_sumo.sim.road.frame import Road
 from highway_sumo.sim.snapshot import TrafficSnapshot
 
 
@@ -22,7 +22,7 @@ class SimulationView(Protocol):
     target_lane: int  # the ego's, as the upper level set it
     target_speed: float
     target_accel: float | None  # an acceleration action's, which replaces the speed control; None: none
-    road: Road  # the road's coordinates (sim/road_frame.py): the straight road or a network's
+    road: Road  # the road's coordinates (sim/road/frame.py): the straight road or a network's
 
     @property
     def traci(self) -> Any:

@@ -5,7 +5,7 @@ works in these coordinates: a *position* is the front bumper's distance along th
 *road lane* counts the road's lanes from the rightmost. :class:`Road` is what every road offers, so
 that no caller asks which road it has. :class:`StraightRoad` is the one-edge highway, where both are
 SUMO's own lane position and lane index, and no lane ever ends. The road of a network
-(sim/network_road.py) maps every lane of the net onto them.
+(sim/road/network.py) maps every lane of the net onto them.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The road of a SUMO network in the road's own coordinates (see sim/road_frame.py).
+"""The road of a SUMO network in the road's own coordinates (see sim/road/frame.py).
 
 A network's edges carry their own lane numbers and lane positions; the agent, MOBIL and the
 observation need one road. The ego's route defines it: a *position* is the distance along the
@@ -26,7 +26,7 @@ from pathlib import Path
 import sumolib
 
 from highway_sumo.errors import ConfigError
-from highway_sumo.sim.road_frame import VehicleReads
+from highway_sumo.sim.road.frame import VehicleReads
 from highway_sumo.sim.session import FastCalls
 
 MAX_PLACED_M = 3000.0  # edges farther than this before or beyond the route are not on the road
@@ -44,7 +44,7 @@ MIN_ROUTE_M = 100.0  # a route shorter than this cannot hold an episode
 
 
 class NetworkRoad:
-    """A SUMO network's road along the ego's route (a sim/road_frame.py ``Road``)."""
+    """A SUMO network's road along the ego's route (a sim/road/frame.py ``Road``)."""
 
     def __init__(self, net_file: Path, ego_route: tuple[str, ...], lane_width: float | None = None,
                  destination_m: float | None = None):

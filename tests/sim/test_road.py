@@ -6,8 +6,8 @@ import pytest
 
 from highway_sumo.config import make_config
 from highway_sumo.errors import ConfigError
-from highway_sumo.sim.network import scenario_files
-from highway_sumo.sim.network_road import NetworkRoad
+from highway_sumo.sim.sumo_files import scenario_files
+from highway_sumo.sim.road.network import NetworkRoad
 
 FLOWS = {"merge": [{"route": ["main_in", "merge", "main_out"], "vehicles_per_hour": 1000}],
          "lane_drop": [{"route": ["before", "after"], "vehicles_per_hour": 1000}],
@@ -68,8 +68,8 @@ def test_network_config_errors_name_the_key(tmp_path):
 
 @pytest.mark.parametrize("network", ["straight", "merge"])
 def test_every_road_offers_the_road_protocol(network):
-    """Callers never ask which road they have (sim/road_frame.py's ``Road``): each offers all of it."""
-    from highway_sumo.sim.road_frame import Road, StraightRoad
+    """Callers never ask which road they have (sim/road/frame.py's ``Road``): each offers all of it."""
+    from highway_sumo.sim.road.frame import Road, StraightRoad
 
     if network == "straight":
         road = StraightRoad(make_config())

@@ -24,7 +24,7 @@ import sumolib
 from highway_sumo.config import EnvConfig, RoadConfig
 from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.files import atomic_write_text, ensure_writable
-from highway_sumo.sim import road_networks
+from highway_sumo.sim.road import built_in_nets
 
 EDGE_ID = "highway"
 ROUTE_ID = "highway_route"
@@ -59,7 +59,7 @@ def sumo_binary(name: str) -> Path:
 def network_sources(road: RoadConfig) -> dict[str, str]:
     """The plain-XML sources of the road (the straight highway, or a built-in network), by file name."""
     if road.network != "straight":
-        return road_networks.network_sources(road, NET_BASENAME)
+        return built_in_nets.built_in_sources(road, NET_BASENAME)
     nodes = (
         "<nodes>\n"
         '    <node id="start" x="0.00" y="0.00"/>\n'
@@ -72,7 +72,7 @@ def network_sources(road: RoadConfig) -> dict[str, str]:
         f'speed="{road.speed_limit_mps:.2f}" width="{road.lane_width_m:.2f}"/>\n'
         "</edges>\n"
     )
-    netccfg = road_networks.netconvert_config(NET_BASENAME)
+    netccfg = built_in_nets.netconvert_config(NET_BASENAME)
     return {
         f"{NET_BASENAME}.nod.xml": nodes,
         f"{NET_BASENAME}.edg.xml": edges,
@@ -82,7 +82,7 @@ def network_sources(road: RoadConfig) -> dict[str, str]:
 
 def ego_route(road: RoadConfig) -> tuple[str, ...]:
     """The ego's route on a network: ``road.ego_route``, or the built-in network's main route."""
-    return road.ego_route or road_networks.main_route(road.network)
+    return road.ego_route or built_in_nets.main_route(road.network)
 
 
 def routes_xml(config: EnvConfig) -> str:

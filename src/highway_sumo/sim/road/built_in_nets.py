@@ -82,7 +82,7 @@ def netconvert_config(basename: str, inputs: tuple[str, ...] = (), processing: t
     )
 
 
-def network_sources(road: RoadConfig, basename: str) -> dict[str, str]:
+def built_in_sources(road: RoadConfig, basename: str) -> dict[str, str]:
     """The nodes, edges, connections and netconvert configuration of ``road.network``, by file name."""
     n, w, length, at = road.lanes, road.lane_width_m, road.length_m, road.junction_at_m
     ramp_y = -n * w  # the ramp's line: its lane's centre lines up with the extra lane's
