@@ -89,12 +89,12 @@ def test_counts_and_switches_take_no_look_alikes(section, key, value):
 
 
 def test_scenario_of_leaves_out_what_only_the_agent_has():
-    from highway_sumo.config import scenario_of
+    from highway_sumo.config import road_and_traffic_of
 
     agent_side = make_config(observation={"layout": "lanes"}, ego={"target_speeds_mps": [20, 30]},
                              reward={"headway_weight": 0.5})
-    assert scenario_of(agent_side) == scenario_of(EnvConfig())
-    assert scenario_of(make_config(traffic={"density": 2.0})) != scenario_of(EnvConfig())
+    assert road_and_traffic_of(agent_side) == road_and_traffic_of(EnvConfig())
+    assert road_and_traffic_of(make_config(traffic={"density": 2.0})) != road_and_traffic_of(EnvConfig())
 
 
 def test_a_user_yaml_anywhere_names_shipped_configs(tmp_path):

@@ -210,11 +210,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
     p.add_argument("--fcd", default=None, help="write FCD per episode into this folder")
     p.add_argument("--out", default=None, help="output folder (default: RUN/evaluation; with --config or --set "
-                   "RUN/evaluation_SCENARIO, so that another scenario never replaces its tables)")
-    p.add_argument("--config", default=None, help="env YAML: the scenario (default: the run's own, or the paper's "
-                   "for the reference); a run keeps its observation and speed grid")
+                   "RUN/evaluation_CONFIG, so that another road or traffic never replaces its tables)")
+    p.add_argument("--config", default=None, help="env YAML: the road and traffic (default: the run's own, or "
+                   "the paper's for the reference); a run keeps its observation and speed grid")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override an env key of the scenario, e.g. --set traffic.density=1.5 (repeatable)")
+                   help="override an env key, e.g. --set traffic.density=1.5 (repeatable)")
     p.add_argument("--model", default=None, help="the run's network file (default model.pt; model_last.pt: the "
                    "last network of a run whose model.pt was selected on validation seeds)")
     p.add_argument("--confirmatory", action="store_true", help="evaluate on the confirmatory seeds (1.25e9 + k), "
@@ -303,7 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_experiment)
 
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
-    p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
+    p.add_argument("--config", default=None, help="env YAML (default: the paper's road and traffic)")
     p.add_argument("--policy", default="reference", choices=["reference", "tuned_reference", "competent", "random", "idle", "brake",
                                                             "crawl"])
     p.add_argument("--episodes", type=int, default=1)
@@ -313,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_episode)
 
     p = sub.add_parser("build-net", help="regenerate sumo_net/ (sources, net, vehicle types) with netconvert")
-    p.add_argument("--config", default=None, help="env YAML (default: the paper scenario)")
+    p.add_argument("--config", default=None, help="env YAML (default: the paper's road and traffic)")
     p.add_argument("--out", default="sumo_net")
     p.set_defaults(func=_cmd_build_net)
     return parser

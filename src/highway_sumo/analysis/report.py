@@ -15,7 +15,7 @@ from highway_sumo.analysis.claims import (
 from highway_sumo.analysis.study_figures import (
     SCENARIO_TITLES, curve_figure, fig7, fig8, fig10, fig11, replay_figures,
 )
-from highway_sumo.evaluation.evaluate import SCENARIOS, SUMMARY_METRICS
+from highway_sumo.evaluation.evaluate import TEST_SETS, SUMMARY_METRICS
 from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise
 from highway_sumo.files import atomic_write_text
 from highway_sumo.machine import machine_description
@@ -33,7 +33,7 @@ def _test_tables(plan) -> pd.DataFrame:
     """Per scenario and method: pooled means with the intervals of evaluation/statistics.py and the
     per-seed means (the reference drives once, on the same test seeds)."""
     rows = []
-    for scenario in SCENARIOS:
+    for scenario in TEST_SETS:
         folders = {"reference": [plan.eval_dir("reference", None, scenario)]}
         folders.update({m: [plan.eval_dir(m, s, scenario) for s in plan.seeds] for m in plan.methods})
         for method, dirs in folders.items():
@@ -121,7 +121,7 @@ def _report_text(plan, results, table_i, stops, curves, replays) -> str:
         "is compared on collision-free episodes only. The last column gives the mean progress of each training seed.",
         "",
     ]
-    for sc in SCENARIOS:
+    for sc in TEST_SETS:
         lines += [f"## Test results: {SCENARIO_TITLES[sc]}", "",
                   f"| method | progress in {episode_s:g} s (m) | collision rate | normalised return | speed, collision-free "
                   "episodes (m/s) | mean speed, all episodes (m/s) | progress per seed (m) |",

@@ -20,7 +20,7 @@ from highway_sumo.analysis.episode_figures import save_figure  # noqa: E402
 from highway_sumo.analysis.replay import replay  # noqa: E402
 from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.reward import Reward  # noqa: E402
-from highway_sumo.evaluation.evaluate import SCENARIOS  # noqa: E402
+from highway_sumo.evaluation.evaluate import TEST_SETS  # noqa: E402
 
 ROLLING = 50
 SCENARIO_TITLES = {"paper": "paper scenario, held-out seeds (section IV.C)",
@@ -155,7 +155,7 @@ def fig11(results: pd.DataFrame, path: Path) -> Path:
     methods = list(dict.fromkeys(table["method"]))
     fig, ax = plt.subplots(figsize=(7, 3.8))
     width = 0.38
-    for k, scenario in enumerate(SCENARIOS):
+    for k, scenario in enumerate(TEST_SETS):
         t = table[table["scenario"] == scenario].set_index("method").loc[methods]
         x = np.arange(len(methods)) + (k - 0.5) * width
         ax.bar(x, t["mean"], width, yerr=[t["mean"] - t["ci95_low"], t["ci95_high"] - t["mean"]],

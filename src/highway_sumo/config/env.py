@@ -789,7 +789,7 @@ def config_value(config: EnvConfig, dotted: str) -> Any:
     return parent[leaf]
 
 
-def scenario_of(config: EnvConfig) -> dict[str, Any]:
+def road_and_traffic_of(config: EnvConfig) -> dict[str, Any]:
     """The env config less the agent's and the runtime's keys: what two policies must share to be compared."""
     data = config.model_dump(mode="json")
     for dotted in (*AGENT_VIEW_KEYS, *TRAINING_ONLY_KEYS, *RUNTIME_KEYS):

@@ -31,9 +31,9 @@ from tqdm import tqdm
 
 from highway_sumo import interrupts
 from highway_sumo.config import (
-    AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, scenario_of,
+    AGENT_VIEW_KEYS, TRAINING_ONLY_KEYS, AgentConfig, EnvConfig, ExperimentConfig, make_config, road_and_traffic_of,
 )
-from highway_sumo.evaluation.evaluate import SCENARIOS
+from highway_sumo.evaluation.evaluate import TEST_SETS
 from highway_sumo.files import atomic_write_text
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
@@ -162,7 +162,7 @@ class StudyPlan:
         self.test_episodes = q.test_episodes if self.quick else self.experiment.test_episodes
         envs = {name: self._quick(env) for name, (_, env) in self.methods.items()}
         first = next(iter(envs.values()))
-        differ = [name for name, env in envs.items() if scenario_of(env) != scenario_of(first)]
+        differ = [name for name, env in envs.items() if road_and_traffic_of(env) != road_and_traffic_of(first)]
         if differ:
             raise ValueError(f"method {differ[0]} drives in another scenario than {next(iter(envs))}: the methods of "
                              f"an experiment may differ in {', '.join(AGENT_VIEW_KEYS + TRAINING_ONLY_KEYS)} only")
@@ -224,13 +224,13 @@ def run_experiment(experiment: ExperimentConfig, methods: dict[str, tuple[AgentC
         calls += [(reference_curve_job, (env_data, s, reference_episodes, str(plan.out / "reference" / f"curve_seed{s}.csv")))
                   for s in plan.seeds]
         calls += [(evaluate_job, ("reference", str(plan.eval_dir("reference", None, sc)), plan.test_episodes, env_data,
-                                  plan.overrides(sc))) for sc in SCENARIOS]
+                                  plan.overrides(sc))) for sc in TEST_SETS]
         for line in runner.run(calls, "1/3 train and reference"):
             log(line)
         # 2. greedy evaluations of every run, in both scenarios
         calls = [(evaluate_job, (str(plan.run_dir(m, s)), str(plan.eval_dir(m, s, sc)), plan.test_episodes, None,
                                  plan.overrides(sc)))
-                 for m in plan.methods for s in plan.seeds for sc in SCENARIOS]
+                 for m in plan.methods for s in plan.seeds for sc in TEST_SETS]
         for line in runner.run(calls, "2/3 evaluate"):
             log(line)
         # 3. FCD of the episodes of Fig. 12 (long car following) and Fig. 13 (a collision)
