@@ -43,7 +43,7 @@ log = logging.getLogger(__name__)
 SUMMARY_METRICS = SUMMARISED  # the episode metrics of env/metrics.py that summary.csv gives with intervals
 REFERENCE = "reference"  # the reference model's name, as a policy and in a study's tables
 # The test scenarios of a study: the paper's, on held-out seeds, and the denser, slower one beyond it.
-TEST_SETS = ("paper", "adaptability")  # a study's test sets: its own road and traffic, and the adaptability one (Fig. 13)
+TEST_SETS = ("paper", "adaptability")  # a study's test sets: its own road and traffic, and Fig. 13's
 
 
 def _agent_view(config: EnvConfig) -> tuple:
