@@ -10,7 +10,6 @@ sim/traffic_source.py) and the ego driver (agent or reference, sim/ego_driver.py
 from __future__ import annotations
 
 import math
-import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from itertools import repeat
@@ -22,7 +21,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
 from highway_sumo.sim.ego_driver import make_ego_driver
-from highway_sumo.sim.fcd import looks_whole
+from highway_sumo.sim.episode_files import EpisodeFiles
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.sumo_files import (
@@ -129,7 +128,7 @@ class HighwaySimulation:
         (training's reward.forced_braking_weight): only the braking forced on others, read only in the
         window after an ego lane change."""
         self.config = config
-        self.fcd_output = fcd_output
+        self.episode_files = EpisodeFiles(fcd_output, config.sumo.ssm_output)
         self.files = scenario_files(config)
         # positions and lanes in the road's own coordinates
         road = config.road
@@ -149,7 +148,6 @@ class HighwaySimulation:
         self.episode = 0
         self._calls = FastCalls()
         self._sharing_reads = False  # inside one_read_per_instant()
-        self._fcd_partial: tuple[Path, Path] | None = None  # SUMO's file of this episode, and its name when whole
         self._reset_state()
 
     @property
@@ -175,29 +173,6 @@ class HighwaySimulation:
             self.safety.reset()
 
     # ----------------------------------------------------------------------------- reset
-    def fcd_path(self, seed: int | None) -> Path | None:
-        """``fcd_output`` may hold ``{episode}`` (1, 2, ...) and ``{seed}`` (the reset seed, or "none");
-        without them each episode overwrites the file."""
-        return self._episode_path(self.fcd_output, seed)
-
-    def _episode_path(self, template: str | Path | None, seed: int | None) -> Path | None:
-        if template is None:
-            return None
-        return Path(str(template).format(episode=self.episode, seed="none" if seed is None else seed))
-
-    def _finish_fcd(self, files: tuple[Path, Path] | None) -> None:
-        """SUMO has closed an episode's FCD ``files`` (partial, final) at a new load or at close: give it
-        its name if whole. SUMO writes into a hidden partial file, so a kill or a full disk never leaves a
-        cut file under the name a reader trusts; a cut one is removed and named in the error."""
-        if files is None:
-            return
-        partial, final = files
-        if looks_whole(partial):
-            os.replace(partial, final)
-            return
-        partial.unlink(missing_ok=True)
-        raise SumoError(f"the FCD file {final} could not be written whole (a full disk?); it was removed")
-
     def reset(self, rng: np.random.Generator, seed: int | None = None) -> None:
         """A new episode drawn from ``rng``; ``seed`` (the env's reset seed) only names the FCD file."""
         with sumo_errors_named("starting the episode"):
@@ -207,12 +182,9 @@ class HighwaySimulation:
         cfg = self.config
         sumo_seed = int(rng.integers(2**31 - 1))
         self.episode += 1
-        final = self.fcd_path(seed)
-        partial = None if final is None else final.with_name(f".{final.stem}.partial{final.suffix}")
-        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, partial,
-                                         self._episode_path(cfg.sumo.ssm_output, seed)))
-        before, self._fcd_partial = self._fcd_partial, (None if final is None else (partial, final))
-        self._finish_fcd(before)  # the load closed the episode before's
+        fcd, ssm = self.episode_files.begin(self.episode, seed)
+        self.session.load(sumo_arguments(cfg, self.files, sumo_seed, fcd, ssm))
+        self.episode_files.loaded()  # the load closed the episode before's FCD
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
@@ -506,5 +478,4 @@ class HighwaySimulation:
 
     def close(self) -> None:
         self.session.close()
-        files, self._fcd_partial = self._fcd_partial, None
-        self._finish_fcd(files)
+        self.episode_files.close()
