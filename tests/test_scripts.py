@@ -118,3 +118,24 @@ def test_the_confirmatory_bars_fail_a_driver_that_brakes(tmp_path):
             if line.startswith("| ") and line.split("|")[1].strip()[:1].isdigit()}
     assert bars["2. families"] == "fails" and bars["5. spread"] == "fails"
     assert (tmp_path / "bars" / "seed7" / "episodes.csv").exists() and (tmp_path / "bars" / "samples.csv").exists()
+
+
+def test_how_close_holds_degenerate_and_reckless_drivers_to_the_bars(tmp_path):
+    """The committed development tables: IDLE on the layer misses progress, models/best (weaving) the families,
+    and the tuned reference against itself would be no gain."""
+    driver = SCRIPTS.parent / "docs" / "results" / "driver"
+    base = driver / "development_round4" / "baselines"
+    frontier = SCRIPTS.parent / "docs" / "results" / "frontier" / "lookahead_rss"
+    out = tmp_path / "how_close.md"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "how_close.py"), "--out", str(out),
+                           "--baseline", f"tuned_reference={base / 'tuned_reference' / 'episodes.csv'},"
+                                         f"{base / 'samples.csv'},tuned_reference",
+                           "--frontier", f"lookahead={frontier / 'episodes.csv'},{frontier / 'samples.csv'}",
+                           "--row", f"idle={driver / 'development_idle_layer' / 'caution_false' / 'episodes.csv'}",
+                           "--row", f"best={base / 'models_best' / 'episodes.csv'},{base / 'samples.csv'},models/best"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rows = {line.split(" | ")[0].strip("| "): line for line in out.read_text().splitlines()[2:]}
+    assert "progress" in rows["idle"].split(" | ")[-1] and "families: not run" in rows["idle"]
+    assert "cut_in" in rows["best"].split(" | ")[-1] and "lane changes" in rows["best"]
+    assert "+25 [+10, +40]" in rows["lookahead"]  # the frontier against the baseline, seed by seed
