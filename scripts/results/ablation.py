@@ -36,7 +36,7 @@ import pandas as pd
 
 from highway_sumo.config import config_path, load_agent_config, load_yaml
 from highway_sumo.errors import ConfigError, HighwaySumoError
-from highway_sumo.evaluation.evaluate import REFERENCE, SUMMARY_METRICS, evaluate
+from highway_sumo.evaluation.evaluate import REFERENCE, SUMMARY_METRICS, evaluated_episodes
 from highway_sumo.files import atomic_write_text
 from highway_sumo.training.run_files import RunFolder
 from highway_sumo.evaluation.statistics import SAFE_SPEED, short_number, summarise
@@ -49,9 +49,7 @@ COLUMNS = {"distance": "progress (m)", "collision": "collision rate", "normalise
 def episodes_of(run: str, test_episodes: int, reference_dir: Path) -> pd.DataFrame:
     folder, _, model = run.partition(":")
     out = reference_dir if run == REFERENCE else Path(folder) / ("eval_paper" + (f"_{Path(model).stem}" if model else ""))
-    if not (out / "evaluation.json").exists():
-        evaluate(folder, episodes=test_episodes, out_dir=out, model=model or None)
-    return pd.read_csv(out / "episodes.csv")
+    return evaluated_episodes(folder, out, episodes=test_episodes, model=model or None)
 
 
 def manifest_rows(path: Path) -> tuple[list[tuple[str, list[str]]], int]:

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from highway_sumo.analysis.tables import markdown
-from highway_sumo.evaluation.evaluate import REFERENCE, evaluate
+from highway_sumo.evaluation.evaluate import REFERENCE, evaluated_episodes
 from highway_sumo.evaluation.scenarios import run_scenarios
 from highway_sumo.evaluation.statistics import summarise, t_interval, wilson_interval
 from highway_sumo.files import atomic_write_text
@@ -34,9 +34,7 @@ from highway_sumo.files import atomic_write_text
 
 def paper_episodes(run: str, kind: str, episodes: int, confirmatory: bool, out: Path) -> pd.DataFrame:
     folder = out / "reference" / f"evaluation_{kind}" if run == REFERENCE else Path(run) / f"evaluation_{kind}"
-    if not (folder / "episodes.csv").exists():
-        evaluate(run, episodes=episodes, out_dir=folder, confirmatory=confirmatory)
-    return pd.read_csv(folder / "episodes.csv")
+    return evaluated_episodes(run, folder, episodes=episodes, confirmatory=confirmatory)
 
 
 def scenario_samples(run: str, kind: str, samples: int, confirmatory: bool, out: Path) -> pd.DataFrame:

@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from highway_sumo.analysis.tables import markdown
-from highway_sumo.evaluation.evaluate import evaluate
+from highway_sumo.evaluation.evaluate import evaluated_episodes
 from highway_sumo.evaluation.statistics import t_interval, wilson_interval
 from highway_sumo.files import atomic_write_text
 
@@ -27,9 +27,7 @@ NETWORKS = ("merge", "merge_from_ramp", "lane_drop", "exit")
 
 def episodes_of(policy: str, network: str, episodes: int, out: Path) -> pd.DataFrame:
     folder = out / Path(policy).name / network
-    if not (folder / "episodes.csv").exists():
-        evaluate(policy, episodes=episodes, out_dir=folder, env_config=network, progress=True)
-    return pd.read_csv(folder / "episodes.csv")
+    return evaluated_episodes(policy, folder, episodes=episodes, env_config=network, progress=True)
 
 
 def rate(flags: pd.Series) -> str:

@@ -125,6 +125,20 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     return summary, out
 
 
+def evaluation_done(out_dir: str | Path) -> bool:
+    """Whether ``out_dir`` holds a whole evaluation: its four tables are written together, all or none, so
+    ``evaluation.json`` marks them."""
+    return (Path(out_dir) / "evaluation.json").exists()
+
+
+def evaluated_episodes(policy: str | Path | PolicySpec, out_dir: str | Path, **evaluate_args) -> pd.DataFrame:
+    """``episodes.csv`` of ``policy`` in ``out_dir``: an earlier evaluation's where it is done there, else
+    evaluated now (``evaluate_args``: those of :func:`evaluate`)."""
+    if not evaluation_done(out_dir):
+        evaluate(policy, out_dir=out_dir, **evaluate_args)
+    return pd.read_csv(Path(out_dir) / "episodes.csv")
+
+
 def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict | None) -> str:
     """``""`` for the policy's own scenario; else ``_dense``, ``_traffic.density=1.5`` ...: a folder name."""
     parts = []

@@ -58,9 +58,9 @@ def train_job(agent_data: dict, env_data: dict, out: str) -> str:
 
 def evaluate_job(policy: str, out: str, episodes: int, env_data: dict | None, overrides: dict,
                  seeds: list[int] | None = None, fcd_dir: str | None = None) -> str:
-    from highway_sumo.evaluation.evaluate import evaluate
+    from highway_sumo.evaluation.evaluate import evaluate, evaluation_done
 
-    if (Path(out) / "evaluation.json").exists():
+    if evaluation_done(out):
         return f"{out}: reused"
     env = EnvConfig.model_validate(env_data) if env_data is not None else None
     evaluate(policy, episodes=None if seeds is not None else episodes, seeds=seeds, out_dir=out, env_config=env,
