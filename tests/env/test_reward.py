@@ -188,3 +188,22 @@ def test_the_reward_object_keeps_its_episode_state_and_returns_its_parts():
     arrived = r.step(False, 30.0, 0, table, False, False, 3.0, True, 4)
     assert arrived.arrival_bonus == pytest.approx(4 * arrived.normalised)
     assert arrived.reward == pytest.approx(5 * arrived.normalised)
+
+
+def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(make_env):
+    """Off by default (the paper's reward, no safety measures read); on, it charges the excess of the episode's
+    worst rear braking once, and an env measures it at every step, as the judge does."""
+    from highway_sumo.sim.simulation import VehicleTable
+
+    assert make_env().unwrapped.sim.safety is None
+    table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
+                         vy=np.zeros(1), lane=np.zeros(1, int))
+    r = Reward(make_config(reward={"rear_braking_weight": 0.5}))
+    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 10, rear_braking_mps2=2.0).shaping == 0.0
+    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 9, rear_braking_mps2=4.0).shaping == pytest.approx(0.5)
+    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 8, rear_braking_mps2=4.0).shaping == 0.0
+    env = make_env(reward={"rear_braking_weight": 0.5}).unwrapped
+    assert env.sim.safety is not None and not env.sim.safety.forced_braking_only
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(MetaAction.IDLE)
+    assert "safety" in info and info["shaping"] >= 0.0

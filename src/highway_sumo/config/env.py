@@ -620,6 +620,15 @@ class RewardConfig(Section):
     forced_braking_threshold_mps2: float = Field(
         3.0, ge=0, description="forced braking above which the forced-braking term acts (UN R157 5.2.5: 3 m/s2)"
     )
+    rear_braking_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever: each m/s2 by which the braking the ego asks of "
+        "the vehicle behind it in its own lane (sim/safety.py's rear_braking_mps2, as the critical scenarios judge "
+        "it) exceeds rear_braking_threshold_mps2 costs this much, once, in the step where the episode's worst "
+        "grows; measures every safety measure at every simulation step of training (slower)"
+    )
+    rear_braking_threshold_mps2: float = Field(
+        3.0, ge=0, description="rear braking above which the rear-braking term acts (the judge's bar: 3 m/s2)"
+    )
 
 
 class SumoConfig(Section):
@@ -773,7 +782,8 @@ RUNTIME_KEYS = ("sumo",)  # how SUMO runs, not what it simulates
 TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "reward.follower_headway_weight",
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",
                       "reward.ttc_threshold_s", "reward.forced_braking_weight",
-                      "reward.forced_braking_threshold_mps2")
+                      "reward.forced_braking_threshold_mps2", "reward.rear_braking_weight",
+                      "reward.rear_braking_threshold_mps2")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

@@ -32,7 +32,7 @@ from highway_sumo.env.highway_env_actions import AccelerationActions
 from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, nearest_speed_index
 from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer
-from highway_sumo.env.reward import Reward, StepReward, needs_safety_measures
+from highway_sumo.env.reward import Reward, StepReward, needs_rear_braking, needs_safety_measures
 from highway_sumo.sim.session import display_available
 from highway_sumo.sim.simulation import AdvanceResult, HighwaySimulation
 
@@ -74,7 +74,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         # human: SUMO runs as sumo-gui (TraCI), which draws every step itself; it starts at the first reset.
         self.sim: HighwaySimulation | None = HighwaySimulation(
             config, fcd_output=fcd_output, gui=render_mode == "human", measure_safety=measure_safety,
-            measure_forced_braking=needs_safety_measures(config))
+            measure_forced_braking=needs_safety_measures(config), measure_rear_braking=needs_rear_braking(config))
         self.reward_model = Reward(config, self.sim.road.lanes)
         self.observer = make_observer(config, self.sim.road)
         self.observation_space = self.observer.space
@@ -173,7 +173,8 @@ class HighwaySumoEnv(gym.Env, EzPickle):
                 result.collision is not None, speed, sim.ego_lane_from_right(), table, started,
                 started and self.upper.lane in risky_lanes,  # the lane it set out for
                 sim.safety.record.forced_braking_mps2 if self.reward_model.needs_safety_measures else 0.0,
-                result.arrived, remaining)
+                result.arrived, remaining,
+                sim.safety.record.rear_braking_mps2 if self.reward_model.needs_rear_braking else 0.0)
             terminated = result.collision is not None or result.arrived or result.stranded
             truncated = not terminated and remaining <= 0
             self._running = not (terminated or truncated)

@@ -28,7 +28,9 @@ starts one that is unsafe (MOBIL's criterion 3, or the ego's own braking behind 
 below ``ttc_threshold_s`` (the headway terms see a close car, this one a fast-closing one), and
 ``forced_braking_weight`` charges each m/s2 by which the braking the ego forces on a vehicle it moved
 in front of exceeds ``forced_braking_threshold_mps2``, as the critical scenarios measure it
-(sim/safety.py), once, where the episode's worst grows. The sum of the six is ``info["shaping"]``.
+(sim/safety.py), once, where the episode's worst grows; ``rear_braking_weight`` does the same for the
+braking the ego asks of the car behind it in its lane (the judge's cut-in measure: a layer that brakes
+hard for a cutter makes the car behind brake too). The sum of the seven is ``info["shaping"]``.
 
 :class:`Reward` is the one object the env asks (highway-env's ``_reward``/``_rewards``): ``reset()`` at
 each episode's start, then ``step(...)`` with what the step measured, which returns the reward and its
@@ -69,6 +71,11 @@ def needs_safety_measures(config: EnvConfig) -> bool:
     return config.reward.forced_braking_weight > 0
 
 
+def needs_rear_braking(config: EnvConfig) -> bool:
+    """Whether the rear-braking term needs sim/safety.py's every measure at every step."""
+    return config.reward.rear_braking_weight > 0
+
+
 class Reward:
     def __init__(self, config: EnvConfig, lanes: int | None = None):
         """``lanes``: the road's lanes in all (sim/road/frame.py; default ``road.lanes``), at least as many as
@@ -80,20 +87,23 @@ class Reward:
         lanes = config.road.lanes if lanes is None else lanes
         farthest = max(self.preferred_lane, lanes - 1 - self.preferred_lane)
         self.needs_safety_measures = needs_safety_measures(config)
+        self.needs_rear_braking = needs_rear_braking(config)
         w = self.weights
         self.worst = -(w.collision_weight + w.speed_weight * self.v_max**2 + w.lane_weight * farthest**2)
         self.vehicle_length = config.vehicle.length_m
         self._forced_braking_excess = 0.0  # the episode's so far, for forced_braking_weight
+        self._rear_braking_excess = 0.0  # the episode's so far, for rear_braking_weight
 
     def reset(self) -> None:
-        """A new episode: no forced braking yet."""
-        self._forced_braking_excess = 0.0
+        """A new episode: no forced or rear braking yet."""
+        self._forced_braking_excess = self._rear_braking_excess = 0.0
 
     def step(self, collided: bool, speed: float, lane: int, table: VehicleTable, lane_change_started: bool,
-             unsafe_lane_change: bool, forced_braking_mps2: float, arrived: bool, remaining_steps: int) -> StepReward:
+             unsafe_lane_change: bool, forced_braking_mps2: float, arrived: bool, remaining_steps: int,
+             rear_braking_mps2: float = 0.0) -> StepReward:
         """One policy step's reward from what it measured: the collision, the ego's speed and lane from the right
         (eq. 27); for the shaping, this instant's vehicle ``table``, whether the step's action started a lane
-        change and whether into a lane where it was unsafe, and the episode's worst forced braking so far;
+        change and whether into a lane where it was unsafe, and the episode's worst forced (and rear) braking so far;
         whether it arrived and how many steps the episode had left (the arrival bonus)."""
         terms = self.terms(collided, speed, lane)
         reward = self.step_reward(terms)
@@ -107,6 +117,10 @@ class Reward:
             shaping = self.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
                                            lane_change_started, unsafe_lane_change, table.ego_time_to_collision(length),
                                            growth)
+            if self.needs_rear_braking:  # added apart: without it the other terms' floats stay as they were
+                excess = max(0.0, rear_braking_mps2 - self.weights.rear_braking_threshold_mps2)
+                growth, self._rear_braking_excess = excess - self._rear_braking_excess, excess
+                shaping += self.weights.rear_braking_weight * growth
             reward -= shaping
         bonus = self.arrival_bonus(reward, remaining_steps) if arrived else 0.0
         return StepReward(float(reward + bonus), self.normalised(terms), terms, shaping, bonus)
@@ -130,7 +144,8 @@ class Reward:
     def shaped(self) -> bool:
         w = self.weights
         return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
-                or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0)
+                or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0
+                or w.rear_braking_weight > 0)
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below

@@ -123,10 +123,12 @@ class VehicleTable:
 
 class HighwaySimulation:
     def __init__(self, config: EnvConfig, fcd_output: str | Path | None = None, gui: bool = False,
-                 measure_safety: bool = False, measure_forced_braking: bool = False):
+                 measure_safety: bool = False, measure_forced_braking: bool = False,
+                 measure_rear_braking: bool = False):
         """``measure_safety``: every measure of sim/safety.py at every step; ``measure_forced_braking``
         (training's reward.forced_braking_weight): only the braking forced on others, read only in the
-        window after an ego lane change."""
+        window after an ego lane change; ``measure_rear_braking`` (reward.rear_braking_weight): every
+        measure at every step, as the braking asked of the car behind needs."""
         self.config = config
         self.episode_files = EpisodeFiles(fcd_output, config.sumo.ssm_output)
         self.files = scenario_files(config)
@@ -137,8 +139,9 @@ class HighwaySimulation:
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).
-        self.safety = (SafetyMonitor(config, self.idm, forced_braking_only=not measure_safety)
-                       if measure_safety or measure_forced_braking else None)
+        every_step = measure_safety or measure_rear_braking
+        self.safety = (SafetyMonitor(config, self.idm, forced_braking_only=not every_step)
+                       if every_step or measure_forced_braking else None)
         self.mobil = Mobil(config, self.idm)
         self.rss = Rss.of(config)
         self.low = EgoLowLevel(config)
