@@ -183,5 +183,5 @@ def build_dqn(config: AgentConfig, observation_shape: tuple[int, ...], action_sp
     compute_loss = torch.compile(tensor_loss.terms, dynamic=False) if dqn.compile else tensor_loss.terms
     # the replay buffer keeps what the loss reads (a sample of fewer keys is cheaper; the same indices are drawn)
     replayed_keys = [*sorted(loss.in_keys, key=str), *([STEPS_KEY] if multistep is not None else [])]
-    return DqnAgent(config, actor, epsilon_greedy, TensorDictSequential(actor, epsilon_greedy), loss, updater, optimizer,
-                    replay, multistep, tensor_loss, compute_loss, replayed_keys)
+    return DqnAgent(config, actor, epsilon_greedy, TensorDictSequential(actor, epsilon_greedy), loss, updater,
+                    optimizer, replay, multistep, tensor_loss, compute_loss, replayed_keys)
