@@ -155,11 +155,24 @@ def test_cli_flag_errors_are_one_line(tmp_path, capsys):
         (["evaluate", "--policy", "reference", "--seeds", "1000000000", "1000000000"], "given twice"),
         (["evaluate", "--policy", "reference", "--episodes", "3", "--seeds", "1000000000"], "disagree"),
         (["evaluate", "--policy", "reference", "--episodes", str(10**12)], "seed range holds"),
+        (["evaluate", "--policy", "reference", "--workers", "0"], "--workers 0: at least one process"),
+        (["scenarios", "--samples", "0"], "--samples 0: must be between"),
     ]
     for args, message in cases:
         cli_error(capsys, args, message)
     assert not (tmp_path / "x").exists()  # experiment --jobs -1 left no experiment.yaml
     assert not (tmp_path / "e").exists()
+
+
+def test_an_argument_error_names_the_argument_in_the_api_and_the_flag_on_the_command_line():
+    """Below the command line an error names a function's argument as the function does; the command line
+    says the flag of the same name (errors.ArgumentError)."""
+    from highway_sumo.errors import ArgumentError
+    from highway_sumo.evaluation.scenarios import run_scenarios
+
+    with pytest.raises(ArgumentError, match="first_sample=-1: must be from 0") as caught:
+        run_scenarios(["reference"], ["cut_in"], samples=1, out_dir=None, first_sample=-1)
+    assert caught.value.as_flag().startswith("--first-sample -1: must be from 0")
 
 
 def test_select_blames_the_flag_it_was_given(agent_yaml, tmp_path, capsys):

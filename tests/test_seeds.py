@@ -40,7 +40,7 @@ def test_confirmatory_seeds_need_the_flag_and_stay_apart():
     assert list(held_out_seeds(2, confirmatory=True)) == [CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEED_BASE + 1]
     assert held_out_seeds(1000)[-1] < CONFIRMATORY_SEED_BASE < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS \
         <= VALIDATION_SEED_BASE
-    with pytest.raises(ConfigError, match="confirmatory range.*pass --confirmatory"):
+    with pytest.raises(ConfigError, match=r"confirmatory range.*pass confirmatory \(--confirmatory\)"):
         held_out_seeds(1, [CONFIRMATORY_SEED_BASE + 3])
     with pytest.raises(ConfigError, match="outside the confirmatory range"):
         held_out_seeds(1, [TEST_SEED_BASE], confirmatory=True)

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from highway_sumo import __version__
-from highway_sumo.errors import HighwaySumoError
+from highway_sumo.errors import ArgumentError, HighwaySumoError
 from highway_sumo.interrupts import Terminated, handled_signals
 
 
@@ -340,8 +340,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with handled_signals():
             args.func(args)
-    except HighwaySumoError as err:
-        print(f"highway-sumo: error: {err}", file=sys.stderr)
+    except HighwaySumoError as err:  # an argument's error names the flag that gave it
+        print(f"highway-sumo: error: {err.as_flag() if isinstance(err, ArgumentError) else err}", file=sys.stderr)
         return 2
     except (KeyboardInterrupt, Terminated) as err:
         what = "interrupted" if isinstance(err, KeyboardInterrupt) else "terminated"

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError
 
 TEST_SEED_BASE = 1_000_000_000  # evaluation seeds start here
 TRAIN_SEEDS_PER_RUN = 1_000_000  # training episode seeds of run seed s: s * 1e6 + k
@@ -54,30 +54,30 @@ def held_out_seeds(episodes: int, seeds: Sequence[int] | None = None, confirmato
         base, room = ((CONFIRMATORY_SEED_BASE, CONFIRMATORY_SEEDS) if confirmatory
                       else (TEST_SEED_BASE, CONFIRMATORY_SEED_BASE - TEST_SEED_BASE))
         if episodes > room:
-            raise ConfigError(f"--episodes {episodes}: the {'confirmatory' if confirmatory else 'test'} seed range "
-                              f"holds {room} episodes")
+            raise ArgumentError("episodes", episodes, f"the {'confirmatory' if confirmatory else 'test'} seed range "
+                                f"holds {room} episodes")
         return range(base, base + episodes)  # lazily: a large count costs no memory before its episodes run
     if len(set(seeds)) != len(seeds):
         twice = next(s for s in seeds if list(seeds).count(s) > 1)
-        raise ConfigError(f"--seeds {twice} is given twice: each test episode counts once")
+        raise ArgumentError("seeds", twice, "given twice: each test episode counts once")
     in_confirmatory = [CONFIRMATORY_SEED_BASE <= s < CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS for s in seeds]
     if confirmatory and not all(in_confirmatory):
         bad = seeds[in_confirmatory.index(False)]
-        raise ConfigError(f"--seeds {bad} lies outside the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
-                          f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS})")
+        raise ArgumentError("seeds", bad, f"lies outside the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
+                            f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS})")
     if not confirmatory and any(in_confirmatory):
         bad = seeds[in_confirmatory.index(True)]
-        raise ConfigError(f"--seeds {bad} lies in the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
-                          f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS}), kept for a frozen configuration: "
-                          "pass --confirmatory, which records the evaluation in the ledger")
+        raise ArgumentError("seeds", bad, f"lies in the confirmatory range [{CONFIRMATORY_SEED_BASE}, "
+                            f"{CONFIRMATORY_SEED_BASE + CONFIRMATORY_SEEDS}), kept for a frozen configuration: "
+                            "pass confirmatory (--confirmatory), which records the evaluation in the ledger")
     bad = [s for s in seeds if s < TEST_SEED_BASE]
     if bad:
-        raise ConfigError(f"--seeds {bad[0]} lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
+        raise ArgumentError("seeds", bad[0], f"lies in the training range: test seeds must be >= {TEST_SEED_BASE}")
     bad = [s for s in seeds if VALIDATION_SEED_BASE <= s < VALIDATION_SEED_BASE + VALIDATION_SEEDS]
     if bad:
-        raise ConfigError(f"--seeds {bad[0]} lies in the validation range [{VALIDATION_SEED_BASE}, "
-                          f"{VALIDATION_SEED_BASE + VALIDATION_SEEDS}) that model selection uses: a test seed must "
-                          "not have chosen the model")
+        raise ArgumentError("seeds", bad[0], f"lies in the validation range [{VALIDATION_SEED_BASE}, "
+                            f"{VALIDATION_SEED_BASE + VALIDATION_SEEDS}) that model selection uses: a test seed "
+                            "must not have chosen the model")
     return list(seeds)
 
 

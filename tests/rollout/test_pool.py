@@ -38,7 +38,7 @@ def test_a_random_episode_is_the_same_after_any_other(tmp_path):
 
 
 def test_no_workers_is_refused_by_name(tmp_path):
-    with pytest.raises(ConfigError, match="--workers 0"):
+    with pytest.raises(ConfigError, match="workers=0: at least one process"):
         evaluate("reference", episodes=1, out_dir=tmp_path, env_overrides=SHORT, workers=0)
 
 

@@ -12,6 +12,7 @@ from highway_sumo.agents.dqn_loss import q_network
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import load_agent_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.errors import ArgumentError
 from highway_sumo.rollout.episode import run_episode
 from highway_sumo.training.greedy import greedy_policy
 from highway_sumo.seeds import validation_seeds
@@ -150,7 +151,7 @@ def test_candidates_are_scored_on_critical_scenarios_as_the_scenarios_command_ju
 
     agent, env = load_agent_config(agent_yaml(training={"validation": {"episodes": 2, "every_episodes": 3}}))
     run = train(agent, env, tmp_path / "run", progress=False)
-    with pytest.raises(RunFolderError, match="only with scenarios to drive"):
+    with pytest.raises(ArgumentError, match="scenario_samples=2: .*only with scenarios to drive"):
         select_model(run, scenario_samples=2)
     select_model(run, scenario_samples=2, scenarios=("stopped_vehicle",))
     scores = pd.read_csv(run.validation).set_index("episode")

@@ -27,7 +27,7 @@ from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config,
 )
 from highway_sumo.env.metrics import SUMMARISED
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError, ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
 from highway_sumo.evaluation.policy import PolicySpec, load_policy, policy_act
@@ -94,10 +94,10 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and controller it was trained with")
     if episodes is not None and episodes < 1:
-        raise ConfigError(f"--episodes {episodes}: evaluate at least one episode")
+        raise ArgumentError("episodes", episodes, "evaluate at least one episode")
     if episodes is not None and seeds is not None and episodes != len(seeds):
-        raise ConfigError(f"--episodes {episodes} and --seeds ({len(seeds)} seeds) disagree: --seeds alone says "
-                          "which episodes to run")
+        raise ArgumentError("episodes", episodes, f"disagrees with the {len(seeds)} seeds given: the seeds "
+                            "alone say which episodes to run")
     if fcd_dir is not None:
         ensure_writable(Path(fcd_dir))  # a file where the folder goes: now, not after the first episode
     check_workers(workers)

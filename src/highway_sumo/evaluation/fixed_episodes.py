@@ -7,16 +7,16 @@ from pathlib import Path
 import pandas as pd
 
 from highway_sumo.agents.reference import fixed_policy
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError
 from highway_sumo.rollout.episode import drive
 
 
 def run_episodes(config: str | Path | None, policy: str = "reference", episodes: int = 1, seed: int = 0,
                  fcd_output: str | None = None) -> pd.DataFrame:
     if episodes < 1:
-        raise ConfigError(f"--episodes {episodes}: run at least one episode")
+        raise ArgumentError("episodes", episodes, "run at least one episode")
     if seed < 0:
-        raise ConfigError(f"--seed {seed}: a reset seed is an integer >= 0")
+        raise ArgumentError("seed", seed, "a reset seed is an integer >= 0")
     act, overrides = fixed_policy(policy, seed)
     seeds = range(seed, seed + episodes)
     played = drive(config, act, seeds, fcd_output, overrides)  # first in zip: run out, it closes its simulation

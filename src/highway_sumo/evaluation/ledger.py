@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from highway_sumo.errors import ConfigError, HighwaySumoError
+from highway_sumo.errors import ArgumentError, ConfigError, HighwaySumoError
 from highway_sumo.evaluation.policy import PolicySpec
 from highway_sumo.files import atomic_write_text, ensure_writable
 
@@ -40,30 +40,30 @@ def check(ledger: str | Path) -> Path:
     path = Path(ledger)
     if path == DEFAULT_LEDGER and not path.parent.is_dir():
         raise ConfigError(f"the default ledger {DEFAULT_LEDGER} is relative to the working directory, and "
-                          f"{Path.cwd()} has no {DEFAULT_LEDGER.parent}: run from the repository's root or pass "
-                          "--ledger")
+                          f"{Path.cwd()} has no {DEFAULT_LEDGER.parent}: run from the repository's root or name "
+                          "the ledger")
     if path.is_dir():
-        raise ConfigError(f"--ledger {path} is a folder: name the ledger's CSV file")
+        raise ArgumentError("ledger", path, "is a folder: name the ledger's CSV file")
     if path.suffix != ".csv":
-        raise ConfigError(f"--ledger {path}: the ledger is a .csv file")
+        raise ArgumentError("ledger", path, "the ledger is a .csv file")
     if path.parent.exists() and not path.parent.is_dir():
-        raise ConfigError(f"--ledger {path}: {path.parent} is a file, not a folder")
+        raise ArgumentError("ledger", path, f"{path.parent} is a file, not a folder")
     if not path.parent.is_dir():
-        raise ConfigError(f"--ledger {path}: the folder {path.parent} does not exist (a ledger is not created "
-                          "in a new folder by accident: make it first)")
+        raise ArgumentError("ledger", path, f"the folder {path.parent} does not exist (a ledger is not created "
+                            "in a new folder by accident: make it first)")
     if path.exists():
         try:
             columns = list(pd.read_csv(path, nrows=0).columns)
         except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as err:
-            raise ConfigError(f"--ledger {path} is not a ledger CSV ({err})") from None
+            raise ArgumentError("ledger", path, f"not a ledger CSV ({err})") from None
         if columns != COLUMNS:
-            raise ConfigError(f"--ledger {path} has the columns {columns}, not the ledger's {COLUMNS}")
+            raise ArgumentError("ledger", path, f"has the columns {columns}, not the ledger's {COLUMNS}")
     try:
         ensure_writable(path.parent)
     except HighwaySumoError as err:
-        raise ConfigError(f"--ledger {path}: {err}") from None
+        raise ArgumentError("ledger", path, str(err)) from None
     if path.exists() and not os.access(path, os.W_OK):
-        raise ConfigError(f"--ledger {path} cannot be written")
+        raise ArgumentError("ledger", path, "cannot be written")
     return path
 
 

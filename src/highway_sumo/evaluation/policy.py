@@ -15,7 +15,7 @@ from pathlib import Path
 
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError
 from highway_sumo.training.run_files import RunFolder
 
 log = logging.getLogger(__name__)
@@ -39,7 +39,7 @@ class PolicySpec:
             return policy
         if isinstance(policy, str) and policy in FIXED_POLICIES:
             if model is not None:
-                raise ConfigError(f"--model names a network file of a run folder, not of the {policy} policy")
+                raise ArgumentError("model", model, f"names a network file of a run folder, not of the {policy} policy")
             return cls(fixed=policy)
         return cls(run=Path(policy), model=model or "model.pt")
 

@@ -28,7 +28,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError, ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
 from highway_sumo.evaluation.ledger import check as check_ledger
 from highway_sumo.evaluation.policy import LoadedPolicy, PolicySpec, load_policy, policy_act
@@ -92,10 +92,10 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
     processes that play the samples (the tables are the same with any number)."""
     check_workers(workers)
     if not 1 <= samples <= MAX_SAMPLES:
-        raise ConfigError(f"--samples {samples}: must be between 1 and {MAX_SAMPLES}")
+        raise ArgumentError("samples", samples, f"must be between 1 and {MAX_SAMPLES}")
     if not 0 <= first_sample <= CONFIRMATORY_SAMPLE_BASE - samples:
-        raise ConfigError(f"--first-sample {first_sample}: must be from 0 to {CONFIRMATORY_SAMPLE_BASE - samples} "
-                          "(higher indices are the confirmatory samples: --confirmatory)")
+        raise ArgumentError("first_sample", first_sample, f"must be from 0 to {CONFIRMATORY_SAMPLE_BASE - samples} "
+                            "(higher indices are the confirmatory samples: confirmatory, --confirmatory)")
     if confirmatory:
         first_sample += CONFIRMATORY_SAMPLE_BASE
         ledger = check_ledger(ledger)  # a look that cannot be recorded is not taken

@@ -25,7 +25,7 @@ import pandas as pd
 
 from highway_sumo.agents.reference import BASELINES
 from highway_sumo.config import PACKAGED_CONFIGS
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError
 from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.evaluation.policy import PolicySpec
 from highway_sumo.evaluation.scenarios import run_scenarios
@@ -89,9 +89,9 @@ def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir
     ``runs/scorecard_NAME``), its episodes and samples driven in ``workers`` processes; returns the folder."""
     check_workers(workers)
     if episodes < 2:
-        raise ConfigError(f"--episodes {episodes}: a scorecard needs at least 2 episodes (intervals)")
+        raise ArgumentError("episodes", episodes, "a scorecard needs at least 2 episodes (intervals)")
     if samples < 1:
-        raise ConfigError(f"--samples {samples}: at least one sample a family")
+        raise ArgumentError("samples", samples, "at least one sample a family")
     spec = PolicySpec.parse(policy)  # a bad policy is refused now, not after the baselines
     own = _name(policy)
     out = Path(out_dir) if out_dir else Path("runs") / f"scorecard_{Path(own).name or 'policy'}"

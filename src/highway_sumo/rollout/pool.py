@@ -16,14 +16,14 @@ from typing import Callable, Sequence
 from tqdm import tqdm
 
 from highway_sumo import interrupts
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ArgumentError
 
 CHUNK = 5  # items a chunk at most: small enough for the progress bar and the balance of the workers
 
 
 def check_workers(workers: int) -> int:
     if workers < 1:
-        raise ConfigError(f"--workers {workers}: at least one process drives the episodes")
+        raise ArgumentError("workers", workers, "at least one process drives the episodes")
     return workers
 
 

@@ -42,6 +42,7 @@ from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo import interrupts
 from highway_sumo.env.scenarios import load_scenarios, sample
+from highway_sumo.errors import ArgumentError
 from highway_sumo.files import atomic_write_bytes, atomic_write_text, write_json
 from highway_sumo.rollout.episode import drive
 from highway_sumo.rollout.pool import in_order, runs_here
@@ -79,21 +80,23 @@ def select_model(run: RunFolder, episodes: int | None = None, collision_rate_lim
     workers = validation.workers if workers is None else workers
     stop_hopeless = validation.stop_hopeless if stop_hopeless is None else stop_hopeless
     if workers < 1:
-        raise RunFolderError(f"--workers {workers}: at least one process scores the candidates")
+        raise ArgumentError("workers", workers, "at least one process scores the candidates")
     if scenario_samples < 0 or (scenario_samples > 0 and not scenarios):
-        raise RunFolderError(f"--scenario-samples {scenario_samples}: at least 0, and above 0 only with scenarios to "
-                             "drive (--scenario, or training.validation.scenarios of the run)")
+        raise ArgumentError("scenario_samples", scenario_samples, "at least 0, and above 0 only with scenarios "
+                            "to drive (scenarios, or training.validation.scenarios of the run)")
     if not 0 <= limit <= 1:
-        raise RunFolderError(f"--collision-rate-limit {limit}: a share of the validation episodes, from 0 to 1")
+        raise ArgumentError("collision_rate_limit", limit, "a share of the validation episodes, from 0 to 1")
     if scenario_samples > 0:
         load_scenarios(list(scenarios))  # a bad scenario file: named here, not as a worker's unpicklable error
+    if episodes < 1 and given_episodes is None:
+        raise RunFolderError(f"model selection needs at least one validation episode (training.validation.episodes "
+                             f"of {run.config} is {episodes}; give episodes)")
     if episodes < 1:
-        where = (f"training.validation.episodes of {run.config} is {episodes}; pass --episodes" if given_episodes is None
-                 else f"--episodes {episodes}")
-        raise RunFolderError(f"model selection needs at least one validation episode ({where})")
-    if ensemble < 1 or check_episodes < 0:
-        raise RunFolderError(f"--ensemble {ensemble} / --check-episodes {check_episodes}: an ensemble has at least "
-                             "one network, a check at least zero episodes")
+        raise ArgumentError("episodes", episodes, "model selection needs at least one validation episode")
+    if ensemble < 1:
+        raise ArgumentError("ensemble", ensemble, "an ensemble has at least one network")
+    if check_episodes < 0:
+        raise ArgumentError("check_episodes", check_episodes, "a check drives at least zero episodes")
     candidates = sorted(run.candidates.glob("episode_*.pt"))
     if not candidates:
         raise RunFolderError(f"{run.candidates} holds no candidate networks: train with training.validation.episodes "
