@@ -59,8 +59,9 @@ def main() -> None:
                 sys.exit(f"{args.workers} workers drove other episodes than 1: the rollout is not deterministic")
     one, many = min(times[1]), min(times[args.workers])
     size = {"samples": len(tables[1])} if args.scenarios else {"episodes": args.episodes}
-    print(pd.DataFrame([{"command": "scenarios" if args.scenarios else "evaluate", "policy": args.policy, **size,
-                         "1 worker s": one, f"{args.workers} workers s": many, "speed-up": one / many}]).to_string(index=False))
+    table = pd.DataFrame([{"command": "scenarios" if args.scenarios else "evaluate", "policy": args.policy, **size,
+                           "1 worker s": one, f"{args.workers} workers s": many, "speed-up": one / many}])
+    print(table.to_string(index=False))
     print(f"the same {'samples.csv' if args.scenarios else 'episodes.csv'} with 1 and {args.workers} workers; "
           f"{machine_description()}")
 

@@ -104,7 +104,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline", required=True, help="LABEL=EPISODES[,SCENARIOS[,POLICY]]: the driver to beat")
     parser.add_argument("--also", action="append", default=[], help="another baseline every family is held to")
-    parser.add_argument("--frontier", required=True, help="LABEL=EPISODES[,SCENARIOS[,POLICY]]: the frontier's estimate")
+    parser.add_argument("--frontier", required=True,
+                        help="LABEL=EPISODES[,SCENARIOS[,POLICY]]: the frontier's estimate")
     parser.add_argument("--row", action="append", default=[], help="LABEL=EPISODES[,SCENARIOS[,POLICY]] (repeatable)")
     parser.add_argument("--out", type=Path, default=None, help="write the table here as markdown too")
     args = parser.parse_args()

@@ -199,9 +199,12 @@ def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(ma
     table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
                          vy=np.zeros(1), lane=np.zeros(1, int))
     r = Reward(make_config(reward={"rear_braking_weight": 0.5}))
-    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 10, rear_braking_mps2=2.0).shaping == 0.0
-    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 9, rear_braking_mps2=4.0).shaping == pytest.approx(0.5)
-    assert r.step(False, 30.0, 0, table, False, False, 0.0, False, 8, rear_braking_mps2=4.0).shaping == 0.0
+    def shaping(rear_braking_mps2: float) -> float:
+        return r.step(False, 30.0, 0, table, False, False, 0.0, False, 10, rear_braking_mps2=rear_braking_mps2).shaping
+
+    assert shaping(2.0) == 0.0  # under the bar
+    assert shaping(4.0) == pytest.approx(0.5)  # 1 m/s2 over it
+    assert shaping(4.0) == 0.0  # no new worst
     env = make_env(reward={"rear_braking_weight": 0.5}).unwrapped
     assert env.sim.safety is not None and not env.sim.safety.forced_braking_only
     env.reset(seed=0)

@@ -18,7 +18,8 @@ def test_two_workers_write_the_scenario_tables_of_one(tmp_path):
     pd.testing.assert_frame_equal(one_families, two_families)
     fcd = ["fcd"]
     pd.testing.assert_frame_equal(one.drop(columns=fcd), two.drop(columns=fcd))
-    assert list(one["fcd"].str.replace(str(tmp_path / "one"), "")) == list(two["fcd"].str.replace(str(tmp_path / "two"), ""))
+    relative = [list(table["fcd"].str.replace(str(tmp_path / name), "")) for table, name in ((one, "one"), (two, "two"))]
+    assert relative[0] == relative[1]
     assert not one.loc[one["policy"] == "brake", "passed"].all()  # the control fails: its FCD path is tried
     kept = sorted(p.relative_to(tmp_path / "two") for p in (tmp_path / "two").glob("fcd/*/*.xml"))
     assert kept == sorted(Path(f).relative_to(tmp_path / "two") for f in two.loc[~two["passed"], "fcd"])
