@@ -38,6 +38,14 @@ def chunked(items: Sequence, workers: int) -> list[list]:
     return [list(items[k:k + size]) for k in range(0, len(items), size)]
 
 
+def map_chunked(task: Callable, items: Sequence, workers: int, bar: tqdm, *fixed) -> list:
+    """``task(*fixed, chunk)`` over ``items`` cut into chunks (:func:`chunked`), each returning one result per
+    item of its chunk, in ``workers`` processes (:func:`in_order`): every item's result, in order."""
+    chunks = chunked(list(items), check_workers(workers))
+    parts = in_order(task, [(*fixed, chunk) for chunk in chunks], workers, bar, [len(c) for c in chunks])
+    return [result for part in parts for result in part]
+
+
 def in_order(task: Callable, arguments: list[tuple], workers: int, bar: tqdm, sizes: Sequence[int],
              finished: Callable | None = None, initializer: Callable = interrupts.end_with_parent,
              initargs: tuple = ()) -> list:

@@ -17,7 +17,7 @@ from tqdm import tqdm
 from highway_sumo.config import EnvConfig, make_config
 from highway_sumo.env.scenarios import ConcreteScenario
 from highway_sumo.rollout.episode import Policy, drive
-from highway_sumo.rollout.pool import check_workers, chunked, in_order
+from highway_sumo.rollout.pool import check_workers, map_chunked
 from highway_sumo.rollout.samples import competent_baseline, play_sample
 
 MakePolicy = Callable[[], Policy]
@@ -27,8 +27,8 @@ def _config(config_json: dict | None) -> EnvConfig | None:
     return None if config_json is None else make_config(config_json, source="the rollout's scenario")
 
 
-def _episode_chunk(make_policy: MakePolicy, config_json: dict, overrides: dict, seeds: list[int],
-                   fcd: str | None) -> list[tuple[dict, list[dict]]]:
+def _episode_chunk(make_policy: MakePolicy, config_json: dict, overrides: dict, fcd: str | None,
+                   seeds: list[int]) -> list[tuple[dict, list[dict]]]:
     return list(drive(_config(config_json), make_policy(), seeds, fcd, overrides))
 
 
@@ -43,11 +43,8 @@ def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, se
             bar.set_postfix(collisions=sum(summary["collision"] for summary, _ in out), refresh=False)
             bar.update()
         return out
-    chunks = chunked(seeds, workers)
-    config_json = env_config.model_dump(mode="json")
-    parts = in_order(_episode_chunk, [(make_policy, config_json, overrides, c, None if fcd is None else str(fcd))
-                                      for c in chunks], workers, bar, [len(c) for c in chunks])
-    return [episode for part in parts for episode in part]
+    return map_chunked(_episode_chunk, seeds, workers, bar, make_policy, env_config.model_dump(mode="json"),
+                       overrides, None if fcd is None else str(fcd))
 
 
 def _baseline_chunk(concretes: list[ConcreteScenario]) -> list[dict]:
@@ -56,9 +53,7 @@ def _baseline_chunk(concretes: list[ConcreteScenario]) -> list[dict]:
 
 def competent_baselines(concretes: Sequence[ConcreteScenario], workers: int, bar: tqdm) -> list[dict]:
     """The calibrated competent driver's measures on each of ``concretes``, in order (samples.py)."""
-    chunks = chunked(list(concretes), check_workers(workers))
-    parts = in_order(_baseline_chunk, [(c,) for c in chunks], workers, bar, [len(c) for c in chunks])
-    return [row for part in parts for row in part]
+    return map_chunked(_baseline_chunk, concretes, workers, bar)
 
 
 def _play(act: Policy, base: EnvConfig | None, overrides: dict, pairs: list[tuple[ConcreteScenario, dict]],
@@ -73,8 +68,8 @@ def _play(act: Policy, base: EnvConfig | None, overrides: dict, pairs: list[tupl
     return rows
 
 
-def _sample_chunk(make_policy: MakePolicy, base_json: dict | None, overrides: dict,
-                  pairs: list[tuple[ConcreteScenario, dict]], fcd_folder: str | None) -> list[dict]:
+def _sample_chunk(make_policy: MakePolicy, base_json: dict | None, overrides: dict, fcd_folder: str | None,
+                  pairs: list[tuple[ConcreteScenario, dict]]) -> list[dict]:
     return _play(make_policy(), _config(base_json), overrides, pairs, fcd_folder)
 
 
@@ -92,7 +87,4 @@ def samples(make_policy: MakePolicy, concretes: Sequence[ConcreteScenario], base
             bar.update()
         return rows
     base_json = None if base is None else base.model_dump(mode="json")
-    chunks = chunked(pairs, workers)
-    parts = in_order(_sample_chunk, [(make_policy, base_json, overrides, c, folder) for c in chunks], workers, bar,
-                     [len(c) for c in chunks])
-    return [row for part in parts for row in part]
+    return map_chunked(_sample_chunk, pairs, workers, bar, make_policy, base_json, overrides, folder)
