@@ -47,6 +47,8 @@ log = logging.getLogger(__name__)
 ACTION_COLUMNS = [f"n_{a.name.lower()}" for a in MetaAction]
 # an episode's numeric metrics (env/metrics.py) by the tensordict key they are read from ("return": the reward)
 TRACKED = {m.name: (m.info or "reward") for m in NUMERIC if m.aggregation != "count"}
+SUMMED = tuple(m for m in NUMERIC if m.aggregation == "sum")  # over the episode's steps
+LAST = tuple(m for m in NUMERIC if m.aggregation == "last")  # the episode's last step's
 METRIC_COLUMNS = [
     "episode", "worker", "seed", "frames", *[m.name for m in NUMERIC], *ACTION_COLUMNS, "mean_abs_td_error",
     "mean_loss", "epsilon", "wall_time_s",
@@ -61,7 +63,7 @@ class EpisodeTracker:
 
     @staticmethod
     def _empty() -> dict:
-        sums = {m.name: CAST[m.dtype](0) for m in NUMERIC if m.aggregation == "sum"}
+        sums = {m.name: CAST[m.dtype](0) for m in SUMMED}
         return {"steps": 0, **sums, "actions": np.zeros(N_ACTIONS, dtype=np.int64), "td": [], "loss": []}
 
     def consume(self, batch, mean_abs_td: float | None, mean_loss: float | None) -> list[dict]:
@@ -69,8 +71,6 @@ class EpisodeTracker:
         arrays = {key: nxt[key].numpy() for key in TRACKED.values() if key != "reward"}
         arrays.update(action=batch["action"].numpy(), reward=nxt["reward"].squeeze(-1).numpy(),
                       done=nxt["done"].squeeze(-1).numpy(), seed=nxt["seed"].numpy())
-        sums = [m for m in NUMERIC if m.aggregation == "sum"]
-        lasts = [m for m in NUMERIC if m.aggregation == "last"]
         finished = []
         workers, steps = arrays["done"].shape
         for w in range(workers):
@@ -81,14 +81,14 @@ class EpisodeTracker:
                     ep["td"].append(mean_abs_td)
                     ep["loss"].append(mean_loss)
                 ep["steps"] += 1
-                for m in sums:
+                for m in SUMMED:
                     ep[m.name] += CAST[m.dtype](arrays[TRACKED[m.name]][w, t])
                 ep["actions"][int(arrays["action"][w, t])] += 1
                 if arrays["done"][w, t]:
                     seed = int(arrays["seed"][w, t])
                     finished.append({
-                        "worker": w, "seed": seed, **{m.name: ep[m.name] for m in sums}, "steps": ep["steps"],
-                        **{m.name: CAST[m.dtype](arrays[TRACKED[m.name]][w, t]) for m in lasts},
+                        "worker": w, "seed": seed, **{m.name: ep[m.name] for m in SUMMED}, "steps": ep["steps"],
+                        **{m.name: CAST[m.dtype](arrays[TRACKED[m.name]][w, t]) for m in LAST},
                         **{c: int(n) for c, n in zip(ACTION_COLUMNS, ep["actions"])},
                         "mean_abs_td_error": float(np.mean(ep["td"])) if ep["td"] else float("nan"),
                         "mean_loss": float(np.mean(ep["loss"])) if ep["loss"] else float("nan"),
@@ -270,7 +270,8 @@ class Trainer:
         p, tr = self.progress, self.training
         p.episodes += 1
         wall = self.wall_s()
-        row.update(episode=p.episodes, frames=p.frames, epsilon=float(self.agent.epsilon_greedy.eps), wall_time_s=wall)
+        row.update(episode=p.episodes, frames=p.frames, epsilon=float(self.agent.epsilon_greedy.eps),
+                   wall_time_s=wall)
         self.metrics.append(row)
         self.loggers.log(row, p.episodes)
         p.next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
