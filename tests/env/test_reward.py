@@ -6,6 +6,7 @@ import pytest
 from highway_sumo.config import EnvConfig, make_config
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.reward import Reward
+from highway_sumo.sim.safety import SafetyRecord
 
 R = Reward(EnvConfig())
 
@@ -179,13 +180,14 @@ def test_the_reward_object_keeps_its_episode_state_and_returns_its_parts():
     table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
                          vy=np.zeros(1), lane=np.zeros(1, int))
     r = Reward(make_config(reward={"forced_braking_weight": 0.5, "forced_braking_threshold_mps2": 2.0}))
-    first = r.step(False, 30.0, 0, table, False, False, 3.0, False, 10)
+    braked = SafetyRecord(forced_braking_mps2=3.0)  # the episode's worst so far, 1 m/s2 over the bar
+    first = r.step(False, 30.0, 0, table, False, False, braked, False, 10)
     assert first.shaping == pytest.approx(0.5 * 1.0)
     assert first.reward == pytest.approx(first.normalised - first.shaping)
-    assert r.step(False, 30.0, 0, table, False, False, 3.0, False, 9).shaping == 0.0  # no new worst
+    assert r.step(False, 30.0, 0, table, False, False, braked, False, 9).shaping == 0.0  # no new worst
     r.reset()
-    assert r.step(False, 30.0, 0, table, False, False, 3.0, False, 10).shaping == pytest.approx(0.5)
-    arrived = r.step(False, 30.0, 0, table, False, False, 3.0, True, 4)
+    assert r.step(False, 30.0, 0, table, False, False, braked, False, 10).shaping == pytest.approx(0.5)
+    arrived = r.step(False, 30.0, 0, table, False, False, braked, True, 4)
     assert arrived.arrival_bonus == pytest.approx(4 * arrived.normalised)
     assert arrived.reward == pytest.approx(5 * arrived.normalised)
 
@@ -199,8 +201,10 @@ def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(ma
     table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
                          vy=np.zeros(1), lane=np.zeros(1, int))
     r = Reward(make_config(reward={"rear_braking_weight": 0.5}))
+
     def shaping(rear_braking_mps2: float) -> float:
-        return r.step(False, 30.0, 0, table, False, False, 0.0, False, 10, rear_braking_mps2=rear_braking_mps2).shaping
+        return r.step(False, 30.0, 0, table, False, False, SafetyRecord(rear_braking_mps2=rear_braking_mps2), False,
+                      10).shaping
 
     assert shaping(2.0) == 0.0  # under the bar
     assert shaping(4.0) == pytest.approx(0.5)  # 1 m/s2 over it

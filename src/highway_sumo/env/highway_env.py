@@ -172,9 +172,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             step = self.reward_model.step(
                 result.collision is not None, speed, sim.ego_lane_from_right(), table, started,
                 started and self.upper.lane in risky_lanes,  # the lane it set out for
-                sim.safety.record.forced_braking_mps2 if self.reward_model.needs_safety_measures else 0.0,
-                result.arrived, remaining,
-                sim.safety.record.rear_braking_mps2 if self.reward_model.needs_rear_braking else 0.0)
+                None if sim.safety is None else sim.safety.record, result.arrived, remaining)
             terminated = result.collision is not None or result.arrived or result.stranded
             truncated = not terminated and remaining <= 0
             self._running = not (terminated or truncated)

@@ -43,6 +43,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.safety import SafetyRecord
 from highway_sumo.sim.simulation import VehicleTable
 
 
@@ -99,11 +100,11 @@ class Reward:
         self._forced_braking_excess = self._rear_braking_excess = 0.0
 
     def step(self, collided: bool, speed: float, lane: int, table: VehicleTable, lane_change_started: bool,
-             unsafe_lane_change: bool, forced_braking_mps2: float, arrived: bool, remaining_steps: int,
-             rear_braking_mps2: float = 0.0) -> StepReward:
+             unsafe_lane_change: bool, safety: SafetyRecord | None, arrived: bool, remaining_steps: int) -> StepReward:
         """One policy step's reward from what it measured: the collision, the ego's speed and lane from the right
         (eq. 27); for the shaping, this instant's vehicle ``table``, whether the step's action started a lane
-        change and whether into a lane where it was unsafe, and the episode's worst forced (and rear) braking so far;
+        change and whether into a lane where it was unsafe, and the episode's safety measures so far (sim/safety.py;
+        None where nothing measures them): its worst forced and rear braking, read where their terms are on;
         whether it arrived and how many steps the episode had left (the arrival bonus)."""
         terms = self.terms(collided, speed, lane)
         reward = self.step_reward(terms)
@@ -112,13 +113,13 @@ class Reward:
             length = self.vehicle_length
             growth = 0.0
             if self.needs_safety_measures:
-                excess = self.forced_braking_excess(forced_braking_mps2)
+                excess = self.forced_braking_excess(safety.forced_braking_mps2)
                 growth, self._forced_braking_excess = excess - self._forced_braking_excess, excess
             shaping = self.shaping_penalty(table.ego_time_gap(length), table.follower_time_gap(length),
                                            lane_change_started, unsafe_lane_change, table.ego_time_to_collision(length),
                                            growth)
             if self.needs_rear_braking:  # added apart: without it the other terms' floats stay as they were
-                excess = max(0.0, rear_braking_mps2 - self.weights.rear_braking_threshold_mps2)
+                excess = max(0.0, safety.rear_braking_mps2 - self.weights.rear_braking_threshold_mps2)
                 growth, self._rear_braking_excess = excess - self._rear_braking_excess, excess
                 shaping += self.weights.rear_braking_weight * growth
             reward -= shaping
