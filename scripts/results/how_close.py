@@ -57,11 +57,16 @@ def read_driver(spec: str) -> Driver:
     return Driver(label, episodes, families, samples)
 
 
-def paired(a: Driver, b: Driver) -> str:
+def progress_difference(a: Driver, b: Driver) -> pd.Series:
+    """``a``'s progress minus ``b``'s, seed by seed on the seeds both drove."""
     seeds = a.episodes.index.intersection(b.episodes.index)
-    if len(seeds) < 2:
+    return a.episodes.loc[seeds, "distance"] - b.episodes.loc[seeds, "distance"]
+
+
+def paired(a: Driver, b: Driver) -> str:
+    diff = progress_difference(a, b)
+    if len(diff) < 2:
         return "-"
-    diff = a.episodes.loc[seeds, "distance"] - b.episodes.loc[seeds, "distance"]
     low, high = t_interval(diff.to_numpy())
     return f"{diff.mean():+.0f} [{low:+.0f}, {high:+.0f}]"
 
@@ -78,8 +83,7 @@ def bars(driver: Driver, baseline: Driver, others: list[Driver]) -> str:
                         for scenario, passed in other.families.items() if driver.families.get(scenario, 0) < passed})
         if worse:
             missed.append("families: " + ", ".join(worse))
-    seeds = driver.episodes.index.intersection(baseline.episodes.index)
-    low, _ = t_interval((driver.episodes.loc[seeds, "distance"] - baseline.episodes.loc[seeds, "distance"]).to_numpy())
+    low, _ = t_interval(progress_difference(driver, baseline).to_numpy())
     if not low > 0:
         missed.append("progress")
     if driver.episodes["lane_changes"].mean() > LANE_CHANGE_FACTOR * baseline.episodes["lane_changes"].mean():
