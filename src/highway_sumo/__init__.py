@@ -15,12 +15,12 @@ __version__ = "0.1.0"
 ENV_ID = "HighwaySumo-v0"
 # id -> shipped env config: denser, slower traffic; the per-lane observation; SUMO's LC2013 traffic;
 # highway-env's OccupancyGrid and TimeToCollision observations and its ContinuousAction; the road
-# networks: an on-ramp merge (the ego on the main road, or on the ramp), a lane drop, an exit.
+# networks: an on-ramp merge (the ego on the main road, or on the ramp), a lane drop, an exit; the ring road.
 VARIANTS = {ENV_ID: "paper", "HighwaySumo-dense-v0": "dense", "HighwaySumo-lanes-v0": "lanes",
             "HighwaySumo-lc2013-v0": "lc2013", "HighwaySumo-grid-v0": "occupancy_grid",
             "HighwaySumo-ttc-v0": "time_to_collision", "HighwaySumo-continuous-v0": "continuous",
             "HighwaySumo-merge-v0": "merge", "HighwaySumo-merge-ramp-v0": "merge_from_ramp",
-            "HighwaySumo-lane-drop-v0": "lane_drop", "HighwaySumo-exit-v0": "exit"}
+            "HighwaySumo-lane-drop-v0": "lane_drop", "HighwaySumo-exit-v0": "exit", "HighwaySumo-ring-v0": "ring"}
 
 for _id, _config in VARIANTS.items():
     if _id not in gym.registry:

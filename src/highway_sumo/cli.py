@@ -139,9 +139,10 @@ def _cmd_replay(args: argparse.Namespace) -> None:
     from highway_sumo.analysis.replay import replay
 
     metrics, out = replay(args.fcd, args.out, actions=args.actions, seed=args.seed, animate=not args.no_animation,
-                          progress=True, net=args.net)
-    for key, value in metrics.items():
-        print(f"{key:>22}: {value:.3f}" if isinstance(value, float) else f"{key:>22}: {value}")
+                          progress=True, net=args.net, from_s=args.from_s)
+    ring = metrics.pop("ring", {})  # a ring road's traffic measures
+    for key, value in [*metrics.items(), *((f"ring {k}", v) for k, v in ring.items())]:
+        print(f"{key:>28}: {value:.3f}" if isinstance(value, float) else f"{key:>28}: {value}")
     print(f"metrics, pictures and animation in {out}")
 
 
@@ -270,6 +271,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--actions", default=None, help="actions.csv of 'evaluate', to show the meta-actions")
     p.add_argument("--seed", type=int, default=None, help="with --actions: the episode's seed")
     p.add_argument("--no-animation", action="store_true")
+    p.add_argument("--from-s", type=float, default=0.0, help="a ring road's: its traffic measures from this time on "
+                   "(its traffic.warmup_s: when the ego's driver took over; default: %(default)s)")
     p.set_defaults(func=_cmd_replay)
 
     p = sub.add_parser("scenarios", help="drive policies through the critical scenarios and judge every sample")
@@ -305,7 +308,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper's road and traffic)")
     p.add_argument("--policy", default="reference", choices=["reference", "tuned_reference", "competent", "random", "idle", "brake",
-                                                            "crawl"])
+                                                            "crawl", "human", "follower_stopper"],
+                   help="a fixed policy; human and follower_stopper: the ring road's drivers (--config ring)")
     p.add_argument("--episodes", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", default=None, help="FCD output path; may hold {episode} and {seed}")

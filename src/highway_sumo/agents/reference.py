@@ -15,6 +15,9 @@ The degenerate drivers are negative controls: a judge that any of them passes is
 is; ``crawl`` presses SLOWER on the paper's grid, so it settles at its lowest speed, 10 m/s, and
 holds it in its lane; ``idle`` keeps its lane and start speed whatever happens; ``random`` acts
 uniformly at random.
+
+On the ring road, ``human`` lets the ring's human model (IDM with its noise) drive the ego, and
+``follower_stopper`` Stern et al.'s wave-damping rule (sim/ego_driver.py).
 """
 
 from __future__ import annotations
@@ -33,7 +36,9 @@ REFERENCE_OVERRIDES = {"ego.driver": "reference"}
 COMPETENT_OVERRIDES = {"ego.driver": "competent"}  # also the judge's baseline of every sample (rollout/samples.py)
 BRAKING_GRID_MPS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)  # brake's: down to a standstill
 TUNED_REFERENCE_FILE = PACKAGED_CONFIGS / "policies" / "tuned_reference.yaml"
-FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl")
+RING_DRIVERS = ("human", "follower_stopper")  # the ring road's (configs/env/ring.yaml): the ego's driver by name
+FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl",
+                  *RING_DRIVERS)
 BASELINES = ("reference", "tuned_reference", "competent", "lookahead")  # what a learner must beat
 DEGENERATE_POLICIES = ("idle", "random", "brake", "crawl")
 
@@ -51,6 +56,8 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
         return LookaheadPolicy(settings), overrides
     if name == "competent":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(COMPETENT_OVERRIDES)
+    if name in RING_DRIVERS:
+        return (lambda obs, info: int(MetaAction.IDLE)), {"ego.driver": name}
     if name == "idle":
         return (lambda obs, info: int(MetaAction.IDLE)), {}
     if name == "random":

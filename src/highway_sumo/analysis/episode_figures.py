@@ -3,6 +3,7 @@
 - ``space_time_diagram``: position relative to the ego against time for every car that came
   within ``window_m`` of it, coloured by its lane (a line crossing 0 is an overtake), the ego being
   the orange line at 0; below, the ego's lane and speed; a collision is marked.
+- ``ring_space_time_diagram``: a ring road's cars round the ring against time, coloured by speed;
 - ``animate_episode``: the environment's top-down ``rgb_array`` frame (ego orange) redrawn from
   the recorded cars, with time, speed and, when an action table is given, the meta-action, written
   as a GIF (Pillow).
@@ -73,6 +74,31 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
     ax_speed.set_ylabel("ego speed (m/s)")
     ax_lane.legend(handles=[lane_line, speed_line], loc="lower left", fontsize=8)
     ax_lane.set_xlabel("time (s)")
+    fig.tight_layout()
+    save_figure(fig, path)
+    return path
+
+
+def ring_space_time_diagram(fcd: pd.DataFrame, path: Path, control_from_s: float = 0.0,
+                            title: str | None = None) -> Path:
+    """A ring road's space-time picture (analysis/ring_waves.py): every car's position round the ring
+    against time, coloured by its speed, so that a stop-and-go wave is a dark band running backward; the
+    ego's track in orange, and the instant its driver took over."""
+    fig, ax = plt.subplots(figsize=(10, 5))
+    others = fcd[fcd["id"] != EGO_ID]
+    dots = ax.scatter(others["time"], others["ring_pos"], c=others["speed"], s=0.6, cmap="RdYlGn",
+                      vmin=0.0, vmax=max(float(fcd["speed"].max()), 1.0), rasterized=True)
+    ego = fcd[fcd["id"] == EGO_ID]
+    ax.scatter(ego["time"], ego["ring_pos"], color=EGO_COLOUR, s=0.8, label="ego", rasterized=True)
+    if control_from_s > fcd["time"].min():
+        ax.axvline(control_from_s, color="black", lw=1.5, ls="--", label=f"the ego's driver takes over ({control_from_s:g} s)")
+    fig.colorbar(dots, ax=ax, label="speed (m/s)")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("position round the ring (m)")
+    ax.set_ylim(0, fcd.attrs.get("ring_length_m", float(fcd["ring_pos"].max())))
+    heading = f"ring road: {fcd['id'].nunique()} cars"
+    ax.set_title(heading if title is None else f"{title}\n{heading}", fontsize=10)
+    ax.legend(loc="upper left", fontsize=8, markerscale=8)
     fig.tight_layout()
     save_figure(fig, path)
     return path

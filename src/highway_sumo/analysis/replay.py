@@ -19,6 +19,7 @@ import pandas as pd
 
 from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.sim.sumo_files import EGO_ID
+from highway_sumo.analysis.ring_waves import is_ring, on_ring, ring_lengths, ring_measures
 from highway_sumo.sim.road.network import NetworkRoad
 
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
@@ -82,6 +83,8 @@ def on_road(fcd: pd.DataFrame, fcd_path: Path, net: Path | None = None) -> tuple
                            "temporary file of the run): pass --net NET.net.xml")
     elif not Path(net).is_file():
         raise FcdError(f"--net {net}: no such file")
+    if is_ring(edges):  # the ring road's: centred on the ego, round and round (analysis/ring_waves.py)
+        return on_ring(fcd, ring_lengths(Path(net))), None
     driven = edges[fcd["id"] == EGO_ID]
     route = tuple(dict.fromkeys(e for e in driven if not e.startswith(":")))
     road = NetworkRoad(Path(net), route)
@@ -122,12 +125,15 @@ def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
 
 def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
            seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint(),
-           title: str | None = None, progress: bool = False, net: str | Path | None = None) -> tuple[dict, Path]:
+           title: str | None = None, progress: bool = False, net: str | Path | None = None,
+           from_s: float = 0.0) -> tuple[dict, Path]:
     """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``
     (default: ``replay/STEM/`` beside the FCD file, so that a folder of FCD files stays one of FCD files).
-    ``net``: the network's net file, for a network's FCD whose header does not name it. Every input is
-    read and checked, and the output proved writable, before anything is written."""
-    from highway_sumo.analysis.episode_figures import animate_episode, space_time_diagram
+    ``net``: the network's net file, for a network's FCD whose header does not name it. A ring road's FCD
+    also gets the traffic's measures (``ring``, from the samples after ``from_s``: its warm-up) and the
+    ring's space-time picture, ``ring.png``. Every input is read and checked, and the output proved
+    writable, before anything is written."""
+    from highway_sumo.analysis.episode_figures import animate_episode, ring_space_time_diagram, space_time_diagram
     from highway_sumo.files import ensure_writable, write_json
 
     fcd_path = Path(fcd_path)
@@ -137,11 +143,16 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
         seed = int(named.group(1)) if named else None
     action_table = read_actions(actions, seed) if actions else None
     metrics = fcd_metrics(fcd, footprint)
+    ring = "ring_pos" in fcd.columns
+    if ring:
+        metrics["ring"] = ring_measures(fcd, from_s)
     out = ensure_writable(Path(out_dir) if out_dir else fcd_path.parent / "replay" / fcd_path.stem)
     write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
     if title is None:
         title = _title(fcd_path, seed, actions)
     space_time_diagram(fcd, out / "space_time.png", collision=metrics["collision_time_s"], title=title)
+    if ring:
+        ring_space_time_diagram(fcd, out / "ring.png", control_from_s=from_s, title=title)
     if animate:
         animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress, road=road,
                         collision=metrics["collision_time_s"])

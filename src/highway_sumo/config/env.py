@@ -21,12 +21,13 @@ from highway_sumo.errors import ConfigError
 
 class RoadConfig(Section):
     """The road: the paper's straight highway of one edge (``network: straight``), a built-in network
-    made with netconvert (``merge``, ``lane_drop``, ``exit``: sim/road/built_in_nets.py) or a SUMO network of
-    your own (``file``: ``net_file`` and ``ego_route``). SUMO lane 0 is the rightmost."""
+    made with netconvert (``merge``, ``lane_drop``, ``exit``, ``ring``: sim/road/built_in_nets.py) or a SUMO
+    network of your own (``file``: ``net_file`` and ``ego_route``). SUMO lane 0 is the rightmost."""
 
-    network: Literal["straight", "merge", "lane_drop", "exit", "file"] = Field(
+    network: Literal["straight", "merge", "lane_drop", "exit", "ring", "file"] = Field(
         "straight", description="straight: one edge of `lanes` lanes; merge: an on-ramp with an acceleration lane; "
-        "lane_drop: the rightmost lane ends; exit: a deceleration lane and an off-ramp; file: net_file"
+        "lane_drop: the rightmost lane ends; exit: a deceleration lane and an off-ramp; ring: a closed one-lane "
+        "ring of length_m around (traffic.source ring; the ego never arrives); file: net_file"
     )
     net_file: str | None = Field(None, description="network file: a SUMO .net.xml (a path, or relative to the "
                                  "working directory)")
@@ -67,12 +68,19 @@ class RoadConfig(Section):
                                  f"before length_m ({self.length_m:g})")
         if self.network == "lane_drop" and self.lanes < 2:
             raise ValueError("network lane_drop needs lanes of at least 2 (one of them ends)")
-        if self.network == "straight" and self.ego_route:
-            raise ValueError("ego_route belongs to a network (the straight road has one edge)")
+        if self.network in ("straight", "ring") and self.ego_route:
+            raise ValueError(f"ego_route belongs to a network of routes (the {self.network} road has one)")
+        if self.network == "ring" and self.lanes != 1:
+            raise ValueError(f"network ring has one lane: set lanes to 1 (it is {self.lanes})")
+        if self.network == "ring" and self.destination_m is not None:
+            raise ValueError("network ring has no destination: an episode ends at simulation.episode_s (drop "
+                             "destination_m)")
         return self
 
     @property
     def destination(self) -> float:
+        if self.network == "ring":
+            return math.inf  # round and round
         return self.destination_m if self.destination_m is not None else self.length_m - 50.0
 
 
@@ -225,17 +233,23 @@ class TrafficConfig(Section):
     the ego's front with ``vehicles_per_lane`` cars at random bumper gaps (``first_gap_m``, ``gap_m``).
     """
 
-    source: Literal["idm_mobil", "fcd", "scripted", "flows"] = Field(
+    source: Literal["idm_mobil", "fcd", "scripted", "flows", "ring"] = Field(
         "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
         "exactly (non-reactive log replay); scripted: the vehicles of actors, placed around the ego and "
         "driven by their scripts (a critical scenario, see highway_sumo.env.scenarios); flows: a network's "
-        "streams of cars (flows, routes_file), inserted by SUMO, changing lanes by SUMO's LC2013"
+        "streams of cars (flows, routes_file), inserted by SUMO, changing lanes by SUMO's LC2013; ring: the "
+        "ring road's cars (road.network ring), `vehicles` of them evenly spaced with the ego, driven by IDM "
+        "with accel_noise_mps2 (sim/ring_traffic.py)"
     )
     flows: tuple[FlowConfig, ...] = Field((), description="source flows: the streams of cars")
     routes_file: str | None = Field(None, description="source flows: a SUMO .rou.xml of your own (flows, "
                                     "vehicles, routes; vType 'traffic' is ours: IDM with idm's parameters)")
     warmup_s: float = Field(60.0, ge=0, description="source flows: the traffic runs this long before the ego "
-                            "enters, so that the road is filled")
+                            "enters, so that the road is filled; source ring: every car, the ego too, drives as the "
+                            "traffic does this long before the episode begins, so that its waves have formed")
+    accel_noise_mps2: float = Field(0.0, ge=0, description="source ring: each car's IDM acceleration gets Gaussian "
+                                    "noise of this spread times sqrt(simulation.step_s) at every step (Flow's "
+                                    "accel_noise): what sets a ring's stop-and-go waves off")
     actors: tuple[ActorConfig, ...] = Field((), description="source scripted: the vehicles and their scripts")
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     placement: Literal["highway_env", "per_lane"] = Field(
@@ -275,6 +289,8 @@ class TrafficConfig(Section):
 
     @model_validator(mode="after")
     def _ranges(self) -> "TrafficConfig":
+        if self.accel_noise_mps2 and self.source != "ring":
+            raise ValueError("accel_noise_mps2 belongs to source ring (SUMO's IDM drives the other sources' cars)")
         if self.source == "fcd" and not self.replay_fcd:
             raise ValueError("replay_fcd must name an FCD file when source is fcd")
         if self.actors and self.source != "scripted":
@@ -306,9 +322,11 @@ class TrafficConfig(Section):
 
 
 class EgoConfig(Section):
-    driver: Literal["agent", "reference", "competent"] = Field(
+    driver: Literal["agent", "reference", "competent", "follower_stopper", "human"] = Field(
         "agent", description="agent: meta-actions drive the ego; reference: IDM + MOBIL drive it (actions ignored); "
-        "competent: a careful and competent human driver in the spirit of UN R157 (competent_driver; actions ignored)"
+        "competent: a careful and competent human driver in the spirit of UN R157 (competent_driver; actions "
+        "ignored); follower_stopper: Stern et al.'s wave-damping rule (follower_stopper; one lane; actions "
+        "ignored); human: the ring's: the ego drives as its traffic does, IDM with its noise (actions ignored)"
     )
     initial_speed_mps: tuple[float, float] = (23.0, 25.0)
     max_speed_mps: float = Field(40.0, gt=0)
@@ -409,6 +427,29 @@ class CompetentDriverConfig(Section):
     @property
     def delay_s(self) -> float:
         return self.perception_time_s + self.reaction_time_s
+
+
+class FollowerStopperConfig(Section):
+    """The FollowerStopper of Stern et al. (2018), the rule that damped a ring's waves in their field
+    experiment (``ego.driver: follower_stopper``; sim/ego_driver.py): a commanded speed from the bumper gap
+    and the leader's speed, tracked by the lower level. Beyond a gap of dx3 it drives ``desired_speed_mps``;
+    below dx1 it stops; in between it blends toward min(leader's speed, desired speed). Each dx_k is
+    ``dx0_m[k] + dv**2 / (2 * decel_mps2[k])``, dv the speed the ego closes in on its leader with. Defaults:
+    the paper's."""
+
+    desired_speed_mps: float = Field(4.5, gt=0, description="U: the speed it drives with room enough ahead (set "
+                                     "below the ring's uniform-flow speed, as the experiment's drivers did)")
+    dx0_m: tuple[float, float, float] = Field((4.5, 5.25, 6.0), description="the three gaps at no closing speed")
+    decel_mps2: tuple[float, float, float] = Field((1.5, 1.0, 0.5), description="the three decelerations that "
+                                                   "widen them with the closing speed")
+
+    @model_validator(mode="after")
+    def _increasing(self) -> "FollowerStopperConfig":
+        if not self.dx0_m[0] < self.dx0_m[1] < self.dx0_m[2]:
+            raise ValueError("dx0_m must be increasing: the stop, blend and free gaps")
+        if min(self.decel_mps2) <= 0 or not self.decel_mps2[0] >= self.decel_mps2[1] >= self.decel_mps2[2]:
+            raise ValueError("decel_mps2 must be positive and not increasing, so that the gaps stay in order")
+        return self
 
 
 class ReferenceDriverConfig(Section):
@@ -629,6 +670,11 @@ class RewardConfig(Section):
     rear_braking_threshold_mps2: float = Field(
         3.0, ge=0, description="rear braking above which the rear-braking term acts (the judge's bar: 3 m/s2)"
     )
+    traffic_speed_weight: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever for mixed autonomy: each step loses "
+        "traffic_speed_weight * (1 - the mean speed of every car on the road / ego.max_speed_mps), so that the "
+        "whole traffic's speed pays the ego (Flow's ring objective)"
+    )
 
 
 class SumoConfig(Section):
@@ -669,6 +715,7 @@ class EnvConfig(Section):
     traffic: TrafficConfig = TrafficConfig()
     ego: EgoConfig = EgoConfig()
     competent_driver: CompetentDriverConfig = CompetentDriverConfig()
+    follower_stopper: FollowerStopperConfig = FollowerStopperConfig()
     reference_driver: ReferenceDriverConfig = ReferenceDriverConfig()
     safety_layer: SafetyLayerConfig = SafetyLayerConfig()
     safety_metrics: SafetyMetricsConfig = SafetyMetricsConfig()
@@ -679,10 +726,17 @@ class EnvConfig(Section):
     @model_validator(mode="after")
     def _cross_checks(self) -> "EnvConfig":
         lanes = self.road.lanes
-        on_network = self.road.network != "straight"
+        on_network = self.road.network not in ("straight", "ring")
+        if (self.road.network == "ring") != (self.traffic.source == "ring"):
+            raise ValueError("traffic.source ring and road.network ring go together (see configs/env/ring.yaml): "
+                             f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
+        if self.ego.driver == "human" and self.traffic.source != "ring":
+            raise ValueError("ego.driver human drives as the ring's traffic does: it needs road.network ring")
+        if self.ego.driver == "follower_stopper" and lanes != 1:
+            raise ValueError(f"ego.driver follower_stopper keeps to one lane: it needs road.lanes 1 (it is {lanes})")
         if on_network != (self.traffic.source == "flows"):
-            raise ValueError("traffic.source flows and a road.network other than straight go together: a network's "
-                             "traffic comes from flows (the straight road's from idm_mobil, fcd or scripted); "
+            raise ValueError("traffic.source flows and a road.network other than straight or ring go together: a "
+                             "network's traffic comes from flows (the straight road's from idm_mobil, fcd or scripted); "
                              f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
         if self.road.network == "file" and self.road.lanes != RoadConfig.model_fields["lanes"].default:
             raise ValueError("road.lanes applies to the straight road and the built-in networks; a network file "
@@ -783,7 +837,7 @@ TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "re
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",
                       "reward.ttc_threshold_s", "reward.forced_braking_weight",
                       "reward.forced_braking_threshold_mps2", "reward.rear_braking_weight",
-                      "reward.rear_braking_threshold_mps2")
+                      "reward.rear_braking_threshold_mps2", "reward.traffic_speed_weight")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

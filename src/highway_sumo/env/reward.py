@@ -30,7 +30,10 @@ below ``ttc_threshold_s`` (the headway terms see a close car, this one a fast-cl
 in front of exceeds ``forced_braking_threshold_mps2``, as the critical scenarios measure it
 (sim/safety.py), once, where the episode's worst grows; ``rear_braking_weight`` does the same for the
 braking the ego asks of the car behind it in its lane (the judge's cut-in measure: a layer that brakes
-hard for a cutter makes the car behind brake too). The sum of the seven is ``info["shaping"]``.
+hard for a cutter makes the car behind brake too). ``traffic_speed_weight`` takes up to that much from
+each step as the mean speed of every car on the road falls below ``ego.max_speed_mps`` (the whole
+traffic's speed, Flow's mixed-autonomy objective: on the ring, damping its waves pays the ego at once,
+not only laps later). The sum of the eight is ``info["shaping"]``.
 
 :class:`Reward` is the one object the env asks (highway-env's ``_reward``/``_rewards``): ``reset()`` at
 each episode's start, then ``step(...)`` with what the step measured, which returns the reward and its
@@ -122,6 +125,8 @@ class Reward:
                 excess = max(0.0, safety.rear_braking_mps2 - self.weights.rear_braking_threshold_mps2)
                 growth, self._rear_braking_excess = excess - self._rear_braking_excess, excess
                 shaping += self.weights.rear_braking_weight * growth
+            if self.weights.traffic_speed_weight > 0:  # apart, as the rear-braking term
+                shaping += self.weights.traffic_speed_weight * (1.0 - float(table.vx.mean()) / self.v_max)
             reward -= shaping
         bonus = self.arrival_bonus(reward, remaining_steps) if arrived else 0.0
         return StepReward(float(reward + bonus), self.normalised(terms), terms, shaping, bonus)
@@ -146,7 +151,7 @@ class Reward:
         w = self.weights
         return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
                 or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0
-                or w.rear_braking_weight > 0)
+                or w.rear_braking_weight > 0 or w.traffic_speed_weight > 0)
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below

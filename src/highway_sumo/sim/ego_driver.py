@@ -13,6 +13,8 @@
   IDM braking for the end of its lane as for a stopped car;
 - :class:`CompetentDriver`: UN R157's careful and competent human driver (``competent_driver``):
   its lane and start speed, and R157's perception, reaction and braking at a hazard ahead.
+- :class:`FollowerStopperDriver`: Stern et al.'s wave-damping rule (``follower_stopper``), in its lane;
+- :class:`HumanRingDriver`: on the ring, the ego drives as its traffic does (IDM with noise).
 """
 
 from __future__ import annotations
@@ -272,9 +274,69 @@ class CompetentDriver:
         return ego.lane, self.accel
 
 
-def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel) -> EgoDriver:
+class FollowerStopperDriver:
+    """Stern et al.'s (2018) FollowerStopper, in its lane (``follower_stopper``): the speed it commands from
+    the bumper gap dx to its leader and the leader's speed, tracked by the lower level's P control (braking
+    as the car can). With dv_- = min(v_leader - v, 0), each dx_k = dx0_k + dv_-**2 / (2 d_k) and
+    w = min(max(v_leader, 0), U):
+
+        v_cmd = 0                                 for dx <= dx_1
+                w (dx - dx_1) / (dx_2 - dx_1)     for dx_1 < dx <= dx_2
+                w + (U - w) (dx - dx_2) / (dx_3 - dx_2)   for dx_2 < dx <= dx_3
+                U                                 beyond
+    """
+
+    needs_snapshot = True
+
+    def __init__(self, config: EnvConfig, low: EgoLowLevel):
+        p = config.follower_stopper
+        self.low = low
+        self.desired_speed = p.desired_speed_mps
+        self.dx0, self.decel = p.dx0_m, p.decel_mps2
+
+    def command(self, gap: float, speed: float, leader_speed: float) -> float:
+        """v_cmd for a bumper ``gap`` to a leader at ``leader_speed``."""
+        closing = min(leader_speed - speed, 0.0)
+        dx1, dx2, dx3 = (x0 + closing ** 2 / (2 * d) for x0, d in zip(self.dx0, self.decel))
+        w = min(max(leader_speed, 0.0), self.desired_speed)
+        if gap <= dx1:
+            return 0.0
+        if gap <= dx2:
+            return w * (gap - dx1) / (dx2 - dx1)
+        if gap <= dx3:
+            return w + (self.desired_speed - w) * (gap - dx2) / (dx3 - dx2)
+        return self.desired_speed
+
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        ego = snap.by_id[EGO_ID]
+        leader = snap.leader(ego.lane, ego.position, exclude=EGO_ID)
+        target = (self.desired_speed if leader is None else
+                  self.command(snap.gap(ego, leader), speed, leader.speed))
+        # The P control's pull toward v_cmd, braking harder where it must, as the car can.
+        return ego.lane, self.low.clip_emergency(self.low.gain * (target - speed))
+
+
+class HumanRingDriver:
+    """The ring's human model at the wheel of the ego (``ego.driver: human``): the acceleration the ring's
+    traffic (sim/ring_traffic.py) computed for the ego's slot this step, its noise included."""
+
+    needs_snapshot = False
+
+    def __init__(self, traffic):
+        self.traffic = traffic
+
+    def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
+        return 0, self.traffic.ego_accel
+
+
+def make_ego_driver(config: EnvConfig, mobil: Mobil, low: EgoLowLevel, traffic=None) -> EgoDriver:
+    """The ego's driver; ``traffic`` (the traffic source) is what ``human`` drives by."""
     if config.ego.driver == "reference":
         return ReferenceDriver(config, mobil, low)
     if config.ego.driver == "competent":
         return CompetentDriver(config, mobil, low)
+    if config.ego.driver == "follower_stopper":
+        return FollowerStopperDriver(config, low)
+    if config.ego.driver == "human":
+        return HumanRingDriver(traffic)
     return AgentDriver(config, mobil, low)

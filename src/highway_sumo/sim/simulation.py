@@ -25,9 +25,10 @@ from highway_sumo.sim.episode_files import EpisodeFiles
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.sumo_files import (
-    EGO_ID, EGO_ROUTE_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, ego_route, scenario_files,
+    EGO_ID, EGO_ROUTE_ID, EGO_TYPE, TRAFFIC_TYPE, ego_route, scenario_files,
 )
 from highway_sumo.sim.road.network import NetworkRoad
+from highway_sumo.sim.road.ring import RingRoad
 from highway_sumo.sim.road.frame import StraightRoad, VehicleReads
 from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.safety import SafetyMonitor
@@ -134,8 +135,8 @@ class HighwaySimulation:
         self.files = scenario_files(config)
         # positions and lanes in the road's own coordinates
         road = config.road
-        self.road = (StraightRoad(config) if road.network == "straight" else
-                     NetworkRoad(self.files.net, ego_route(road), road.lane_width_m, road.destination_m))
+        self.road = (StraightRoad(config) if road.network == "straight" else RingRoad(config) if road.network == "ring"
+                     else NetworkRoad(self.files.net, ego_route(road), road.lane_width_m, road.destination_m))
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).
@@ -147,7 +148,7 @@ class HighwaySimulation:
         self.low = EgoLowLevel(config)
         self.dt = config.simulation.step_s
         self.traffic = make_traffic_source(config, self.mobil)
-        self.driver = make_ego_driver(config, self.mobil, self.low)
+        self.driver = make_ego_driver(config, self.mobil, self.low, self.traffic)
         self.episode = 0
         self._calls = FastCalls()
         self._sharing_reads = False  # inside one_read_per_instant()
@@ -191,7 +192,7 @@ class HighwaySimulation:
         self._reset_state()
         v = self.traci.vehicle
         ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
-        if cfg.road.network != "straight":  # its flows warm up first; the ego then waits for a gap
+        if cfg.road.network not in ("straight", "ring"):  # its flows warm up first; the ego then waits for a gap
             self._enter_network(ego_speed)
             return
         ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m, ego_speed)
@@ -204,21 +205,27 @@ class HighwaySimulation:
                 f"{max(c.position for c in beyond):.0f} m but road.length_m is {cfg.road.length_m:g}; "
                 "lower traffic.vehicles (or vehicles_per_lane), raise traffic.density, or lengthen the road"
             )
+        departs = {car.id: self.road.depart(car.position) for car in traffic}
         for car in traffic:
-            v.add(car.id, ROUTE_ID, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
-                  departPos=f"{car.position:.6f}", departSpeed=f"{car.speed:.6f}")
+            route, position = departs[car.id]
+            v.add(car.id, route, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
+                  departPos=f"{position:.6f}", departSpeed=f"{car.speed:.6f}")
             self.traffic.added(v, car)
             self.desired_speed[car.id] = car.desired_speed
-        v.add(EGO_ID, ROUTE_ID, typeID=EGO_TYPE, departLane=str(ego.lane),
-              departPos=f"{ego.position:.6f}", departSpeed=f"{ego.speed:.6f}")
+        route, position = self.road.depart(ego.position)
+        v.add(EGO_ID, route, typeID=EGO_TYPE, departLane=str(ego.lane),
+              departPos=f"{position:.6f}", departSpeed=f"{ego.speed:.6f}")
         v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
         v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
         self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
         self.traci.simulationStep()  # inserts everyone at t = 0
         self.traffic_plan = traffic
-        self._check_all_inserted(traffic)
+        self._check_all_inserted(traffic, departs)
         self.traffic.inserted(v, traffic)
         self.target_lane, self.target_speed = ego.lane, ego.speed
+        if cfg.traffic.source == "ring":  # every car drives as the ring's traffic does until its waves have formed
+            self.traffic.warm_up(self)
+            self.ego_start, self.target_speed = self.ego_position(), self.ego_speed()
 
     def _enter_network(self, ego_speed: float) -> None:
         """A network's episode: the flows run alone for traffic.warmup_s, then the ego enters at the start
@@ -260,11 +267,11 @@ class HighwaySimulation:
         self.road.entered_edge(v, EGO_ID)  # the edge it entered on
         self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
 
-    def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
+    def _check_all_inserted(self, traffic: list[SpawnedVehicle], departs: dict[str, tuple[str, float]]) -> None:
         v = self.traci.vehicle
         present = set(v.getIDList())
         missing = [c.id for c in traffic if c.id not in present] + ([EGO_ID] if EGO_ID not in present else [])
-        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - c.position) > 1e-3]
+        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - departs[c.id][1]) > 1e-3]
         if missing:
             raise SumoError(
                 f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles where planned at t = 0 "

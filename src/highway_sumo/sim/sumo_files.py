@@ -12,6 +12,7 @@ d0 -> minGap (bumper to bumper; see IdmConfig for the centre-to-centre reading o
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import re
 import subprocess
@@ -97,6 +98,18 @@ def routes_xml(config: EnvConfig) -> str:
     )
     ego = f'    <vType id="{EGO_TYPE}" {common} maxSpeed="{config.ego.max_speed_mps:g}" color="1,0.5,0"/>\n'
     limit = config.road.speed_limit_mps
+    if config.road.network == "ring":
+        # A car's route goes round as many times as the longest episode could need (from its quarter of the ring).
+        sim = config.simulation
+        laps = math.ceil((config.traffic.warmup_s + sim.episode_s) * limit / config.road.length_m) + 1
+        routes = "".join(f'    <route id="{rid}" edges="{" ".join(edges)}" repeat="{laps}"/>\n'
+                         for rid, edges in built_in_nets.ring_routes().items())
+        return (
+            "<routes>\n"
+            f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" color="0.2,0.7,0.3"/>\n'
+            f"{ego}{routes}"
+            "</routes>\n"
+        )
     if config.road.network == "straight":
         # Surrounding cars get their own desired speed per vehicle (vehicle.setMaxSpeed at reset).
         return (

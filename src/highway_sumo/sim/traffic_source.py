@@ -6,7 +6,8 @@ The sources behind one interface (:class:`TrafficSource`):
 - ``RecordedTraffic`` (sim/recorded_traffic.py): the cars of a recorded FCD episode, told every
   recorded speed and lane change;
 - ``ScriptedTraffic`` (sim/scripted_traffic.py): the few actors of a critical scenario, each on its script;
-- ``FlowTraffic`` (sim/flow_traffic.py): a network's flows, inserted and driven by SUMO.
+- ``FlowTraffic`` (sim/flow_traffic.py): a network's flows, inserted and driven by SUMO;
+- ``RingTraffic`` (sim/ring_traffic.py): the ring road's cars, IDM with noise, driven by our code.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.sim.flow_traffic import FlowTraffic
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.recorded_traffic import RecordedTraffic
+from highway_sumo.sim.ring_traffic import RingTraffic
 from highway_sumo.sim.scripted_traffic import ScriptedTraffic
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.view import SimulationView
@@ -82,6 +84,8 @@ class PlannedTraffic:
 def make_traffic_source(config: EnvConfig, mobil: Mobil) -> TrafficSource:
     if config.traffic.source == "flows":
         return FlowTraffic(config)
+    if config.traffic.source == "ring":
+        return RingTraffic(config)
     if config.traffic.source == "scripted":
         return ScriptedTraffic(config)
     if config.traffic.source == "fcd":

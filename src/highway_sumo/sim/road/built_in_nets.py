@@ -10,6 +10,9 @@ feature at ``road.junction_at_m`` (highway-env's merge-v0 and exit-v0 are the mo
   fewer.
 - ``exit``: a deceleration lane, the rightmost lane of edge ``decel``, leads to the off-ramp
   ``exit``; the main road is ``approach``, ``decel``, ``main_out``. The ego's route takes the exit.
+- ``ring``: no main road, but a closed one-lane ring ``road.length_m`` around (Flow's and Sugiyama's
+  ring road): four quarter arcs ``bottom``, ``right``, ``top``, ``left`` (Flow's names), each told its
+  length, so that the four add up to the ring's exactly.
 
 Edges spread their lanes to the right of their line, so the leftmost lanes line up and the extra
 lanes sit on the right. Internal junction lanes are left out (``no-internal-links``): a car moves
@@ -22,7 +25,11 @@ from __future__ import annotations
 
 from highway_sumo.config import RoadConfig
 
-BUILT_IN = ("merge", "lane_drop", "exit")
+import math
+
+BUILT_IN = ("merge", "lane_drop", "exit", "ring")
+RING_EDGES = ("bottom", "right", "top", "left")  # counter-clockwise from the bottom, each a quarter of the ring
+RING_ARC_POINTS = 12  # shape points per quarter arc (the drawing only: each edge is told its length)
 
 
 def main_route(network: str) -> tuple[str, ...]:
@@ -108,6 +115,8 @@ def built_in_sources(road: RoadConfig, basename: str) -> dict[str, str]:
                        f"{end + road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {ramp_end:.2f},{ramp_y - side:.2f}")
         connections = (_shifted("approach", "decel", n, 1) + _shifted("decel", "main_out", n + 1, -1)
                        + [("decel", "exit", 0, 0)])
+    elif road.network == "ring":
+        return _ring_sources(road, basename)
     else:
         raise ValueError(f"no built-in network {road.network!r} (built in: {', '.join(BUILT_IN)})")
     node_rows = "".join(f'    <node id="{i}" x="{x:.2f}" y="{y:.2f}"/>\n' for i, x, y in nodes)
@@ -118,3 +127,29 @@ def built_in_sources(road: RoadConfig, basename: str) -> dict[str, str]:
         f"{basename}.con.xml": _connections(connections),
         f"{basename}.netccfg": netccfg,
     }
+
+
+def _ring_sources(road: RoadConfig, basename: str) -> dict[str, str]:
+    """The ring's four nodes on a circle of circumference ``road.length_m`` and its four quarter arcs."""
+    radius, quarter = road.length_m / (2 * math.pi), road.length_m / 4
+    angles = [-math.pi / 2 + k * math.pi / 2 for k in range(5)]  # bottom, right, top, left, bottom again
+    nodes = [(f"n_{name}", radius * math.cos(a), radius * math.sin(a)) for name, a in zip(RING_EDGES, angles)]
+    edges = ""
+    for k, name in enumerate(RING_EDGES):
+        start, end = angles[k], angles[k + 1]
+        shape = " ".join(f"{radius * math.cos(start + (end - start) * j / RING_ARC_POINTS):.3f},"
+                         f"{radius * math.sin(start + (end - start) * j / RING_ARC_POINTS):.3f}"
+                         for j in range(RING_ARC_POINTS + 1))
+        edges += _edge(name, nodes[k][0], nodes[(k + 1) % 4][0], 1, road, shape).replace(
+            "/>", f' length="{quarter:.4f}"/>')
+    node_rows = "".join(f'    <node id="{i}" x="{x:.3f}" y="{y:.3f}"/>\n' for i, x, y in nodes)
+    return {
+        f"{basename}.nod.xml": f"<nodes>\n{node_rows}</nodes>\n",
+        f"{basename}.edg.xml": f"<edges>\n{edges}</edges>\n",
+        f"{basename}.netccfg": netconvert_config(basename, (), ("no-internal-links", "offset.disable-normalization")),
+    }
+
+
+def ring_routes() -> dict[str, tuple[str, ...]]:
+    """The ring's routes, one lap from each quarter (``ring_bottom``, ...), by id; SUMO repeats them."""
+    return {f"ring_{name}": tuple(RING_EDGES[(k + j) % 4] for j in range(4)) for k, name in enumerate(RING_EDGES)}

@@ -17,6 +17,7 @@ import numpy as np
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.session import FastCalls
+from highway_sumo.sim.sumo_files import ROUTE_ID
 
 
 class VehicleReads(NamedTuple):
@@ -76,6 +77,11 @@ class StraightRoad:
         self.lane_spans = {k: [(0.0, self.length)] for k in range(self.lanes)}
         self._through = {k: (math.inf, 0) for k in range(self.lanes)}  # every lane leads to the road's end
         self._calls = FastCalls()
+
+    def depart(self, position: float) -> tuple[str, float]:
+        """The route and the lane position where a car placed at road ``position`` starts (the ring's
+        depends on where it lies)."""
+        return ROUTE_ID, position
 
     def read(self, v) -> VehicleReads:
         """Every vehicle's road lane, position and speed (``v``: libsumo's or TraCI's vehicle domain)."""

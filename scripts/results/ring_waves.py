@@ -1,0 +1,131 @@
+"""The ring road's three rows (docs/results/ring/): the all-human ring, one car driven by FollowerStopper,
+one learned car; the same test seeds for each, measured from each episode's FCD after the warm-up
+(analysis/ring_waves.py), with the ring's space-time picture of the first seed of each.
+
+    python scripts/results/ring_waves.py --learned runs/ddqn_ring_seed0 [--seeds 10] [--out docs/results/ring]
+    python scripts/results/ring_waves.py --tune-follower-stopper 3.5 4.0 4.5 5.0 [--seeds 5]   # validation seeds
+
+Tuning (``--tune-follower-stopper``) plays the rule at each desired speed U on the validation seeds, never
+the test seeds, and prints the table from which ``follower_stopper.desired_speed_mps`` of
+configs/env/ring.yaml was chosen (the least stop-and-go whose flow is not below the humans').
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from highway_sumo.agents.reference import fixed_policy
+from highway_sumo.analysis.replay import replay
+from highway_sumo.analysis.ring_waves import damps_waves
+from highway_sumo.analysis.tables import markdown
+from highway_sumo.config import load_config
+from highway_sumo.config.env import road_and_traffic_of
+from highway_sumo.evaluation.policy import PolicySpec, load_policy
+from highway_sumo.evaluation.statistics import t_interval
+from highway_sumo.files import atomic_write_text
+from highway_sumo.rollout.episode import drive
+from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
+
+MEASURES = ("mean_speed", "flow_veh_per_h", "stop_and_go", "speed_spread", "others_hard_braking_share",
+            "others_hardest_braking_mps2")
+
+
+def measure(label: str, config, act, overrides: dict, seeds: list[int], work: Path, pictures: Path | None,
+            progress: bool) -> pd.DataFrame:
+    """The ring measures of each seed's episode (from its FCD, after the warm-up); the first seed's ring
+    picture copied into ``pictures`` as ``ring_LABEL.png``."""
+    rows = []
+    warmup = config.traffic.warmup_s
+    for k, (seed, (summary, _)) in enumerate(zip(seeds, tqdm(drive(config, act, seeds, work / "fcd_{seed}.xml", overrides),
+                                                              total=len(seeds), desc=label, disable=not progress))):
+        fcd = work / f"fcd_{seed}.xml"
+        metrics, folder = replay(fcd, work / f"replay_{seed}", animate=False, from_s=warmup,
+                                 title=f"{label}, seed {seed}")
+        if pictures is not None and k == 0:
+            shutil.copyfile(folder / "ring.png", pictures / f"ring_{label}.png")
+        rows.append({"driver": label, "seed": seed, "collision": bool(summary["collision"]), **metrics["ring"]})
+        fcd.unlink()  # ~30 MB an episode
+    return pd.DataFrame(rows)
+
+
+def with_interval(values: np.ndarray, digits: int) -> str:
+    low, high = t_interval(values)
+    return f"{values.mean():.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def summary_table(per_seed: pd.DataFrame, human_label: str) -> pd.DataFrame:
+    human = per_seed[per_seed["driver"] == human_label].set_index("seed")
+    rows = []
+    for label, table in per_seed.groupby("driver", sort=False):
+        table = table.set_index("seed")
+        damped = sum(damps_waves(table.loc[s], human.loc[s]) for s in table.index if s in human.index)
+        rows.append({
+            "driver": label, "seeds": len(table), "collisions": int(table["collision"].sum()),
+            "mean speed (m/s)": with_interval(table["mean_speed"].to_numpy(), 2),
+            "flow (veh/h)": with_interval(table["flow_veh_per_h"].to_numpy(), 0),
+            "stop-and-go (m/s)": with_interval(table["stop_and_go"].to_numpy(), 2),
+            "speed spread (m/s)": with_interval(table["speed_spread"].to_numpy(), 2),
+            "others braking > 1.5 m/s2 (share)": with_interval(table["others_hard_braking_share"].to_numpy(), 3),
+            "others' hardest braking (m/s2)": f"{table['others_hardest_braking_mps2'].max():.2f}",
+            "seeds damped": f"{damped}/{len(table)}",
+        })
+    return pd.DataFrame(rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--learned", default=None, help="a run folder trained on the ring (configs/agent/ddqn_ring.yaml)")
+    parser.add_argument("--seeds", type=int, default=10, help="test seeds from 1e9 (tuning: validation seeds)")
+    parser.add_argument("--out", default=None, help="write the table, the per-seed CSV and the pictures here")
+    parser.add_argument("--tune-follower-stopper", type=float, nargs="+", default=None, metavar="U",
+                        help="sweep FollowerStopper's desired speed on the validation seeds instead")
+    parser.add_argument("--config", default="ring", help="the ring's env config (default: %(default)s)")
+    parser.add_argument("--no-progress", action="store_true")
+    args = parser.parse_args()
+    if args.seeds < 1:
+        sys.exit("--seeds: give at least 1")
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+    progress = not args.no_progress
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        if args.tune_follower_stopper:
+            seeds = validation_seeds(args.seeds)
+            config = load_config(args.config)
+            act, overrides = fixed_policy("human", 0)
+            tables = [measure("human", config, act, overrides, seeds, work, None, progress)]
+            for u in args.tune_follower_stopper:
+                act, overrides = fixed_policy("follower_stopper", 0)
+                tuned = load_config(args.config, follower_stopper={"desired_speed_mps": u})
+                tables.append(measure(f"follower_stopper U={u:g}", tuned, act, overrides, seeds, work, None, progress))
+        else:
+            seeds = list(range(TEST_SEED_BASE, TEST_SEED_BASE + args.seeds))
+            config = load_config(args.config)
+            tables = []
+            for name in ("human", "follower_stopper"):
+                act, overrides = fixed_policy(name, 0)
+                tables.append(measure(name, config, act, overrides, seeds, work, out, progress))
+            if args.learned:
+                loaded = load_policy(PolicySpec.parse(args.learned))
+                if road_and_traffic_of(loaded.env_config) != road_and_traffic_of(config):
+                    sys.exit(f"{args.learned} was trained on another ring than {args.config}: the rows would not compare")
+                tables.append(measure("learned", loaded.env_config, loaded.act, {}, seeds, work, out, progress))
+    per_seed = pd.concat(tables, ignore_index=True)
+    table = markdown(summary_table(per_seed, "human"))
+    print(table)
+    if out is not None:
+        per_seed.to_csv(out / "per_seed.csv", index=False)
+        atomic_write_text(out / "table.md", table + "\n")
+
+
+if __name__ == "__main__":
+    main()

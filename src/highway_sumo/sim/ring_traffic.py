@@ -1,0 +1,108 @@
+"""The ring road's traffic (``traffic.source: ring``): human-model cars that make stop-and-go waves.
+
+``traffic.vehicles`` cars and the ego start evenly spaced round the ring (``road.network: ring``) at
+``traffic.initial_speed_mps`` (the classic ring starts from rest). Our code drives every car at every
+simulation step, as Flow's human models are driven: IDM (sim/idm.py, the ``idm`` parameters, v0 its
+desired speed) behind the car ahead on the ring, plus Gaussian noise of ``accel_noise_mps2 *
+sqrt(step_s)``, no harder than ``idm.emergency_decel``, SUMO told the speed (its own checks off). A
+uniform ring is string-unstable under IDM: the noise grows into waves in a few minutes.
+
+Before the episode begins, every car, the ego too, drives so for ``traffic.warmup_s``, so that the
+ego's driver meets the waves. The noise of every car, the ego's slot included whoever drives it, is
+drawn at every step from the episode's stream, so that two drivers of the ego on one seed meet the
+same noise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
+from highway_sumo.sim.idm import Idm
+from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.sumo_files import EGO_ID
+from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.view import SimulationView
+
+
+class RingTraffic:
+    def __init__(self, config: EnvConfig):
+        self.config = config
+        self.idm = Idm(config)
+        self.length = config.road.length_m
+        self.car_length = config.vehicle.length_m
+        self.dt = config.simulation.step_s
+        self.noise_scale = config.traffic.accel_noise_mps2 * math.sqrt(self.dt)
+        self.max_braking = config.idm.emergency_decel
+        self.warmup_steps = round(config.traffic.warmup_s / self.dt)
+        self.noise = np.random.default_rng(0)
+        self.ids: list[str] = []  # the cars, then the ego: the order of the noise draws
+        self.desired: dict[str, float] = {}
+        self.ego_accel = 0.0  # what the ring's model would do in the ego's place this step
+
+    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+        t = self.config.traffic
+        count = t.vehicles
+        spacing = self.length / (count + 1)
+        if spacing <= self.car_length:
+            raise ValueError(f"traffic.vehicles {count} and the ego do not fit round a {self.length:g} m ring "
+                             f"of {self.car_length:g} m cars")
+        def desired_speed() -> float:  # IDM's v0: drawn, or the road's speed limit
+            return float(rng.uniform(*t.desired_speed_mps)) if t.desired_speed_mps else self.config.road.speed_limit_mps
+
+        cars = []
+        for k in range(count):
+            speed = float(rng.uniform(*t.initial_speed_mps))
+            position = (ego.position + (k + 1) * spacing) % self.length
+            cars.append(SpawnedVehicle(f"car{k}", 0, position, speed, desired_speed(), 0))
+        self.desired = {c.id: c.desired_speed for c in cars}
+        self.desired[EGO_ID] = desired_speed()  # while the ring's model drives the ego: a human's v0
+        self.noise = np.random.default_rng(int(rng.integers(2**63 - 1)))
+        self.ids = [c.id for c in cars] + [EGO_ID]
+        return cars, ego
+
+    def added(self, vehicle, car: SpawnedVehicle) -> None:
+        vehicle.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
+        vehicle.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
+
+    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
+        pass
+
+    def accelerations(self, snap: TrafficSnapshot) -> dict[str, float]:
+        """Every car's next acceleration by the ring's model, the ego's included, behind the car ahead."""
+        states = snap.by_id
+        ring = sorted(states.values(), key=lambda s: s.position % self.length)
+        noise = self.noise.normal(0.0, 1.0, len(self.ids)) * self.noise_scale if self.noise_scale else None
+        accel = {}
+        for k, car in enumerate(ring):
+            leader = ring[(k + 1) % len(ring)]
+            gap = (leader.position - car.position) % self.length - self.car_length
+            a = self.idm.acceleration(car.speed, self.desired[car.id], gap, leader.speed)
+            accel[car.id] = a
+        if noise is not None:
+            for vid, n in zip(self.ids, noise):
+                if vid in accel:
+                    accel[vid] += float(n)
+        return {vid: max(a, -self.max_braking) for vid, a in accel.items()}
+
+    def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
+        """Tell every car but the ego its next speed; keep the ego's acceleration for ``ego.driver: human``."""
+        snap = snap or sim.snapshot()
+        accel = self.accelerations(snap)
+        set_speed = sim.traci.vehicle.setSpeed
+        for vid, a in accel.items():
+            if vid != EGO_ID:
+                set_speed(vid, max(0.0, snap.by_id[vid].speed + a * self.dt))
+        self.ego_accel = accel.get(EGO_ID, 0.0)
+        return snap
+
+    def warm_up(self, sim: SimulationView) -> None:
+        """Every car, the ego too, drives by the ring's model for ``traffic.warmup_s``."""
+        vehicle = sim.traci.vehicle
+        for _ in range(self.warmup_steps):
+            snap = self.steer(sim, None)
+            vehicle.setSpeed(EGO_ID, max(0.0, snap.by_id[EGO_ID].speed + self.ego_accel * self.dt))
+            sim.traci.simulationStep()

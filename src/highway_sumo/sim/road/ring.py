@@ -1,0 +1,106 @@
+"""The ring road's coordinates (``road.network: ring``): one lane, closed on itself.
+
+A car's *ring position* is its distance round the ring from the start of edge ``bottom``, in
+[0, length). The road position the simulation works in is centred on the ego: the ego's grows without
+end (its distance driven since it entered, from where it entered), and every other car sits within half
+a ring of it, ahead or behind, where it is nearer. So the leader and the follower the snapshots, the
+observation and the ego's drivers find are the cars just ahead and just behind on the ring, and
+distances never jump when someone passes the end of an edge.
+"""
+
+from __future__ import annotations
+
+import math
+
+from highway_sumo.config import EnvConfig
+from highway_sumo.sim.road.built_in_nets import RING_EDGES
+from highway_sumo.sim.road.frame import VehicleReads
+from highway_sumo.sim.session import FastCalls
+from highway_sumo.sim.sumo_files import EGO_ID
+
+
+class RingRoad:
+    def __init__(self, config: EnvConfig):
+        self.lanes = 1
+        self.length = config.road.length_m
+        self.destination = math.inf
+        self.lane_width = config.road.lane_width_m
+        self.lane_spans = {0: [(-math.inf, math.inf)]}
+        self._quarter = self.length / len(RING_EDGES)
+        self._offsets = {edge: k * self._quarter for k, edge in enumerate(RING_EDGES)}
+        self._calls = FastCalls()
+        self._ego_origin: float | None = None
+
+    def depart(self, ring_position: float) -> tuple[str, float]:
+        """The route (starting on the quarter where ``ring_position`` lies) and the lane position on its first
+        edge where a car starts."""
+        ring_position %= self.length
+        k = min(int(ring_position // self._quarter), len(RING_EDGES) - 1)
+        return f"ring_{RING_EDGES[k]}", ring_position - k * self._quarter
+
+    def ring_position(self, v, vid: str) -> float:
+        return self._offsets[v.getRoadID(vid)] + v.getLanePosition(vid)
+
+    def _ego_position(self, v, ego_ring: float) -> float:
+        distance = v.getDistance(EGO_ID)
+        if self._ego_origin is None:  # its first reading of the episode: where it entered
+            self._ego_origin = ego_ring - distance
+        return self._ego_origin + distance
+
+    def _centred(self, ring: float, ego_ring: float, ego_position: float) -> float:
+        """A car's road position: the ego's plus its offset round the ring, within half a ring of it."""
+        half = self.length / 2
+        return ego_position + (ring - ego_ring + half) % self.length - half
+
+    def read(self, v) -> VehicleReads:
+        id_list, road_id, lane_position, speed = self._calls(v, "getIDList", "getRoadID", "getLanePosition",
+                                                             "getSpeed")
+        ids = list(id_list())
+        offsets = self._offsets
+        ring = [offsets[road_id(i)] + lane_position(i) for i in ids]
+        if EGO_ID in ids:
+            ego_ring = ring[ids.index(EGO_ID)]
+            ego_position = self._ego_position(v, ego_ring)
+            position = [self._centred(r, ego_ring, ego_position) for r in ring]
+        else:
+            position = ring
+        return VehicleReads(ids, [0] * len(ids), position, [speed(i) for i in ids])
+
+    def desired_speeds(self, v, ids: list[str], desired_speed: dict[str, float]) -> list[float]:
+        return [desired_speed[i] for i in ids]
+
+    def lateral(self, v, reads: VehicleReads) -> list[float]:
+        """Each car's offset from the lane's centre, positive to the left (all in lane 0)."""
+        (lateral,) = self._calls(v, "getLateralLanePosition")
+        return [lateral(i) for i in reads.ids]
+
+    def lane(self, v, vid: str) -> int:
+        return 0
+
+    def position(self, v, vid: str) -> float:
+        ego_ring = self.ring_position(v, EGO_ID)
+        ego_position = self._ego_position(v, ego_ring)
+        if vid == EGO_ID:
+            return ego_position
+        return self._centred(self.ring_position(v, vid), ego_ring, ego_position)
+
+    def lane_from_right(self, v, vid: str) -> int:
+        return 0
+
+    def lane_bounds(self, v, vid: str) -> tuple[int, int]:
+        return 0, 0
+
+    def change_lane(self, v, vid: str, road_lane: int, duration_s: float) -> None:
+        raise ValueError(f"the ring has one lane: {vid} cannot change to lane {road_lane}")
+
+    def lane_end_ahead(self, v, vid: str) -> float:
+        return math.inf
+
+    def lane_ends(self, v, vid: str) -> dict[int, tuple[float, int]]:
+        return {0: (math.inf, 0)}
+
+    def start_episode(self) -> None:
+        self._ego_origin = None
+
+    def entered_edge(self, v, vid: str) -> bool:
+        return False  # no lane change to say again: the ring has one lane
