@@ -44,8 +44,10 @@ def measure(label: str, config, act, overrides: dict, seeds: list[int], work: Pa
     picture copied into ``pictures`` as ``ring_LABEL.png``."""
     rows = []
     warmup = config.traffic.warmup_s
-    for k, (seed, (summary, _)) in enumerate(zip(seeds, tqdm(drive(config, act, seeds, work / "fcd_{seed}.xml", overrides),
-                                                              total=len(seeds), desc=label, disable=not progress))):
+    # every episode first: an episode's FCD file is whole (and named) once the next one begins
+    played = [summary for summary, _ in tqdm(drive(config, act, seeds, work / "fcd_{seed}.xml", overrides),
+                                             total=len(seeds), desc=label, disable=not progress)]
+    for k, (seed, summary) in enumerate(zip(seeds, played)):
         fcd = work / f"fcd_{seed}.xml"
         metrics, folder = replay(fcd, work / f"replay_{seed}", animate=False, from_s=warmup,
                                  title=f"{label}, seed {seed}")

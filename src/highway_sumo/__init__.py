@@ -27,3 +27,12 @@ for _id, _config in VARIANTS.items():
         # The entry point adds the TimeLimit of the configured episode (env.spec.max_episode_steps).
         gym.register(id=_id, entry_point="highway_sumo.env.highway_env:make_registered", kwargs={"config": _config})
 
+
+
+def parallel_env(controlled_vehicles: int = 2, **config):
+    """A PettingZoo ParallelEnv of ``controlled_vehicles`` learned cars on the ring road, the ego among them
+    (env/parallel_env.py; ``config``: ``config=`` a shipped name or YAML, and overrides as ``gym.make`` takes
+    them). Imported when called, as the registrations above are: ``import highway_sumo`` stays light."""
+    from importlib import import_module
+
+    return import_module("highway_sumo.env.parallel_env").RingParallelEnv(controlled_vehicles, **config)

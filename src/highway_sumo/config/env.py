@@ -250,6 +250,11 @@ class TrafficConfig(Section):
     accel_noise_mps2: float = Field(0.0, ge=0, description="source ring: each car's IDM acceleration gets Gaussian "
                                     "noise of this spread times sqrt(simulation.step_s) at every step (Flow's "
                                     "accel_noise): what sets a ring's stop-and-go waves off")
+    controlled_vehicles: Int = Field(0, ge=0, description="source ring, mixed autonomy: how many of the traffic's "
+                                     "cars, spread evenly round the ring, are driven as the ego is (its meta-actions' "
+                                     "target speeds, its lower level and its ACC, ego.longitudinal_safety) after the "
+                                     "warm-up, besides the ego; the others stay human. highway_sumo.parallel_env gives "
+                                     "each an agent of its own; the single-agent env holds their target speeds")
     actors: tuple[ActorConfig, ...] = Field((), description="source scripted: the vehicles and their scripts")
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     placement: Literal["highway_env", "per_lane"] = Field(
@@ -289,6 +294,10 @@ class TrafficConfig(Section):
 
     @model_validator(mode="after")
     def _ranges(self) -> "TrafficConfig":
+        if self.controlled_vehicles and self.source != "ring":
+            raise ValueError("controlled_vehicles belongs to source ring (mixed autonomy on the ring road)")
+        if self.controlled_vehicles > self.vehicles:
+            raise ValueError(f"controlled_vehicles {self.controlled_vehicles} exceeds vehicles {self.vehicles}")
         if self.accel_noise_mps2 and self.source != "ring":
             raise ValueError("accel_noise_mps2 belongs to source ring (SUMO's IDM drives the other sources' cars)")
         if self.source == "fcd" and not self.replay_fcd:
@@ -732,6 +741,9 @@ class EnvConfig(Section):
                              f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
         if self.ego.driver == "human" and self.traffic.source != "ring":
             raise ValueError("ego.driver human drives as the ring's traffic does: it needs road.network ring")
+        if self.traffic.controlled_vehicles and self.ego.longitudinal_safety == "rss":
+            raise ValueError("traffic.controlled_vehicles drive with ego.longitudinal_safety none or idm (the ring's "
+                             "controlled cars have no RSS layer)")
         if self.ego.driver == "follower_stopper" and lanes != 1:
             raise ValueError(f"ego.driver follower_stopper keeps to one lane: it needs road.lanes 1 (it is {lanes})")
         if on_network != (self.traffic.source == "flows"):

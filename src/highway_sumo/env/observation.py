@@ -60,7 +60,7 @@ class Observer:
         v_max = cfg.ego.max_speed_mps
         ego = {
             "presence": 1.0,
-            "x": (table.x[0] - ego_start) / cfg.road.length_m,
+            "x": self._progress(table.x[0] - ego_start),
             "y": table.lateral[0] / self.width,
             "vx": table.vx[0] / v_max,
             "vy": table.vy[0] / v_max,
@@ -91,6 +91,11 @@ class Observer:
         rows = np.stack([rel[f]() for f in self.features], axis=1)
         out[1 + np.asarray(filled)] = np.clip(rows, -1.0, 1.0)
         return out
+
+    def _progress(self, distance: float) -> float:
+        """The ego's ``x``: its distance driven as a share of the road (on the ring, of the lap it is on)."""
+        share = distance / self.config.road.length_m
+        return share % 1.0 if self.config.road.network == "ring" else share
 
     def _lane_end(self, table: VehicleTable, rows: np.ndarray) -> np.ndarray:
         """The ``lane_end`` feature of ``rows``: how far their lanes go on ahead of the ego, scaled."""

@@ -11,6 +11,13 @@ Before the episode begins, every car, the ego too, drives so for ``traffic.warmu
 ego's driver meets the waves. The noise of every car, the ego's slot included whoever drives it, is
 drawn at every step from the episode's stream, so that two drivers of the ego on one seed meet the
 same noise.
+
+Mixed autonomy (``traffic.controlled_vehicles``): after the warm-up, that many of the cars, spread
+evenly round the ring (:func:`controlled_ids`), drive as an agent's ego does: toward the target speed
+in ``targets`` (the meta-actions', which env/parallel_env.py sets for each) by the ego's lower level,
+and with ``ego.longitudinal_safety: idm`` no harder than IDM toward ``ego.max_speed_mps`` behind their
+leader (the ego's ACC); their noise is drawn and left unused. A controlled car that collides is listed in
+``collided``.
 """
 
 from __future__ import annotations
@@ -20,12 +27,19 @@ import math
 import numpy as np
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
+from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.view import SimulationView
+
+
+def controlled_ids(config: EnvConfig) -> list[str]:
+    """The ids of the cars ``traffic.controlled_vehicles`` drives: car k starts k + 1 spacings ahead of the
+    ego, so the controlled ones are those nearest to an even split of the ring among them and the ego."""
+    cars, controlled = config.traffic.vehicles, config.traffic.controlled_vehicles
+    return [f"car{round((j + 1) * (cars + 1) / (controlled + 1)) - 1}" for j in range(controlled)]
 
 
 class RingTraffic:
@@ -42,6 +56,12 @@ class RingTraffic:
         self.ids: list[str] = []  # the cars, then the ego: the order of the noise draws
         self.desired: dict[str, float] = {}
         self.ego_accel = 0.0  # what the ring's model would do in the ego's place this step
+        self.controlled = controlled_ids(config)
+        self.targets: dict[str, float] = {}  # each controlled car's target speed, once the warm-up is over
+        self.collided: set[str] = set()  # controlled cars that collided this episode
+        self.low = EgoLowLevel(config)
+        self.acc = config.ego.longitudinal_safety == "idm"
+        self.top_speed = config.ego.max_speed_mps
 
     def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
         t = self.config.traffic
@@ -62,6 +82,7 @@ class RingTraffic:
         self.desired[EGO_ID] = desired_speed()  # while the ring's model drives the ego: a human's v0
         self.noise = np.random.default_rng(int(rng.integers(2**63 - 1)))
         self.ids = [c.id for c in cars] + [EGO_ID]
+        self.targets, self.collided = {}, set()  # human until the warm-up is over
         return cars, ego
 
     def added(self, vehicle, car: SpawnedVehicle) -> None:
@@ -76,28 +97,43 @@ class RingTraffic:
         states = snap.by_id
         ring = sorted(states.values(), key=lambda s: s.position % self.length)
         noise = self.noise.normal(0.0, 1.0, len(self.ids)) * self.noise_scale if self.noise_scale else None
-        accel = {}
+        accel, controlled = {}, {}
         for k, car in enumerate(ring):
             leader = ring[(k + 1) % len(ring)]
             gap = (leader.position - car.position) % self.length - self.car_length
-            a = self.idm.acceleration(car.speed, self.desired[car.id], gap, leader.speed)
-            accel[car.id] = a
+            target = self.targets.get(car.id)
+            if target is None:
+                accel[car.id] = self.idm.acceleration(car.speed, self.desired[car.id], gap, leader.speed)
+            else:  # an agent's car: the ego's lower level toward its target, under the ego's ACC
+                a = self.low.speed_accel(car.speed, target)
+                if self.acc:
+                    a = min(a, self.idm.acceleration(car.speed, self.top_speed, gap, leader.speed))
+                controlled[car.id] = self.low.clip_emergency(a)
         if noise is not None:
             for vid, n in zip(self.ids, noise):
                 if vid in accel:
                     accel[vid] += float(n)
-        return {vid: max(a, -self.max_braking) for vid, a in accel.items()}
+        return {**{vid: max(a, -self.max_braking) for vid, a in accel.items()}, **controlled}
 
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """Tell every car but the ego its next speed; keep the ego's acceleration for ``ego.driver: human``."""
         snap = snap or sim.snapshot()
+        if self.targets:
+            self.note_collisions(sim.traci)
         accel = self.accelerations(snap)
         set_speed = sim.traci.vehicle.setSpeed
         for vid, a in accel.items():
-            if vid != EGO_ID:
-                set_speed(vid, max(0.0, snap.by_id[vid].speed + a * self.dt))
+            if vid == EGO_ID:
+                continue
+            speed = snap.by_id[vid].speed
+            set_speed(vid, self.low.next_speed(speed, a) if vid in self.targets else max(0.0, speed + a * self.dt))
         self.ego_accel = accel.get(EGO_ID, 0.0)
         return snap
+
+    def note_collisions(self, traci) -> None:
+        """The controlled cars in the last step's collisions (SUMO lists them until the next step)."""
+        self.collided |= {vid for c in traci.simulation.getCollisions() for vid in (c.collider, c.victim)
+                          if vid in self.targets}
 
     def warm_up(self, sim: SimulationView) -> None:
         """Every car, the ego too, drives by the ring's model for ``traffic.warmup_s``."""
@@ -106,3 +142,6 @@ class RingTraffic:
             snap = self.steer(sim, None)
             vehicle.setSpeed(EGO_ID, max(0.0, snap.by_id[EGO_ID].speed + self.ego_accel * self.dt))
             sim.traci.simulationStep()
+        # From now on the controlled cars hold the grid speed nearest to theirs, until an agent says otherwise.
+        grid = self.config.ego.target_speeds_mps
+        self.targets = {vid: min(grid, key=lambda g: abs(g - vehicle.getSpeed(vid))) for vid in self.controlled}
