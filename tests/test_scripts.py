@@ -139,3 +139,21 @@ def test_how_close_holds_degenerate_and_reckless_drivers_to_the_bars(tmp_path):
     assert "progress" in rows["idle"].split(" | ")[-1] and "families: not run" in rows["idle"]
     assert "cut_in" in rows["best"].split(" | ")[-1] and "lane changes" in rows["best"]
     assert "+25 [+10, +40]" in rows["lookahead"]  # the frontier against the baseline, seed by seed
+
+
+def test_ring_waves_tabulates_the_human_ring_and_follower_stopper(tmp_path):
+    """scripts/results/ring_waves.py on one seed of a shorter ring: its rows, measures and pictures."""
+    ring = (SCRIPTS.parent / "configs" / "env" / "ring.yaml").read_text()
+    short = tmp_path / "short_ring.yaml"
+    short.write_text(ring.replace("warmup_s: 400.0", "warmup_s: 300.0").replace("episode_s: 300.0", "episode_s: 60.0"))
+    out = tmp_path / "ring"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "ring_waves.py"), "--config", str(short), "--seeds", "1",
+                           "--out", str(out), "--no-progress"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    import pandas as pd
+
+    per_seed = pd.read_csv(out / "per_seed.csv").set_index("driver")
+    assert list(per_seed.index) == ["human", "follower_stopper_U4"]
+    assert per_seed.loc["follower_stopper_U4", "stop_and_go"] < per_seed.loc["human", "stop_and_go"]
+    assert (out / "ring_human.png").exists() and (out / "ring_follower_stopper_U4.png").exists()
+    assert "| follower_stopper_U4 | 1 | 0 |" in (out / "table.md").read_text()

@@ -37,4 +37,4 @@ ego:
   accel_limit: 1.5
   longitudinal_safety: idm  # an ACC under the meta-actions: it never closes in harder than IDM would
 follower_stopper:
-  desired_speed_mps: 4.5
+  desired_speed_mps: 4.0    # tuned on 5 validation seeds (scripts/results/ring_waves.py --tune-follower-stopper)

@@ -2,12 +2,15 @@
 one learned car; the same test seeds for each, measured from each episode's FCD after the warm-up
 (analysis/ring_waves.py), with the ring's space-time picture of the first seed of each.
 
-    python scripts/results/ring_waves.py --learned runs/ddqn_ring_seed0 [--seeds 10] [--out docs/results/ring]
+    python scripts/results/ring_waves.py --learned runs/ddqn_ring_seed0 [--follower-stopper 3.5 4.0] \
+        [--shared 3] [--seeds 10] [--out docs/results/ring]
     python scripts/results/ring_waves.py --tune-follower-stopper 3.5 4.0 4.5 5.0 [--seeds 5]   # validation seeds
 
 Tuning (``--tune-follower-stopper``) plays the rule at each desired speed U on the validation seeds, never
 the test seeds, and prints the table from which ``follower_stopper.desired_speed_mps`` of
-configs/env/ring.yaml was chosen (the least stop-and-go whose flow is not below the humans').
+configs/env/ring.yaml was chosen (docs/results/ring/README.md says how). ``--shared K`` adds a row of the
+learned policy driving K cars at once (highway_sumo.parallel_env: one shared policy, each car its own
+observation), with the same seeds and measures.
 """
 
 from __future__ import annotations
@@ -27,33 +30,61 @@ from highway_sumo.analysis.replay import replay
 from highway_sumo.analysis.ring_waves import damps_waves
 from highway_sumo.analysis.tables import markdown
 from highway_sumo.config import load_config
-from highway_sumo.config.env import road_and_traffic_of
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import t_interval
 from highway_sumo.files import atomic_write_text
 from highway_sumo.rollout.episode import drive
 from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
 
-MEASURES = ("mean_speed", "flow_veh_per_h", "stop_and_go", "speed_spread", "others_hard_braking_share",
-            "others_hardest_braking_mps2")
+def the_ring(config) -> dict:
+    """What makes the ring and its humans, which every row must share."""
+    data = config.model_dump(mode="json")
+    return {key: data[key] for key in ("road", "simulation", "vehicle", "idm", "traffic")}
 
 
 def measure(label: str, config, act, overrides: dict, seeds: list[int], work: Path, pictures: Path | None,
             progress: bool) -> pd.DataFrame:
     """The ring measures of each seed's episode (from its FCD, after the warm-up); the first seed's ring
     picture copied into ``pictures`` as ``ring_LABEL.png``."""
-    rows = []
-    warmup = config.traffic.warmup_s
     # every episode first: an episode's FCD file is whole (and named) once the next one begins
     played = [summary for summary, _ in tqdm(drive(config, act, seeds, work / "fcd_{seed}.xml", overrides),
                                              total=len(seeds), desc=label, disable=not progress)]
-    for k, (seed, summary) in enumerate(zip(seeds, played)):
+    return measure_fcd(label, config.traffic.warmup_s, seeds, [bool(s["collision"]) for s in played], work, pictures)
+
+
+def measure_shared(label: str, loaded, cars: int, seeds: list[int], work: Path, pictures: Path | None,
+                   progress: bool) -> pd.DataFrame:
+    """As :func:`measure`, with ``loaded``'s policy driving ``cars`` cars of the ring at once (the ego and
+    cars - 1 others, highway_sumo.parallel_env), each from its own observation."""
+    import highway_sumo
+
+    env = highway_sumo.parallel_env(cars, config=loaded.env_config, fcd_output=str(work / "fcd_{seed}.xml"))
+    collisions = []
+    try:
+        for seed in tqdm(seeds, desc=label, disable=not progress):
+            obs, infos = env.reset(seed=seed)
+            collided = False
+            while env.agents:
+                obs, _, terminated, _, infos = env.step({a: loaded.act(obs[a], infos[a]) for a in env.agents})
+                collided |= any(terminated.values())
+            collisions.append(collided)
+    finally:
+        env.close()  # the last FCD file is whole once the simulation closes
+    return measure_fcd(label, loaded.env_config.traffic.warmup_s, seeds, collisions, work, pictures)
+
+
+def measure_fcd(label: str, warmup: float, seeds: list[int], collisions: list[bool], work: Path,
+                pictures: Path | None) -> pd.DataFrame:
+    """The ring measures of each seed's FCD file in ``work`` (``fcd_SEED.xml``, deleted after), after the
+    warm-up; the first seed's ring picture copied into ``pictures`` as ``ring_LABEL.png``."""
+    rows = []
+    for k, (seed, collided) in enumerate(zip(seeds, collisions)):
         fcd = work / f"fcd_{seed}.xml"
         metrics, folder = replay(fcd, work / f"replay_{seed}", animate=False, from_s=warmup,
                                  title=f"{label}, seed {seed}")
         if pictures is not None and k == 0:
             shutil.copyfile(folder / "ring.png", pictures / f"ring_{label}.png")
-        rows.append({"driver": label, "seed": seed, "collision": bool(summary["collision"]), **metrics["ring"]})
+        rows.append({"driver": label, "seed": seed, "collision": collided, **metrics["ring"]})
         fcd.unlink()  # ~30 MB an episode
     return pd.DataFrame(rows)
 
@@ -90,6 +121,10 @@ def main() -> None:
     parser.add_argument("--tune-follower-stopper", type=float, nargs="+", default=None, metavar="U",
                         help="sweep FollowerStopper's desired speed on the validation seeds instead")
     parser.add_argument("--config", default="ring", help="the ring's env config (default: %(default)s)")
+    parser.add_argument("--follower-stopper", type=float, nargs="+", default=None, metavar="U",
+                        help="FollowerStopper rows at these desired speeds (default: the config's)")
+    parser.add_argument("--shared", type=int, default=0, metavar="K",
+                        help="with --learned: also a row of the learned policy driving K cars at once")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     if args.seeds < 1:
@@ -112,15 +147,20 @@ def main() -> None:
         else:
             seeds = list(range(TEST_SEED_BASE, TEST_SEED_BASE + args.seeds))
             config = load_config(args.config)
-            tables = []
-            for name in ("human", "follower_stopper"):
-                act, overrides = fixed_policy(name, 0)
-                tables.append(measure(name, config, act, overrides, seeds, work, out, progress))
+            act, overrides = fixed_policy("human", 0)
+            tables = [measure("human", config, act, overrides, seeds, work, out, progress)]
+            act, overrides = fixed_policy("follower_stopper", 0)
+            for u in args.follower_stopper or [config.follower_stopper.desired_speed_mps]:
+                tuned = load_config(args.config, follower_stopper={"desired_speed_mps": u})
+                tables.append(measure(f"follower_stopper_U{u:g}", tuned, act, overrides, seeds, work, out, progress))
             if args.learned:
                 loaded = load_policy(PolicySpec.parse(args.learned))
-                if road_and_traffic_of(loaded.env_config) != road_and_traffic_of(config):
+                if the_ring(loaded.env_config) != the_ring(config):
                     sys.exit(f"{args.learned} was trained on another ring than {args.config}: the rows would not compare")
                 tables.append(measure("learned", loaded.env_config, loaded.act, {}, seeds, work, out, progress))
+                if args.shared:
+                    tables.append(measure_shared(f"learned_shared_{args.shared}", loaded, args.shared, seeds, work,
+                                                 out, progress))
     per_seed = pd.concat(tables, ignore_index=True)
     table = markdown(summary_table(per_seed, "human"))
     print(table)

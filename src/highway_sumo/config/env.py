@@ -443,11 +443,12 @@ class FollowerStopperConfig(Section):
     experiment (``ego.driver: follower_stopper``; sim/ego_driver.py): a commanded speed from the bumper gap
     and the leader's speed, tracked by the lower level. Beyond a gap of dx3 it drives ``desired_speed_mps``;
     below dx1 it stops; in between it blends toward min(leader's speed, desired speed). Each dx_k is
-    ``dx0_m[k] + dv**2 / (2 * decel_mps2[k])``, dv the speed the ego closes in on its leader with. Defaults:
-    the paper's."""
+    ``dx0_m[k] + dv**2 / (2 * decel_mps2[k])``, dv the speed the ego closes in on its leader with. The gaps'
+    and decelerations' defaults are the paper's."""
 
-    desired_speed_mps: float = Field(4.5, gt=0, description="U: the speed it drives with room enough ahead (set "
-                                     "below the ring's uniform-flow speed, as the experiment's drivers did)")
+    desired_speed_mps: float = Field(4.5, gt=0, description="U: the speed it drives with room enough ahead, set "
+                                     "by hand below the ring's uniform-flow speed as in the experiment (the paper "
+                                     "gives no default; configs/env/ring.yaml's was tuned on validation seeds)")
     dx0_m: tuple[float, float, float] = Field((4.5, 5.25, 6.0), description="the three gaps at no closing speed")
     decel_mps2: tuple[float, float, float] = Field((1.5, 1.0, 0.5), description="the three decelerations that "
                                                    "widen them with the closing speed")
