@@ -214,3 +214,24 @@ def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(ma
     env.reset(seed=0)
     _, _, _, _, info = env.step(MetaAction.IDLE)
     assert "safety" in info and info["shaping"] >= 0.0
+
+
+def test_the_traffic_speed_term_pays_for_the_whole_traffic_speed():
+    """reward.traffic_speed_weight: the same ego speed earns more on a road whose other cars move."""
+    from highway_sumo.sim.simulation import VehicleTable
+
+    config = make_config(reward={"traffic_speed_weight": 2.0})
+    reward = Reward(config)
+
+    def table(others_speed: float) -> VehicleTable:
+        return VehicleTable(ids=["ego", "a", "b"], x=np.array([0.0, 50.0, 100.0]), lateral=np.zeros(3),
+                            vx=np.array([20.0, others_speed, others_speed]), vy=np.zeros(3),
+                            lane=np.zeros(3, dtype=np.int64))
+
+    def step(others_speed: float):
+        return reward.step(False, 20.0, 0, table(others_speed), False, False, None, False, 10)
+
+    moving, stopped = step(30.0), step(0.0)
+    assert moving.shaping == pytest.approx(2.0 * (1 - (20.0 + 60.0) / 3 / 40.0))
+    assert stopped.shaping == pytest.approx(2.0 * (1 - 20.0 / 3 / 40.0))
+    assert moving.reward > stopped.reward and moving.normalised == stopped.normalised  # eq. (27) alone unchanged

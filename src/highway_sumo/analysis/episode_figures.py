@@ -28,6 +28,7 @@ from highway_sumo.sim.sumo_files import EGO_ID  # noqa: E402
 from highway_sumo.sim.simulation import VehicleTable  # noqa: E402
 
 EGO_COLOUR = "tab:orange"
+RING_SPEED_SCALE_MPS = 10.0
 MAX_FRAMES = 600  # an animation holds at most this many frames (~160 MB): 120 s of an episode at 5 frames a second
 LANE_COLOURS = ["tab:green", "tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 
@@ -86,8 +87,9 @@ def ring_space_time_diagram(fcd: pd.DataFrame, path: Path, control_from_s: float
     ego's track in orange, and the instant its driver took over."""
     fig, ax = plt.subplots(figsize=(10, 5))
     others = fcd[fcd["id"] != EGO_ID]
+    # one colour scale for every ring picture up to 10 m/s (the ring's waves stay below it), so that two compare
     dots = ax.scatter(others["time"], others["ring_pos"], c=others["speed"], s=0.6, cmap="RdYlGn",
-                      vmin=0.0, vmax=max(float(fcd["speed"].max()), 1.0), rasterized=True)
+                      vmin=0.0, vmax=max(float(fcd["speed"].max()), RING_SPEED_SCALE_MPS), rasterized=True)
     ego = fcd[fcd["id"] == EGO_ID]
     ax.scatter(ego["time"], ego["ring_pos"], color=EGO_COLOUR, s=0.8, label="ego", rasterized=True)
     if control_from_s > fcd["time"].min():

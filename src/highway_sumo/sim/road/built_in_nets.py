@@ -23,9 +23,9 @@ plans the strategic changes the traffic needs, and the ego is stranded at its en
 
 from __future__ import annotations
 
-from highway_sumo.config import RoadConfig
-
 import math
+
+from highway_sumo.config import RoadConfig
 
 BUILT_IN = ("merge", "lane_drop", "exit", "ring")
 RING_EDGES = ("bottom", "right", "top", "left")  # counter-clockwise from the bottom, each a quarter of the ring
