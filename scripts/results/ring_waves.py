@@ -2,7 +2,7 @@
 one learned car; the same test seeds for each, measured from each episode's FCD after the warm-up
 (analysis/ring_waves.py), with the ring's space-time picture of the first seed of each.
 
-    python scripts/results/ring_waves.py --learned runs/ddqn_ring_seed0 [--follower-stopper 3.5 4.0] \
+    python scripts/results/ring_waves.py --learned [LABEL=]runs/ddqn_ring_seed0 ... [--follower-stopper 3.5 4.0] \
         [--shared 3] [--seeds 10] [--out docs/results/ring]
     python scripts/results/ring_waves.py --tune-follower-stopper 3.5 4.0 4.5 5.0 [--seeds 5]   # validation seeds
 
@@ -115,7 +115,8 @@ def summary_table(per_seed: pd.DataFrame, human_label: str) -> pd.DataFrame:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--learned", default=None, help="a run folder trained on the ring (configs/agent/ddqn_ring.yaml)")
+    parser.add_argument("--learned", action="append", default=[], metavar="[LABEL=]RUN",
+                        help="a run folder trained on the ring (configs/agent/ddqn_ring.yaml), a row each (repeatable)")
     parser.add_argument("--seeds", type=int, default=10, help="test seeds from 1e9 (tuning: validation seeds)")
     parser.add_argument("--out", default=None, help="write the table, the per-seed CSV and the pictures here")
     parser.add_argument("--tune-follower-stopper", type=float, nargs="+", default=None, metavar="U",
@@ -124,7 +125,7 @@ def main() -> None:
     parser.add_argument("--follower-stopper", type=float, nargs="+", default=None, metavar="U",
                         help="FollowerStopper rows at these desired speeds (default: the config's)")
     parser.add_argument("--shared", type=int, default=0, metavar="K",
-                        help="with --learned: also a row of the learned policy driving K cars at once")
+                        help="with --learned: also a row of each learned policy driving K cars at once")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     if args.seeds < 1:
@@ -153,13 +154,15 @@ def main() -> None:
             for u in args.follower_stopper or [config.follower_stopper.desired_speed_mps]:
                 tuned = load_config(args.config, follower_stopper={"desired_speed_mps": u})
                 tables.append(measure(f"follower_stopper_U{u:g}", tuned, act, overrides, seeds, work, out, progress))
-            if args.learned:
-                loaded = load_policy(PolicySpec.parse(args.learned))
+            for spec in args.learned:
+                label, _, folder = spec.rpartition("=")
+                label = label or "learned"
+                loaded = load_policy(PolicySpec.parse(folder))
                 if the_ring(loaded.env_config) != the_ring(config):
-                    sys.exit(f"{args.learned} was trained on another ring than {args.config}: the rows would not compare")
-                tables.append(measure("learned", loaded.env_config, loaded.act, {}, seeds, work, out, progress))
+                    sys.exit(f"{folder} was trained on another ring than {args.config}: the rows would not compare")
+                tables.append(measure(label, loaded.env_config, loaded.act, {}, seeds, work, out, progress))
                 if args.shared:
-                    tables.append(measure_shared(f"learned_shared_{args.shared}", loaded, args.shared, seeds, work,
+                    tables.append(measure_shared(f"{label}_shared_{args.shared}", loaded, args.shared, seeds, work,
                                                  out, progress))
     per_seed = pd.concat(tables, ignore_index=True)
     table = markdown(summary_table(per_seed, "human"))

@@ -21,13 +21,14 @@ def test_registered_variants_use_their_shipped_configs():
     made = {}
     for env_id in highway_sumo.VARIANTS:
         env = gym.make(env_id)
-        assert env.spec.max_episode_steps == 100
+        assert env.spec.max_episode_steps == (300 if env_id == "HighwaySumo-ring-v0" else 100)  # the ring's 300 s
         made[env_id] = env.unwrapped.config
         env.close()
     paper = made["HighwaySumo-v0"]
     assert paper == load_config()
     assert made["HighwaySumo-dense-v0"].traffic.vehicles == 40
     assert made["HighwaySumo-lanes-v0"].observation.layout == "lanes"
+    assert made["HighwaySumo-ring-v0"].road.network == "ring" and made["HighwaySumo-ring-v0"].traffic.vehicles == 21
     assert made["HighwaySumo-lc2013-v0"].mobil.model == "lc2013"
     assert made["HighwaySumo-grid-v0"].observation.type == "occupancy_grid"
     assert made["HighwaySumo-ttc-v0"].observation.type == "time_to_collision"
@@ -95,7 +96,7 @@ def test_shipped_configs_load_by_name_from_any_folder(tmp_path, monkeypatch):
     assert agent.name == "ddqn_best" and env.observation.layout == "lanes"
     # Only product configs ship; an ablation row's config lives beside its table and loads by path.
     shipped = sorted(p.stem for p in (Path(highway_sumo.__file__).parent / "configs" / "agent").rglob("*.yaml"))
-    assert shipped == ["ddqn", "ddqn_best", "ddqn_critical", "ddqn_gamma95", "ddqn_rss", "ddqn_safe", "dqn"]
+    assert shipped == ["ddqn", "ddqn_best", "ddqn_critical", "ddqn_gamma95", "ddqn_ring", "ddqn_rss", "ddqn_safe", "dqn"]
     row = Path(__file__).resolve().parents[2] / "docs/results/ablation/configs/ddqn_best_no_gap.yaml"
     assert load_agent_config(row)[0].name == "ddqn_best_no_gap"
     assert load_config("dense").traffic.vehicles == 40

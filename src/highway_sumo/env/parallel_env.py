@@ -115,7 +115,7 @@ class RingParallelEnv(ParallelEnv):
         if unknown:
             raise ValueError(f"actions for agents that are not on the road: {sorted(unknown)} (agents: {self.agents})")
         executed = {}
-        for vid in self.agents[1:] if self.agents[0] == EGO_ID else self.agents:
+        for vid in (a for a in self.agents if a != EGO_ID):
             executed[vid] = self._upper[vid].apply(self._env._action_index(actions.get(vid, MetaAction.IDLE)), 0, False)
             self._traffic.targets[vid] = self._upper[vid].target_speed
         ego_action = actions.get(EGO_ID, MetaAction.IDLE)

@@ -220,7 +220,7 @@ class HighwaySimulation:
         self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
         self.traci.simulationStep()  # inserts everyone at t = 0
         self.traffic_plan = traffic
-        self._check_all_inserted(traffic, departs)
+        self._check_all_inserted(traffic)
         self.traffic.inserted(v, traffic)
         self.target_lane, self.target_speed = ego.lane, ego.speed
         if cfg.traffic.source == "ring":  # every car drives as the ring's traffic does until its waves have formed
@@ -267,11 +267,11 @@ class HighwaySimulation:
         self.road.entered_edge(v, EGO_ID)  # the edge it entered on
         self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
 
-    def _check_all_inserted(self, traffic: list[SpawnedVehicle], departs: dict[str, tuple[str, float]]) -> None:
-        v = self.traci.vehicle
+    def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
+        v, depart = self.traci.vehicle, self.road.depart
         present = set(v.getIDList())
         missing = [c.id for c in traffic if c.id not in present] + ([EGO_ID] if EGO_ID not in present else [])
-        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - departs[c.id][1]) > 1e-3]
+        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - depart(c.position)[1]) > 1e-3]
         if missing:
             raise SumoError(
                 f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles where planned at t = 0 "
