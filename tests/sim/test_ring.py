@@ -97,6 +97,7 @@ def test_follower_stopper_command_follows_stern_et_al():
     ({"road": {"lanes": 3}}, "lanes"),
     ({"traffic": {"source": "idm_mobil", "accel_noise_mps2": 0.0}}, "traffic.source ring"),
     ({"road": {"destination_m": 100.0}}, "destination"),
+    ({"traffic": {"vehicles": 60}}, "traffic.vehicles 60 and the ego do not fit"),
 ])
 def test_a_ring_that_cannot_be_is_refused_by_name(sections, named):
     with pytest.raises(ConfigError, match=named):

@@ -740,6 +740,10 @@ class EnvConfig(Section):
         if (self.road.network == "ring") != (self.traffic.source == "ring"):
             raise ValueError("traffic.source ring and road.network ring go together (see configs/env/ring.yaml): "
                              f"here road.network is {self.road.network} and traffic.source {self.traffic.source}")
+        if self.road.network == "ring" and (self.traffic.vehicles + 1) * self.vehicle.length_m >= self.road.length_m:
+            raise ValueError(f"traffic.vehicles {self.traffic.vehicles} and the ego do not fit round a "
+                             f"{self.road.length_m:g} m ring of {self.vehicle.length_m:g} m cars: lower traffic.vehicles "
+                             "or lengthen road.length_m")
         if self.ego.driver == "human" and self.traffic.source != "ring":
             raise ValueError("ego.driver human drives as the ring's traffic does: it needs road.network ring")
         if self.traffic.controlled_vehicles and self.ego.longitudinal_safety == "rss":

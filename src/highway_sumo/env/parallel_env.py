@@ -143,7 +143,8 @@ class RingParallelEnv(ParallelEnv):
         self._env.close()
 
     def state(self) -> np.ndarray:
-        """Every car's position round the ring and speed, in SUMO's order (the centralised critic's view)."""
+        """Every car's position round the ring and speed, the ego first, then SUMO's order (a centralised
+        critic's view)."""
         table = self._env.sim.vehicle_table()
         return np.stack([table.x % self.config.road.length_m, table.vx]).astype(np.float32)
 
@@ -151,8 +152,8 @@ class RingParallelEnv(ParallelEnv):
         """``vid``'s observation and info (with its reward under ``_reward`` after a step)."""
         length = self.config.road.length_m
         seen = seen_from(table, vid, length)
-        step = (float(seen.x[0]) - self._last_x[vid] + length / 2) % length - length / 2
-        self._last_x[vid], self._distance[vid] = float(seen.x[0]), self._distance[vid] + step
+        moved = (float(seen.x[0]) - self._last_x[vid] + length / 2) % length - length / 2
+        self._last_x[vid], self._distance[vid] = float(seen.x[0]), self._distance[vid] + moved
         upper = self._upper[vid]
         obs = self._env.observer.observe(seen, self._start[vid], upper.speed_index)
         info = {"speed": float(seen.vx[0]), "target_speed": upper.target_speed, "distance": self._distance[vid],

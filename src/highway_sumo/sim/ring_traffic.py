@@ -66,10 +66,8 @@ class RingTraffic:
     def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
         t = self.config.traffic
         count = t.vehicles
-        spacing = self.length / (count + 1)
-        if spacing <= self.car_length:
-            raise ValueError(f"traffic.vehicles {count} and the ego do not fit round a {self.length:g} m ring "
-                             f"of {self.car_length:g} m cars")
+        spacing = self.length / (count + 1)  # that they fit, the config checked
+
         def desired_speed() -> float:  # IDM's v0: drawn, or the road's speed limit
             return float(rng.uniform(*t.desired_speed_mps)) if t.desired_speed_mps else self.config.road.speed_limit_mps
 
