@@ -28,7 +28,6 @@ for _id, _config in VARIANTS.items():
         gym.register(id=_id, entry_point="highway_sumo.env.highway_env:make_registered", kwargs={"config": _config})
 
 
-
 def parallel_env(controlled_vehicles: int = 2, **config):
     """A PettingZoo ParallelEnv of ``controlled_vehicles`` learned cars on the ring road, the ego among them
     (env/parallel_env.py; ``config``: ``config=`` a shipped name or YAML, and overrides as ``gym.make`` takes

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from highway_sumo.analysis.ring_waves import is_ring, on_ring, ring_lengths, ring_measures
 from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.sim.sumo_files import EGO_ID
-from highway_sumo.analysis.ring_waves import is_ring, on_ring, ring_lengths, ring_measures
 from highway_sumo.sim.road.network import NetworkRoad
 
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts

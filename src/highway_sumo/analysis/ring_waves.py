@@ -28,6 +28,7 @@ import pandas as pd
 import sumolib
 
 from highway_sumo.sim.road.built_in_nets import RING_EDGES
+from highway_sumo.sim.road.ring import centred
 from highway_sumo.sim.sumo_files import EGO_ID
 
 RING_BRAKING_THRESHOLD_MPS2 = 1.5  # the ring's IDM b (configs/env/ring.yaml): braking harder than comfortable
@@ -48,18 +49,17 @@ def on_ring(fcd: pd.DataFrame, lengths: dict[str, float]) -> pd.DataFrame:
     """The FCD with ``ring_pos`` (round the ring) and ``pos`` centred on the ego, every car in lane 0."""
     offsets = dict(zip(RING_EDGES, np.cumsum([0.0] + [lengths[e] for e in RING_EDGES[:-1]])))
     length = sum(lengths.values())
-    half = length / 2
     fcd = fcd.copy()
     edge = fcd["lane"].astype(str).str.rsplit("_", n=1).str[0]
     fcd["ring_pos"] = edge.map(offsets) + fcd["pos"]
     ego = fcd[fcd["id"] == EGO_ID].sort_values("time")
-    steps = (np.diff(ego["ring_pos"].to_numpy()) + half) % length - half  # never half a ring in one sample
+    steps = centred(np.diff(ego["ring_pos"].to_numpy()), 0.0, 0.0, length)  # never half a ring in one sample
     unwrapped = pd.Series(ego["ring_pos"].iloc[0] + np.concatenate([[0.0], np.cumsum(steps)]),
                           index=ego["time"].to_numpy())
     ego_ring = pd.Series(ego["ring_pos"].to_numpy(), index=ego["time"].to_numpy())
     fcd = fcd[fcd["time"].isin(ego_ring.index)]
     centre, centre_ring = fcd["time"].map(unwrapped), fcd["time"].map(ego_ring)
-    fcd["pos"] = centre + (fcd["ring_pos"] - centre_ring + half) % length - half
+    fcd["pos"] = centred(fcd["ring_pos"], centre_ring, centre, length)
     fcd["lane_index"] = 0
     fcd.attrs["ring_length_m"] = length
     return fcd

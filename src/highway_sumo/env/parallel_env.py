@@ -33,6 +33,7 @@ from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.reward import Reward, needs_rear_braking, needs_safety_measures
 from highway_sumo.errors import ConfigError
+from highway_sumo.sim.road.ring import centred
 from highway_sumo.sim.simulation import VehicleTable
 from highway_sumo.sim.sumo_files import EGO_ID
 
@@ -41,8 +42,7 @@ def seen_from(table: VehicleTable, vid: str, ring_length: float) -> VehicleTable
     """The vehicle table as ``vid`` sees the ring: its row first, everyone within half a ring of it."""
     row = table.ids.index(vid)
     order = [row] + [k for k in range(len(table.ids)) if k != row]
-    half = ring_length / 2
-    x = table.x[row] + (table.x[order] - table.x[row] + half) % ring_length - half
+    x = centred(table.x[order], table.x[row], table.x[row], ring_length)
     return replace(table, ids=[table.ids[k] for k in order], x=x, lateral=table.lateral[order], vx=table.vx[order],
                    vy=table.vy[order], lane=table.lane[order])
 
@@ -152,7 +152,7 @@ class RingParallelEnv(ParallelEnv):
         """``vid``'s observation and info (with its reward under ``_reward`` after a step)."""
         length = self.config.road.length_m
         seen = seen_from(table, vid, length)
-        moved = (float(seen.x[0]) - self._last_x[vid] + length / 2) % length - length / 2
+        moved = centred(float(seen.x[0]), self._last_x[vid], 0.0, length)
         self._last_x[vid], self._distance[vid] = float(seen.x[0]), self._distance[vid] + moved
         upper = self._upper[vid]
         obs = self._env.observer.observe(seen, self._start[vid], upper.speed_index)

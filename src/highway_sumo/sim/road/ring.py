@@ -19,6 +19,13 @@ from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID
 
 
+def centred(ring_position, origin: float, at: float, length: float):
+    """Where ``ring_position`` lies for a car at ring position ``origin`` whose road position is ``at``: ``at``
+    plus the offset round the ring to it, within half a ring ahead or behind (arrays too)."""
+    half = length / 2
+    return at + (ring_position - origin + half) % length - half
+
+
 class RingRoad:
     def __init__(self, config: EnvConfig):
         self.lanes = 1
@@ -47,11 +54,6 @@ class RingRoad:
             self._ego_origin = ego_ring - distance
         return self._ego_origin + distance
 
-    def _centred(self, ring: float, ego_ring: float, ego_position: float) -> float:
-        """A car's road position: the ego's plus its offset round the ring, within half a ring of it."""
-        half = self.length / 2
-        return ego_position + (ring - ego_ring + half) % self.length - half
-
     def read(self, v) -> VehicleReads:
         id_list, road_id, lane_position, speed = self._calls(v, "getIDList", "getRoadID", "getLanePosition",
                                                              "getSpeed")
@@ -61,7 +63,7 @@ class RingRoad:
         if EGO_ID in ids:
             ego_ring = ring[ids.index(EGO_ID)]
             ego_position = self._ego_position(v, ego_ring)
-            position = [self._centred(r, ego_ring, ego_position) for r in ring]
+            position = [centred(r, ego_ring, ego_position, self.length) for r in ring]
         else:
             position = ring
         return VehicleReads(ids, [0] * len(ids), position, [speed(i) for i in ids])
@@ -82,7 +84,7 @@ class RingRoad:
         ego_position = self._ego_position(v, ego_ring)
         if vid == EGO_ID:
             return ego_position
-        return self._centred(self.ring_position(v, vid), ego_ring, ego_position)
+        return centred(self.ring_position(v, vid), ego_ring, ego_position, self.length)
 
     def lane_from_right(self, v, vid: str) -> int:
         return 0
