@@ -96,7 +96,7 @@ def test_shipped_configs_load_by_name_from_any_folder(tmp_path, monkeypatch):
     assert agent.name == "ddqn_best" and env.observation.layout == "lanes"
     # Only product configs ship; an ablation row's config lives beside its table and loads by path.
     shipped = sorted(p.stem for p in (Path(highway_sumo.__file__).parent / "configs" / "agent").rglob("*.yaml"))
-    assert shipped == ["ddqn", "ddqn_best", "ddqn_critical", "ddqn_gamma95", "ddqn_ring", "ddqn_rss", "ddqn_safe", "dqn"]
+    assert shipped == ["ddqn", "ddqn_best", "ddqn_critical", "ddqn_gamma95", "ddqn_ring", "ddqn_ring_shared", "ddqn_rss", "ddqn_safe", "dqn"]
     row = Path(__file__).resolve().parents[2] / "docs/results/ablation/configs/ddqn_best_no_gap.yaml"
     assert load_agent_config(row)[0].name == "ddqn_best_no_gap"
     assert load_config("dense").traffic.vehicles == 40

@@ -8,6 +8,7 @@ from pettingzoo.test import parallel_api_test
 import highway_sumo
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.highway_env import HighwaySumoEnv
+from highway_sumo.env.metrics import EPISODE_METRICS
 from highway_sumo.errors import ConfigError
 
 SHORT = {"traffic": {"warmup_s": 60.0}, "simulation": {"episode_s": 20.0}}
@@ -48,6 +49,20 @@ def test_every_agent_has_its_own_targets_rewards_and_masks(make_parallel):
     assert all(env.observation_space(a).contains(o) for a, o in obs.items())
 
 
+def test_every_agent_info_holds_the_episode_metric_table(make_parallel):
+    env = make_parallel(3)
+    _, infos = env.reset(seed=2)
+    keys = {m.info for m in EPISODE_METRICS if m.info is not None}
+    assert all(keys <= set(info) for info in infos.values())
+    for _ in range(5):
+        _, _, _, _, infos = env.step({a: MetaAction.IDLE for a in env.agents})
+    assert all(keys <= set(info) for info in infos.values())
+    for vid in ("car6", "car14"):  # its distance over the time since reset; seeds and collisions as the ego's
+        info = infos[vid]
+        assert info["mean_speed"] == pytest.approx(info["distance"] / 5.0) and info["seed"] == 2
+        assert not info["collision"] and info["collision_partner"] == ""
+
+
 def test_a_car_that_collides_leaves_and_the_others_go_on(make_parallel):
     # no ACC: car6 at the top of the grid runs into the human car ahead of it
     env = make_parallel(3, ego={"longitudinal_safety": "none"})
@@ -60,6 +75,7 @@ def test_a_car_that_collides_leaves_and_the_others_go_on(make_parallel):
             gone = infos["car6"]
             break
     assert gone is not None and gone["collision"]
+    assert gone["collision_partner"].startswith("car") and gone["collision_type"] == "collision"  # SUMO's rear-end
     assert env.agents == ["ego", "car14"]
     _, _, terminated, truncated, _ = env.step({a: MetaAction.IDLE for a in env.agents})
     assert set(terminated) == {"ego", "car14"} and not any(terminated.values())

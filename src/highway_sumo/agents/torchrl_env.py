@@ -64,16 +64,23 @@ class SeededEpisodes(gym.Wrapper):
 
 
 def make_training_env(env_config: dict, run_seed: int, worker: int, workers: int, start_episode: int = 0,
-                      scenario_mix: dict | None = None):
+                      scenario_mix: dict | None = None, controlled_vehicles: int = 1):
     """One worker's env (module-level, so that spawned worker processes can pickle it); with a
-    ``scenario_mix`` share, some of its episodes are critical scenarios (env/scenario_mix.py)."""
+    ``scenario_mix`` share, some of its episodes are critical scenarios (env/scenario_mix.py); with
+    ``controlled_vehicles`` > 1, that many cars of the ring as a batch of agents (agents/agent_batch_env.py)."""
     from highway_sumo.env.highway_env import HighwaySumoEnv
     from highway_sumo.env.scenario_mix import ScenarioMix
 
     config = EnvConfig.model_validate(env_config)
+    first_seed = training_seed(run_seed, worker, workers, start_episode)
+    if controlled_vehicles > 1:
+        from highway_sumo.agents.agent_batch_env import AgentBatchEnv
+        from highway_sumo.env.parallel_env import RingParallelEnv
+
+        return AgentBatchEnv(RingParallelEnv(controlled_vehicles, config), first_seed, workers)
     mix = ScenarioMixConfig.model_validate(scenario_mix or {})
     inner = ScenarioMix(config, mix) if mix.share > 0 else HighwaySumoEnv(config)
-    env = SeededEpisodes(inner, training_seed(run_seed, worker, workers, start_episode), workers)
+    env = SeededEpisodes(inner, first_seed, workers)
     wrapped = GymWrapper(env, categorical_action_encoding=True)
     wrapped.set_info_dict_reader(InfoReader())
     return wrapped

@@ -150,6 +150,12 @@ class TrainingConfig(Section):
     episodes: Int = Field(2000, ge=1)
     seed: Int = Field(0, ge=0, lt=MAX_RUN_SEED)
     workers: Int = Field(1, ge=1, description="environment worker processes, one SUMO each")
+    controlled_vehicles: Int = Field(
+        1, ge=1, description="cars of the ring road (road.network ring) that the one policy drives and learns "
+        "from at once, the ego among them (parameter sharing: a batch of agents in one SUMO, "
+        "highway_sumo.parallel_env); each agent's episode is a row of metrics.csv, and training.episodes counts "
+        "those rows (a run ends with a whole simulation episode); more than 1 needs workers 1 and no scenario_mix"
+    )
     frames_per_batch: Int = Field(10, ge=1, description="frames collected between bursts of updates")
     collection: Literal["sync", "async"] = Field(
         "sync", description="sync: collect, then learn, one after the other (reproducible bit for bit); async: the "

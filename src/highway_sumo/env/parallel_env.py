@@ -4,7 +4,8 @@ Mixed autonomy as Flow poses it: of the ring's cars (configs/env/ring.yaml), ``c
 are agents, the ego (agent ``ego``) and ``controlled_vehicles - 1`` of the traffic's cars spread evenly
 round the ring (``traffic.controlled_vehicles``, sim/ring_traffic.py); the rest keep the ring's human
 model. Every agent has the single-agent env's observation and action spaces (the same objects), its own
-target speed and action mask, and its own reward and termination:
+target speed and action mask, its own reward and termination, and an info with the keys of the episode
+metric table (env/metrics.py):
 
 - the ego is the single-agent env (env/highway_env.py) itself, stepped as ever, so that the config,
   seeds and FCD output are its own;
@@ -156,8 +157,14 @@ class RingParallelEnv(ParallelEnv):
         self._last_x[vid], self._distance[vid] = float(seen.x[0]), self._distance[vid] + moved
         upper = self._upper[vid]
         obs = self._env.observer.observe(seen, self._start[vid], upper.speed_index)
-        info = {"speed": float(seen.vx[0]), "target_speed": upper.target_speed, "distance": self._distance[vid],
+        elapsed = self._steps * self.config.simulation.policy_period_s
+        info = {"seed": self._env._episode_seed, "speed": float(seen.vx[0]), "lane": 0,
+                "mean_speed": self._distance[vid] / elapsed if elapsed else float(seen.vx[0]),  # since reset
+                "target_speed": upper.target_speed, "distance": self._distance[vid],
                 "action": -1 if executed is None else int(executed), "collision": collided,
+                **dict(zip(("collision_partner", "collision_type"), self._traffic.collided.get(vid, ("", "")))),
+                "arrived": False, "stranded": False, "lane_changes": 0,  # the ring has one lane and no end
+                "normalised_reward": 0.0, "shaping": 0.0,
                 "action_mask": upper.action_mask(False, lane=0, lane_bounds=(0, 0))}
         if executed is not None:
             step = self._reward[vid].step(collided, float(seen.vx[0]), 0, seen, False, False, None, False, int(remaining))

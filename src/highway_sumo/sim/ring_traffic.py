@@ -17,7 +17,7 @@ evenly round the ring (:func:`controlled_ids`), drive as an agent's ego does: to
 in ``targets`` (the meta-actions', which env/parallel_env.py sets for each) by the ego's lower level,
 and with ``ego.longitudinal_safety: idm`` no harder than IDM toward ``ego.max_speed_mps`` behind their
 leader (the ego's ACC); their noise is drawn and left unused. A controlled car that collides is listed in
-``collided``.
+``collided``, with its partner and SUMO's collision type.
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ class RingTraffic:
         self.ego_accel = 0.0  # what the ring's model would do in the ego's place this step
         self.controlled = controlled_ids(config)
         self.targets: dict[str, float] = {}  # each controlled car's target speed, once the warm-up is over
-        self.collided: set[str] = set()  # controlled cars that collided this episode
+        self.collided: dict[str, tuple[str, str]] = {}  # controlled cars that collided this episode: (partner, type)
         self.low = EgoLowLevel(config)
         self.acc = config.ego.longitudinal_safety == "idm"
         self.top_speed = config.ego.max_speed_mps
@@ -80,7 +80,7 @@ class RingTraffic:
         self.desired[EGO_ID] = desired_speed()  # while the ring's model drives the ego: a human's v0
         self.noise = np.random.default_rng(int(rng.integers(2**63 - 1)))
         self.ids = [c.id for c in cars] + [EGO_ID]
-        self.targets, self.collided = {}, set()  # human until the warm-up is over
+        self.targets, self.collided = {}, {}  # human until the warm-up is over
         return cars, ego
 
     def added(self, vehicle, car: SpawnedVehicle) -> None:
@@ -130,8 +130,10 @@ class RingTraffic:
 
     def note_collisions(self, traci) -> None:
         """The controlled cars in the last step's collisions (SUMO lists them until the next step)."""
-        self.collided |= {vid for c in traci.simulation.getCollisions() for vid in (c.collider, c.victim)
-                          if vid in self.targets}
+        for c in traci.simulation.getCollisions():
+            for vid, partner in ((c.collider, c.victim), (c.victim, c.collider)):
+                if vid in self.targets and vid not in self.collided:
+                    self.collided[vid] = (partner, c.type)
 
     def warm_up(self, sim: SimulationView) -> None:
         """Every car, the ego too, drives by the ring's model for ``traffic.warmup_s``."""

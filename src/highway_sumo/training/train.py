@@ -31,6 +31,7 @@ from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
 from highway_sumo.env.metrics import CAST, NUMERIC
+from highway_sumo.errors import ConfigError
 from highway_sumo.files import WriteError, write_json
 from highway_sumo.machine import machine_description, torch_device
 from highway_sumo.seeds import training_episode_index
@@ -56,10 +57,12 @@ METRIC_COLUMNS = [
 
 
 class EpisodeTracker:
-    """Accumulates each worker's running episode from collected batches and emits finished ones."""
+    """Accumulates each worker's (or agent's) running episode from collected batches and emits finished
+    ones: worker by worker, or with agents (``by_time``) in the order they ended, agent by agent."""
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, by_time: bool = False):
         self._fresh = [self._empty() for _ in range(workers)]
+        self.by_time = by_time
 
     @staticmethod
     def _empty() -> dict:
@@ -87,25 +90,30 @@ class EpisodeTracker:
                 if arrays["done"][w, t]:
                     seed = int(arrays["seed"][w, t])
                     finished.append({
-                        "worker": w, "seed": seed, **{m.name: ep[m.name] for m in SUMMED}, "steps": ep["steps"],
+                        "_t": t, "worker": w, "seed": seed, **{m.name: ep[m.name] for m in SUMMED},
+                        "steps": ep["steps"],
                         **{m.name: CAST[m.dtype](arrays[TRACKED[m.name]][w, t]) for m in LAST},
                         **{c: int(n) for c, n in zip(ACTION_COLUMNS, ep["actions"])},
                         "mean_abs_td_error": float(np.mean(ep["td"])) if ep["td"] else float("nan"),
                         "mean_loss": float(np.mean(ep["loss"])) if ep["loss"] else float("nan"),
                     })
                     ep = self._fresh[w] = self._empty()
+        if self.by_time:  # the agents of one simulation end together: their rows side by side
+            finished.sort(key=lambda row: (row["_t"], row["worker"]))
+        for row in finished:
+            del row["_t"]
         return finished
 
 
 def make_training_envs(env_data: dict, run_seed: int, workers: int, start_index: list[int],
-                       scenario_mix: dict | None = None):
+                       scenario_mix: dict | None = None, controlled_vehicles: int = 1):
     """The training environments: one in this process, or a ParallelEnv of ``workers`` processes
     (libsumo allows one simulation per process). Module-level, so that a collector process can
     build them from a pickled partial."""
     from torchrl.envs import ParallelEnv
 
-    factories = [functools.partial(make_training_env, env_data, run_seed, w, workers, start_index[w], scenario_mix)
-                 for w in range(workers)]
+    factories = [functools.partial(make_training_env, env_data, run_seed, w, workers, start_index[w], scenario_mix,
+                                   controlled_vehicles) for w in range(workers)]
     return factories[0]() if workers == 1 else ParallelEnv(workers, factories)
 
 
@@ -115,9 +123,10 @@ def make_collector(agent: DqnAgent, env_config: EnvConfig, agent_config: AgentCo
     from torchrl.collectors import Collector
 
     tr = agent_config.training
-    frames = max(tr.frames_per_batch, tr.workers) // tr.workers * tr.workers
+    batch = tr.workers * tr.controlled_vehicles  # a frame from each worker's every agent per step
+    frames = max(tr.frames_per_batch, batch) // batch * batch
     make_envs = functools.partial(make_training_envs, env_config.model_dump(mode="json"), tr.seed, tr.workers,
-                                  list(start_index), tr.scenario_mix.model_dump(mode="json"))
+                                  list(start_index), tr.scenario_mix.model_dump(mode="json"), tr.controlled_vehicles)
     device = agent.loss_device
     # The environments run on the CPU; a policy on a GPU gets and returns its data through the collector.
     devices = {} if device.type == "cpu" else {"policy_device": device, "env_device": "cpu", "storing_device": "cpu"}
@@ -203,7 +212,9 @@ class Trainer:
 
     ``step(batch)`` is the whole loop body: store the frames, take the gradient steps they pay
     for, then record every episode that ended (a row of ``metrics.csv``, the loggers, the
-    progress bar, a checkpoint when due).
+    progress bar, a checkpoint when due). With ``training.controlled_vehicles`` K, the K agents'
+    episodes of one simulation episode are recorded together, and candidates and checkpoints are
+    taken only between such groups, so that a resume never splits one.
     """
 
     def __init__(self, run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig, agent: DqnAgent,
@@ -215,7 +226,8 @@ class Trainer:
         self.metrics = MetricsFile(run.metrics, METRIC_COLUMNS)
         if progress.episodes:  # resumed: the rows past the checkpoint are played again
             self.metrics.truncate_after(progress.episodes)
-        self.tracker = EpisodeTracker(self.training.workers)
+        self.agents = self.training.controlled_vehicles
+        self.tracker = EpisodeTracker(self.training.workers * self.agents, by_time=self.agents > 1)
         self.start_index = list(progress.next_seed_index)  # where each worker's seed stream starts now
         self.update_debt = 0.0  # gradient steps owed (updates_per_frame may be fractional)
         self.recent: deque = deque(maxlen=50)
@@ -238,14 +250,18 @@ class Trainer:
 
     def step(self, batch) -> bool:
         """One collected batch; returns whether the run has all its episodes."""
-        batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers, time]
+        batch = batch if batch.ndim == 2 else batch.unsqueeze(0)  # always [workers (or agents), time]
         self.agent.store(batch)
         n = batch.numel()
         self.progress.frames += n
         self.agent.epsilon_greedy.step(n)
         mean_td, mean_loss = self._learn(n)
-        for row in self.tracker.consume(batch, mean_td, mean_loss):
-            self._record(row)
+        rows = self.tracker.consume(batch, mean_td, mean_loss)
+        for start in range(0, len(rows), self.agents):
+            before = self.progress.episodes
+            for row in rows[start:start + self.agents]:
+                self._record(row)
+            self._after_episodes(before)
             if self.finished:
                 break
         return self.finished
@@ -274,13 +290,22 @@ class Trainer:
                    wall_time_s=wall)
         self.metrics.append(row)
         self.loggers.log(row, p.episodes)
-        p.next_seed_index[row["worker"]] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
+        worker = row["worker"] // self.agents  # an agent's row: its simulation's seed stream
+        p.next_seed_index[worker] = training_episode_index(tr.seed, tr.workers, row["seed"]) + 1
         self.recent.append(row)
         self.bar.update(1)
         self.bar.set_postfix(ret=f"{np.mean([r['return'] for r in self.recent]):.1f}",
                              coll=f"{np.mean([r['collision'] for r in self.recent]):.2f}",
                              eps=f"{row['epsilon']:.2f}", fps=f"{p.frames / max(wall, 1e-9):.0f}", refresh=False)
-        if tr.validation.episodes and (p.episodes % tr.validation.every_episodes == 0 or self.finished):
+
+    def _after_episodes(self, before: int) -> None:
+        """A candidate, the scoring worker's news and a checkpoint, where due since episode ``before``."""
+        p, tr = self.progress, self.training
+
+        def passed(every: int) -> bool:  # a multiple of ``every`` reached (K agents' rows may step over it)
+            return p.episodes // every > before // every
+
+        if tr.validation.episodes and (passed(tr.validation.every_episodes) or self.finished):
             candidate = self.run.candidate(p.episodes)
             save_model(candidate, self.agent, self.env_config, p.episodes)
             if self.scoring is not None:
@@ -288,7 +313,7 @@ class Trainer:
         if self.scoring is not None:
             self.scoring.poll()
         overdue = time.perf_counter() - self.last_checkpoint >= tr.checkpoint_every_s
-        if p.episodes % tr.checkpoint_every_episodes == 0 or overdue:
+        if passed(tr.checkpoint_every_episodes) or overdue:
             self.checkpoint()
 
     def checkpoint(self) -> None:
@@ -329,6 +354,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     torch.set_num_threads(tr.torch_threads)
     device = torch_device(tr.device)  # a GPU that is not there: before any file
     observation_shape, action_spec = env_spaces(env_config)
+    check_controlled_vehicles(agent_config, env_config)
     state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
     if state is not None:
         rows = len(read_metrics(run.metrics)) if run.metrics.exists() else 0
@@ -374,6 +400,20 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
             env.close()
     trainer.finish()
     return run
+
+
+def check_controlled_vehicles(agent_config: AgentConfig, env_config: EnvConfig) -> None:
+    """``training.controlled_vehicles`` > 1 drives the ring's cars in one process (agents/agent_batch_env.py)."""
+    tr = agent_config.training
+    if tr.controlled_vehicles == 1:
+        return
+    problems = [text for text, wrong in (
+        (f"road.network {env_config.road.network} (the ring's: ring)", env_config.road.network != "ring"),
+        (f"training.workers {tr.workers} (1: the agents are the batch)", tr.workers != 1),
+        (f"training.scenario_mix.share {tr.scenario_mix.share} (0)", tr.scenario_mix.share > 0)) if wrong]
+    if problems:
+        raise ConfigError(f"training.controlled_vehicles {tr.controlled_vehicles} learns from that many cars of the "
+                          f"ring road in one simulation; this config has {', '.join(problems)}")
 
 
 def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
