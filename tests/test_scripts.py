@@ -157,3 +157,23 @@ def test_ring_waves_tabulates_the_human_ring_and_follower_stopper(tmp_path):
     assert per_seed.loc["follower_stopper_U4", "stop_and_go"] < per_seed.loc["human", "stop_and_go"]
     assert (out / "ring_human.png").exists() and (out / "ring_follower_stopper_U4.png").exists()
     assert "| follower_stopper_U4 | 1 | 0 |" in (out / "table.md").read_text()
+
+
+def test_merge_share_tabulates_the_shares_against_the_human_merge(tmp_path):
+    """scripts/results/merge_share.py on one seed of a shorter merge: its rows, and crawl's verdict."""
+    merge = (SCRIPTS.parent / "configs" / "env" / "merge.yaml").read_text()
+    short = tmp_path / "short_merge.yaml"
+    short.write_text(merge.replace("warmup_s: 60.0", "warmup_s: 40.0") + "simulation:\n  episode_s: 30.0\n")
+    out = tmp_path / "merge"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "merge_share.py"), "--config", str(short),
+                           "--seeds", "1", "--shares", "0.3", "--out", str(out), "--no-progress"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    import pandas as pd
+
+    per_seed = pd.read_csv(out / "per_seed.csv").set_index("driver")
+    assert list(per_seed.index) == ["human", "hold", "crawl"]
+    assert per_seed.loc["crawl", "mean_speed"] < per_seed.loc["human", "mean_speed"]
+    table = (out / "table.md").read_text()
+    assert "| human | 0 | 1 | 0 | 0.0 |" in table
+    assert table.splitlines()[-1].startswith("| crawl | 0.3 | 1 |") and table.rstrip().endswith("| 0/1 |")

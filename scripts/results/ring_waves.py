@@ -21,7 +21,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
@@ -31,7 +30,7 @@ from highway_sumo.analysis.ring_waves import damps_waves
 from highway_sumo.analysis.tables import markdown
 from highway_sumo.config import load_config
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
-from highway_sumo.evaluation.statistics import t_interval
+from highway_sumo.evaluation.statistics import with_t_interval
 from highway_sumo.files import atomic_write_text
 from highway_sumo.rollout.episode import drive
 from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
@@ -89,11 +88,6 @@ def measure_fcd(label: str, warmup: float, seeds: list[int], collisions: list[bo
     return pd.DataFrame(rows)
 
 
-def with_interval(values: np.ndarray, digits: int) -> str:
-    low, high = t_interval(values)
-    return f"{values.mean():.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
-
-
 def summary_table(per_seed: pd.DataFrame, human_label: str) -> pd.DataFrame:
     human = per_seed[per_seed["driver"] == human_label].set_index("seed")
     rows = []
@@ -102,11 +96,11 @@ def summary_table(per_seed: pd.DataFrame, human_label: str) -> pd.DataFrame:
         damped = sum(damps_waves(table.loc[s], human.loc[s]) for s in table.index if s in human.index)
         rows.append({
             "driver": label, "seeds": len(table), "collisions": int(table["collision"].sum()),
-            "mean speed (m/s)": with_interval(table["mean_speed"].to_numpy(), 2),
-            "flow (veh/h)": with_interval(table["flow_veh_per_h"].to_numpy(), 0),
-            "stop-and-go (m/s)": with_interval(table["stop_and_go"].to_numpy(), 2),
-            "speed spread (m/s)": with_interval(table["speed_spread"].to_numpy(), 2),
-            "others braking > 1.5 m/s2 (share)": with_interval(table["others_hard_braking_share"].to_numpy(), 3),
+            "mean speed (m/s)": with_t_interval(table["mean_speed"].to_numpy(), 2),
+            "flow (veh/h)": with_t_interval(table["flow_veh_per_h"].to_numpy(), 0),
+            "stop-and-go (m/s)": with_t_interval(table["stop_and_go"].to_numpy(), 2),
+            "speed spread (m/s)": with_t_interval(table["speed_spread"].to_numpy(), 2),
+            "others braking > 1.5 m/s2 (share)": with_t_interval(table["others_hard_braking_share"].to_numpy(), 3),
             "others' hardest braking (m/s2)": f"{table['others_hardest_braking_mps2'].max():.2f}",
             "seeds damped": f"{damped}/{len(table)}",
         })

@@ -12,7 +12,7 @@ from highway_sumo.config.env import (
     RoadConfig, SimulationConfig, VehicleConfig, IdmConfig, MobilConfig, SpeedChange, LaneChangeEvent,
     ActorConfig, TrafficConfig, EgoConfig, CompetentDriverConfig, SafetyMetricsConfig, ObservationFeature,
     ObservationConfig, ActionConfig, RewardConfig, SumoConfig, EnvConfig, AGENT_VIEW_KEYS, RUNTIME_KEYS,
-    TRAINING_ONLY_KEYS, config_value, road_and_traffic_of, make_config, load_config,
+    TRAINING_ONLY_KEYS, config_value, road_and_traffic_of, with_agent_view, make_config, load_config,
 )
 from highway_sumo.config.agent import (
     NetworkConfig, DqnConfig, ValidationConfig, ScenarioMixConfig, TrainingConfig, EvaluationConfig, EnvSource,

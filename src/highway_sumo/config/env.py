@@ -255,6 +255,11 @@ class TrafficConfig(Section):
                                      "target speeds, its lower level and its ACC, ego.longitudinal_safety) after the "
                                      "warm-up, besides the ego; the others stay human. highway_sumo.parallel_env gives "
                                      "each an agent of its own; the single-agent env holds their target speeds")
+    controlled_share: float = Field(0.0, ge=0, lt=1, description="source flows, mixed autonomy on a network: the "
+                                    "share of the cars of the flows on the ego's route (road.ego_route) that one "
+                                    "shared policy drives, spread evenly in the order they enter "
+                                    "(env/controlled_share.py): their target speeds by the meta-actions, their lane "
+                                    "changes LC2013's; the others stay human")
     actors: tuple[ActorConfig, ...] = Field((), description="source scripted: the vehicles and their scripts")
     replay_fcd: str | None = Field(None, description="with source fcd: the recorded FCD file")
     placement: Literal["highway_env", "per_lane"] = Field(
@@ -296,6 +301,9 @@ class TrafficConfig(Section):
     def _ranges(self) -> "TrafficConfig":
         if self.controlled_vehicles and self.source != "ring":
             raise ValueError("controlled_vehicles belongs to source ring (mixed autonomy on the ring road)")
+        if self.controlled_share and self.source != "flows":
+            raise ValueError("controlled_share belongs to source flows (mixed autonomy on a network; the ring's is "
+                             "controlled_vehicles)")
         if self.controlled_vehicles > self.vehicles:
             raise ValueError(f"controlled_vehicles {self.controlled_vehicles} exceeds vehicles {self.vehicles}")
         if self.accel_noise_mps2 and self.source != "ring":
@@ -868,6 +876,12 @@ def config_value(config: EnvConfig, dotted: str) -> Any:
     """The JSON value of a dotted key (``ego.target_speeds_mps``) of an env config."""
     parent, leaf = _dig(config.model_dump(mode="json"), dotted)
     return parent[leaf]
+
+
+def with_agent_view(scenario: EnvConfig, trained_in: EnvConfig) -> EnvConfig:
+    """``scenario`` with the observation and controller (AGENT_VIEW_KEYS) of a policy trained in ``trained_in``."""
+    return make_config(scenario.model_dump(mode="json"),
+                       **{key: config_value(trained_in, key) for key in AGENT_VIEW_KEYS})
 
 
 def road_and_traffic_of(config: EnvConfig) -> dict[str, Any]:

@@ -24,7 +24,7 @@ from tqdm import tqdm
 
 from highway_sumo.agents.reference import Policy
 from highway_sumo.config import (
-    AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config,
+    AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config, with_agent_view,
 )
 from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ArgumentError, ConfigError
@@ -63,8 +63,7 @@ def _same_agent_view(trained_in: EnvConfig, other: EnvConfig | str | Path) -> En
         if given != config_value(default, key) and given != run_value:
             raise ConfigError(f"{source}: {key} differs from the trained policy's ({run_value}); a policy "
                               "can only be evaluated with the observation and controller it was trained with")
-    kept = {key: config_value(trained_in, key) for key in AGENT_VIEW_KEYS}
-    return make_config(scenario.model_dump(mode="json"), **kept)
+    return with_agent_view(scenario, trained_in)
 
 
 def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds: Sequence[int] | None = None,

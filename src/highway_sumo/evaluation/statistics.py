@@ -37,6 +37,12 @@ def t_interval(x: np.ndarray) -> tuple[float, float]:
     return mean - half, mean + half
 
 
+def with_t_interval(values: np.ndarray, digits: int) -> str:
+    """``mean [low, high]`` of ``values`` with their 95 % t-interval, each to ``digits`` decimals."""
+    low, high = t_interval(values)
+    return f"{values.mean():.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
 def wilson_interval(successes: int, n: int) -> tuple[float, float]:
     if n == 0:
         return float("nan"), float("nan")

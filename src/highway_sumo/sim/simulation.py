@@ -162,6 +162,7 @@ class HighwaySimulation:
     def _reset_state(self) -> None:
         self.step_index = 0
         self._reads: VehicleReads | None = None  # this instant's, within one_read_per_instant()
+        self._sideways: tuple | None = None  # (reads, lateral positions, lateral speeds) of those reads
         self.desired_speed: dict[str, float] = {}
         self.maneuvers: dict[str, LaneChange] = {}
         # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
@@ -376,22 +377,34 @@ class HighwaySimulation:
         lanes = {vid: (m.from_lane, m.to_lane) for vid, m in self.maneuvers.items()}
         return TrafficSnapshot(states, self.road.lanes, self.config.vehicle.length_m, lanes)
 
-    def vehicle_table(self) -> VehicleTable:
+    def _sideways_reads(self, reads: VehicleReads) -> tuple[list[float], list[float]]:
+        """Each vehicle of ``reads``: its lateral position and lateral speed, read once per read of the
+        vehicles (so that within one_read_per_instant the tables of several cars share them)."""
+        if self._sideways is not None and self._sideways[0] is reads:
+            return self._sideways[1], self._sideways[2]
+        v = self.traci.vehicle
+        (lateral_speed,) = self._calls(v, "getLateralSpeed")
+        lateral, speeds = self.road.lateral(v, reads), [lateral_speed(i) for i in reads.ids]
+        self._sideways = (reads, lateral, speeds) if self._sharing_reads else None
+        return lateral, speeds
+
+    def vehicle_table(self, seen_from: str = EGO_ID) -> VehicleTable:
+        """Every vehicle now, row 0 the ego; or ``seen_from``, another car on the ego's route, in row 0 and
+        its lanes' ends (a controlled car of env/controlled_share.py)."""
         v, reads = self.traci.vehicle, self._vehicle_reads()
         ids = reads.ids
-        rows = list(range(len(ids)))  # the ego first, then SUMO's order
-        if EGO_ID in ids:
-            ego = ids.index(EGO_ID)
-            rows = [ego] + rows[:ego] + rows[ego + 1:]
-        (lateral_speed,) = self._calls(v, "getLateralSpeed")
-        lateral = self.road.lateral(v, reads)
-        ends = {k: end for k, (end, _) in self.road.lane_ends(v, EGO_ID).items() if end < math.inf}
+        rows = list(range(len(ids)))  # the ego (or seen_from) first, then SUMO's order
+        if seen_from in ids:
+            first = ids.index(seen_from)
+            rows = [first] + rows[:first] + rows[first + 1:]
+        lateral, lateral_speed = self._sideways_reads(reads)
+        ends = {k: end for k, (end, _) in self.road.lane_ends(v, seen_from).items() if end < math.inf}
         return VehicleTable(
             ids=[ids[k] for k in rows],
             x=np.array([reads.position[k] for k in rows], dtype=np.float64),
             lateral=np.array([lateral[k] for k in rows], dtype=np.float64),
             vx=np.array([reads.speed[k] for k in rows], dtype=np.float64),
-            vy=np.array([lateral_speed(ids[k]) for k in rows], dtype=np.float64),
+            vy=np.array([lateral_speed[k] for k in rows], dtype=np.float64),
             lane=np.array([reads.lane[k] for k in rows], dtype=np.int64),
             lane_end=ends,
         )
