@@ -36,7 +36,7 @@ from highway_sumo.env.controlled_share import ControlledShare
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import with_t_interval
-from highway_sumo.files import atomic_write_text
+from highway_sumo.files import atomic_write_many
 from highway_sumo.seeds import TEST_SEED_BASE
 from highway_sumo.sim.fcd import read_fcd
 
@@ -138,8 +138,9 @@ def main() -> None:
     if args.out:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        per_seed.to_csv(out / "per_seed.csv", index=False)
-        atomic_write_text(out / "table.md", table + "\n")
+        # both or neither: a kill or a full disk never leaves a table beside another run's rows
+        atomic_write_many({out / "per_seed.csv": per_seed.to_csv(index=False).encode(),
+                           out / "table.md": (table + "\n").encode()})
 
 
 if __name__ == "__main__":

@@ -31,7 +31,7 @@ from highway_sumo.analysis.tables import markdown
 from highway_sumo.config import load_config
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import with_t_interval
-from highway_sumo.files import atomic_write_text
+from highway_sumo.files import atomic_write_many
 from highway_sumo.rollout.episode import drive
 from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
 
@@ -162,8 +162,9 @@ def main() -> None:
     table = markdown(summary_table(per_seed, "human"))
     print(table)
     if out is not None:
-        per_seed.to_csv(out / "per_seed.csv", index=False)
-        atomic_write_text(out / "table.md", table + "\n")
+        # both or neither: a kill or a full disk never leaves a table beside another run's rows
+        atomic_write_many({out / "per_seed.csv": per_seed.to_csv(index=False).encode(),
+                           out / "table.md": (table + "\n").encode()})
 
 
 if __name__ == "__main__":
