@@ -11,6 +11,7 @@ the same episodes (samples and verdicts) with any number of workers, or the scri
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
 import tempfile
 import time
@@ -18,16 +19,20 @@ from pathlib import Path
 
 import pandas as pd
 
-from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.evaluation.scenarios import run_scenarios
 from highway_sumo.machine import machine_description
 
 
 def timed_evaluation(args: argparse.Namespace, workers: int, out: Path) -> tuple[float, pd.DataFrame]:
-    overrides = {} if args.episode_s is None else {"simulation.episode_s": args.episode_s}
+    """``highway-sumo evaluate`` as a user runs it: a process of its own, so that each side pays its imports
+    (torch's ~5 s for a learned policy) as the command does."""
+    command = [sys.executable, "-m", "highway_sumo.cli", "evaluate", "--policy", str(args.policy), "--episodes",
+               str(args.episodes), "--out", str(out), "--workers", str(workers), "--no-progress"]
+    if args.episode_s is not None:
+        command += ["--set", f"simulation.episode_s={args.episode_s}"]
     start = time.perf_counter()
-    _, folder = evaluate(args.policy, episodes=args.episodes, out_dir=out, workers=workers, env_overrides=overrides)
-    return time.perf_counter() - start, pd.read_csv(folder / "episodes.csv").drop(columns="wall_s", errors="ignore")
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - start, pd.read_csv(out / "episodes.csv").drop(columns="wall_s", errors="ignore")
 
 
 def timed_scenarios(args: argparse.Namespace, workers: int, out: Path) -> tuple[float, pd.DataFrame]:

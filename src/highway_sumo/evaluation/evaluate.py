@@ -81,7 +81,8 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     summary and the folder."""
     label = _scenario_label(env_config, env_overrides)  # of the scenario asked for, before it is resolved
     spec = PolicySpec.parse(policy, model)
-    loaded = load_policy(spec)
+    check_workers(workers)
+    loaded = load_policy(spec, act=workers == 1)  # workers load the network themselves: no torch import here
     trained_in = loaded.env_config
     if trained_in is None:
         env_config = env_config if isinstance(env_config, EnvConfig) else load_config(env_config)

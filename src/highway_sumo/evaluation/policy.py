@@ -16,7 +16,7 @@ from pathlib import Path
 from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ArgumentError
-from highway_sumo.training.run_files import RunFolder
+from highway_sumo.training.run_files import RunFolder, RunFolderError
 
 log = logging.getLogger(__name__)
 
@@ -46,7 +46,7 @@ class PolicySpec:
 
 @dataclass(frozen=True)
 class LoadedPolicy:
-    act: Policy
+    act: Policy | None  # None: not loaded here (load_policy's act=False)
     name: str  # the fixed policy's name, or the run's agent name
     env_config: EnvConfig | None  # the run's scenario; None: a fixed policy drives wherever it is put
     env_overrides: dict  # what the policy needs of the env (the reference drives through ego.driver)
@@ -54,22 +54,30 @@ class LoadedPolicy:
     default_episodes: int
 
 
-def load_policy(spec: PolicySpec, seed: int = 0) -> LoadedPolicy:
-    """The policy ``spec`` names; ``seed`` seeds the random policy."""
+def load_policy(spec: PolicySpec, seed: int = 0, act: bool = True) -> LoadedPolicy:
+    """The policy ``spec`` names; ``seed`` seeds the random policy. ``act=False``: a run's network is not
+    loaded here (its ``act`` is None), for a caller whose worker processes load it themselves: this process
+    then never imports torch (~5 s)."""
     if spec.fixed is not None:
         act, overrides = fixed_policy(spec.fixed, seed)
         return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
-    # Imported here: torch and torchrl take ~8 s to import, which a fixed policy (and every
-    # bad-input error of evaluate and scenarios) does not have to wait for.
-    from highway_sumo.training.greedy import greedy_policy
-
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
     if run.state != "finished":  # a kill, an interrupted selection: say which network drives
         log.warning("%s has not finished (no %s): %s is the network it last wrote, not a selected one; "
                     "--resume the run (or highway-sumo select it) first", spec.run, run.summary.name, spec.model)
-    return LoadedPolicy(greedy_policy(run, run.root / spec.model), agent_config.name, env_config, {},
+    network = run.root / spec.model
+    if not network.exists():  # said now, not by every worker
+        raise RunFolderError(f"{network} does not exist")
+    greedy = None
+    if act:
+        # Imported here: torch and torchrl take ~5 s to import, which a fixed policy, a caller whose workers
+        # act, and every bad-input error of evaluate and scenarios do not have to wait for.
+        from highway_sumo.training.greedy import greedy_policy
+
+        greedy = greedy_policy(run, network)
+    return LoadedPolicy(greedy, agent_config.name, env_config, {},
                         run.root / "evaluation", agent_config.evaluation.episodes)
 
 

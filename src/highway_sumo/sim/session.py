@@ -171,6 +171,10 @@ class SumoSession:
         try:
             if self._started:
                 self.traci.load(arguments)
+                if self.backend == "traci":
+                    # SUMO answers a load before it has closed the last episode's output files; one more
+                    # command's answer comes after the reload, so the files are whole once it returns
+                    self.traci.simulation.getTime()
             elif self.backend == "libsumo":
                 self.traci.start(["sumo", *arguments])
                 self._started = True

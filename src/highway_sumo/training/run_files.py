@@ -30,6 +30,18 @@ from highway_sumo.files import FolderInUseError, atomic_write_bytes, atomic_writ
 log = logging.getLogger(__name__)
 
 CONFIG_DIGEST_PREFIX = "# sha256 of the lines below: "
+# what a resume may change (docs/training.md): how long the run trains, how often it checkpoints, how
+# long its collector may take to start, and what it logs; every other key makes another run
+RESUMABLE_TRAINING_KEYS = ("episodes", "checkpoint_every_episodes", "checkpoint_every_s",
+                           "collector_start_timeout_s", "loggers")
+
+
+def _differences(saved: Any, given: Any, prefix: str) -> list[str]:
+    """The dotted keys whose values differ between two dumped configs."""
+    if isinstance(saved, dict) and isinstance(given, dict):
+        return [key for name in sorted(set(saved) | set(given))
+                for key in _differences(saved.get(name), given.get(name), f"{prefix}{name}.")]
+    return [] if saved == given else [prefix.rstrip(".")]
 
 
 def _digest(text: str) -> str:
@@ -140,12 +152,19 @@ class RunFolder:
             raise RunFolderError(f"{self.config} is not a run configuration this version can read: {first}") from None
 
     def holds_run_of(self, agent: AgentConfig, env: EnvConfig) -> bool:
-        """Whether this folder's run is of ``agent`` in ``env``, up to how long it trains and how often
-        it checkpoints (what a resume may change): the same networks, scenario, seed and workers."""
+        """Whether this folder's run is of ``agent`` in ``env``, up to what a resume may change
+        (:data:`RESUMABLE_TRAINING_KEYS`: how long it trains, how often it checkpoints, what it logs)."""
+        return not self.changed_keys(agent, env)
+
+    def changed_keys(self, agent: AgentConfig, env: EnvConfig) -> list[str]:
+        """The dotted keys in which ``agent`` and ``env`` differ from this folder's run, leaving out those a
+        resume may change: a changed agent count, learning rate or road is another run, not a continuation."""
         saved_agent, saved_env = self.read_config()
-        tr, saved = agent.training, saved_agent.training
-        same_seeds = (saved.seed, saved.workers) == (tr.seed, tr.workers)
-        return saved_env == env and saved_agent.model_copy(update={"training": tr}) == agent and same_seeds
+        free = dict.fromkeys(RESUMABLE_TRAINING_KEYS)
+        given = agent.model_copy(update={"training": agent.training.model_copy(update={
+            k: getattr(saved_agent.training, k) for k in free})})
+        return (_differences(saved_agent.model_dump(mode="json"), given.model_dump(mode="json"), "")
+                + _differences(saved_env.model_dump(mode="json"), env.model_dump(mode="json"), "env."))
 
     # ------------------------------------------------------------------ state and lock
     @property

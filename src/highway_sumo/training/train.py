@@ -419,9 +419,11 @@ def check_controlled_vehicles(agent_config: AgentConfig, env_config: EnvConfig) 
 def _checkpoint_to_resume(run: RunFolder, agent_config: AgentConfig, env_config: EnvConfig) -> dict:
     """The run's checkpoint, after checking that the configuration given is the run's."""
     tr = agent_config.training
-    if not run.holds_run_of(agent_config, env_config):
-        raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given "
-                             "(only training.episodes and the checkpoint period may change)")
+    changed = run.changed_keys(agent_config, env_config)
+    if changed:
+        shown = ", ".join(changed[:5]) + (f" and {len(changed) - 5} more" if len(changed) > 5 else "")
+        raise RunFolderError(f"--resume: {run.config} holds another configuration than the one given: {shown} "
+                             "differ (only training.episodes and the checkpoint period may change)")
     state = run.load(run.checkpoint)
     if run.summary.exists() and state["episodes"] >= tr.episodes:
         raise RunFolderError(f"--resume: {run.root} already finished its {state['episodes']} episodes: pass a "
