@@ -43,6 +43,27 @@ BASELINES = ("reference", "tuned_reference", "competent", "lookahead")  # what a
 DEGENERATE_POLICIES = ("idle", "random", "brake", "crawl")
 
 
+# fixed policies that do not fit a road kind, and why (refused by name before any episode: run, they stood
+# still or failed deep in the config with a speed the road does not allow)
+UNFIT = {
+    ("ring", "competent"): "UN R157's careful driver is a model of a highway lane: on the ring it stops behind "
+                           "a wave and freezes the ring",
+    ("ring", "lookahead"): "the planner's speed grid (up to 40 m/s) is a highway's, above the ring's 12 m/s",
+    ("ring", "brake"): "its speed grid (up to 40 m/s) is a highway's, above the ring's 12 m/s",
+    ("ring", "tuned_reference"): "its parameters were tuned on the paper highway (a desired speed of 38 m/s, "
+                                 "above the ring's 12 m/s)",
+}
+
+
+def check_fits(name: str, road_network: str) -> None:
+    """A ConfigError naming the road where the fixed policy ``name`` does not fit it (:data:`UNFIT`)."""
+    reason = UNFIT.get((road_network, name))
+    if reason:
+        fitting = [p for p in FIXED_POLICIES if (road_network, p) not in UNFIT]
+        raise ConfigError(f"--policy {name} does not fit the road {road_network!r}: {reason}; there use one of "
+                          f"{', '.join(fitting)}")
+
+
 def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
     if name == "reference":

@@ -34,6 +34,16 @@ from highway_sumo.env.observation import make_observer
 from highway_sumo.errors import ConfigError
 
 
+def refuse_controlled_share(config: EnvConfig, command: str) -> None:
+    """A ConfigError where ``command`` (evaluate, train) would run ``config`` with a controlled share it does not
+    drive: those cars would silently stay human."""
+    share = config.traffic.controlled_share
+    if share:
+        raise ConfigError(f"traffic.controlled_share {share:g}: {command} drives the ego only, and the share's cars "
+                          "would stay human; ControlledShare drives them (scripts/results/merge_share.py), or set "
+                          "it to 0")
+
+
 class ControlledShare:
     def __init__(self, env: HighwaySumoEnv, view: EnvConfig | None = None):
         """The controlled cars of ``env`` (``traffic.controlled_share`` of its config), seen and driven as
@@ -101,9 +111,15 @@ class ControlledShare:
 
     def apply(self, actions: dict[str, int]) -> None:
         """Each car's meta-action: its new target speed, told SUMO (a lane action acts as IDLE)."""
+        unknown = sorted(set(actions) - set(self.upper))
+        if unknown:
+            raise ValueError(f"ControlledShare.apply: {', '.join(unknown)} is not a controlled car on the road "
+                             f"(observe() gives them: {', '.join(sorted(self.upper)) or 'none yet'})")
+        # every action checked before any is applied (1.7 is no action, not 1)
+        indices = {vid: self.env._action_index(action) for vid, action in actions.items()}
         vehicle = self.env.sim.traci.vehicle
-        for vid, action in actions.items():
+        for vid, index in indices.items():
             upper = self.upper[vid]
             lane = upper.lane
-            upper.apply(int(action), lane, False, lane_bounds=(lane, lane))
+            upper.apply(index, lane, False, lane_bounds=(lane, lane))
             vehicle.setSpeed(vid, upper.target_speed)

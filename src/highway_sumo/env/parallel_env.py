@@ -22,6 +22,7 @@ multi-ego simulation, docs/architecture.md).
 
 from __future__ import annotations
 
+import numbers
 import warnings
 from dataclasses import replace
 from typing import Any
@@ -54,9 +55,18 @@ class RingParallelEnv(ParallelEnv):
     def __init__(self, controlled_vehicles: int = 2, config: Any = "ring", fcd_output=None, **overrides: Any):
         """``controlled_vehicles`` agents (the ego among them) on the ring of ``config`` (a shipped name, a
         YAML, a dict or an EnvConfig; default the ring), with ``overrides`` as the single-agent env takes them."""
-        if isinstance(controlled_vehicles, bool) or not isinstance(controlled_vehicles, int) or controlled_vehicles < 1:
+        if isinstance(controlled_vehicles, bool) or not isinstance(controlled_vehicles, numbers.Integral) \
+                or controlled_vehicles < 1:
             raise ConfigError(f"controlled_vehicles={controlled_vehicles!r}: give a whole number of agents >= 1 "
                               "(the ego is one)")
+        if "render_mode" in overrides:
+            raise ConfigError(f"render_mode={overrides['render_mode']!r}: parallel_env draws nothing; write the "
+                              "episode's FCD (fcd_output=) and replay it (highway-sumo replay FILE)")
+        traffic = overrides.get("traffic")
+        if "traffic.controlled_vehicles" in overrides or (isinstance(traffic, dict) and "controlled_vehicles" in traffic):
+            raise ConfigError("traffic.controlled_vehicles is parallel_env's to set, from its controlled_vehicles "
+                              "argument (the agents, the ego among them): pass that instead")
+        controlled_vehicles = int(controlled_vehicles)
         overrides = {**overrides, "traffic.controlled_vehicles": controlled_vehicles - 1}
         self._env = HighwaySumoEnv(config, fcd_output, **overrides)
         cfg = self.config = self._env.config
@@ -81,6 +91,7 @@ class RingParallelEnv(ParallelEnv):
         self._last_x = dict.fromkeys(others, 0.0)  # each agent's position at the last step, in the ego's frame
         self._distance = dict.fromkeys(others, 0.0)  # driven since reset: the frame's jumps of a ring taken out
         self._steps = 0
+        self._reset_once = False  # state() reads a simulation that reset() started
 
     def observation_space(self, agent: str) -> spaces.Space:
         return self._observation_space
@@ -94,7 +105,7 @@ class RingParallelEnv(ParallelEnv):
                           "its config)", stacklevel=2)
         obs, info = self._env.reset(seed=seed)
         self.agents = list(self.possible_agents)
-        self._steps = 0
+        self._steps, self._reset_once = 0, True
         sim = self._env.sim
         table = sim.vehicle_table()
         speed = dict(zip(table.ids, table.vx.tolist()))
@@ -115,11 +126,13 @@ class RingParallelEnv(ParallelEnv):
         unknown = set(actions) - set(self.agents)
         if unknown:
             raise ValueError(f"actions for agents that are not on the road: {sorted(unknown)} (agents: {self.agents})")
+        # every action checked before any is applied: a refused step leaves every car as it was
+        indices = {vid: self._env._action_index(actions.get(vid, MetaAction.IDLE)) for vid in self.agents}
         executed = {}
         for vid in (a for a in self.agents if a != EGO_ID):
-            executed[vid] = self._upper[vid].apply(self._env._action_index(actions.get(vid, MetaAction.IDLE)), 0, False)
+            executed[vid] = self._upper[vid].apply(indices[vid], 0, False)
             self._traffic.targets[vid] = self._upper[vid].target_speed
-        ego_action = actions.get(EGO_ID, MetaAction.IDLE)
+        ego_action = indices.get(EGO_ID, MetaAction.IDLE)
         obs, reward, terminated, truncated, info = self._env.step(ego_action)
         self._steps += 1
         sim = self._env.sim
@@ -142,10 +155,19 @@ class RingParallelEnv(ParallelEnv):
 
     def close(self) -> None:
         self._env.close()
+        self.agents, self._reset_once = [], False
+
+    def render(self) -> None:
+        raise NotImplementedError("parallel_env draws nothing; write the episode's FCD (fcd_output=) and replay it "
+                                  "(highway-sumo replay FILE)")
 
     def state(self) -> np.ndarray:
         """Every car's position round the ring and speed, the ego first, then SUMO's order (a centralised
         critic's view)."""
+        if self._env.sim is None:
+            raise RuntimeError("parallel_env.state(): the env is closed")
+        if not self._reset_once:
+            raise RuntimeError("parallel_env.state(): call reset() first")
         table = self._env.sim.vehicle_table()
         return np.stack([table.x % self.config.road.length_m, table.vx]).astype(np.float32)
 

@@ -22,10 +22,11 @@ from typing import Sequence
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.agents.reference import Policy
+from highway_sumo.agents.reference import Policy, check_fits
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config, with_agent_view,
 )
+from highway_sumo.env.controlled_share import refuse_controlled_share
 from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ArgumentError, ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
@@ -93,6 +94,9 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
         if trained_in is not None and _agent_view(env_config) != _agent_view(trained_in):
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and controller it was trained with")
+    refuse_controlled_share(env_config, "evaluate")
+    if spec.fixed is not None:
+        check_fits(spec.fixed, env_config.road.network)
     if episodes is not None and episodes < 1:
         raise ArgumentError("episodes", episodes, "evaluate at least one episode")
     if episodes is not None and seeds is not None and episodes != len(seeds):

@@ -9,6 +9,7 @@ where its results go.
 
 from __future__ import annotations
 
+import difflib
 import logging
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +42,17 @@ class PolicySpec:
             if model is not None:
                 raise ArgumentError("model", model, f"names a network file of a run folder, not of the {policy} policy")
             return cls(fixed=policy)
+        if isinstance(policy, str) and "/" not in policy and not Path(policy).exists():  # a bare name: a typo?
+            raise ArgumentError("policy", policy, unknown_policy(policy))
         return cls(run=Path(policy), model=model or "model.pt")
+
+
+def unknown_policy(name: str) -> str:
+    """Why ``name`` names no policy: no such folder, the fixed policy it comes closest to, and every one."""
+    close = difflib.get_close_matches(name, FIXED_POLICIES, n=1, cutoff=0.6)
+    hint = f"did you mean {close[0]}? " if close else ""
+    return (f"neither a fixed policy nor a run folder (no such folder); {hint}the fixed policies: "
+            f"{', '.join(FIXED_POLICIES)}")
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from highway_sumo.agents.dqn import DqnAgent, build_dqn, to_device
 from highway_sumo.agents.torchrl_env import env_spaces, make_training_env
 from highway_sumo.config import AgentConfig, EnvConfig
 from highway_sumo.env.actions import N_ACTIONS, MetaAction
+from highway_sumo.env.controlled_share import refuse_controlled_share
 from highway_sumo.env.metrics import CAST, NUMERIC
 from highway_sumo.errors import ConfigError
 from highway_sumo.files import WriteError, write_json
@@ -355,6 +356,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
     device = torch_device(tr.device)  # a GPU that is not there: before any file
     observation_shape, action_spec = env_spaces(env_config)
     check_controlled_vehicles(agent_config, env_config)
+    refuse_controlled_share(env_config, "train")
     state = _checkpoint_to_resume(run, agent_config, env_config) if resume else None
     if state is not None:
         rows = len(read_metrics(run.metrics)) if run.metrics.exists() else 0
