@@ -271,8 +271,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--actions", default=None, help="actions.csv of 'evaluate', to show the meta-actions")
     p.add_argument("--seed", type=int, default=None, help="with --actions: the episode's seed")
     p.add_argument("--no-animation", action="store_true")
-    p.add_argument("--from-s", type=float, default=0.0, help="a ring road's: its traffic measures from this time on "
-                   "(its traffic.warmup_s: when the ego's driver took over; default: %(default)s)")
+    p.add_argument("--from-s", type=float, default=None, help="a ring road's: its traffic measures from this time on "
+                   "(default: the shipped ring's traffic.warmup_s, 400 s, when the ego's driver took over)")
     p.set_defaults(func=_cmd_replay)
 
     p = sub.add_parser("scenarios", help="drive policies through the critical scenarios and judge every sample")

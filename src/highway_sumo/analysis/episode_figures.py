@@ -80,18 +80,22 @@ def space_time_diagram(fcd: pd.DataFrame, path: Path, window_m: float = 150.0,
     return path
 
 
+RING_EGO_COLOUR = "#1a3cff"
+
+
 def ring_space_time_diagram(fcd: pd.DataFrame, path: Path, control_from_s: float = 0.0,
                             title: str | None = None) -> Path:
     """A ring road's space-time picture (analysis/ring_waves.py): every car's position round the ring
     against time, coloured by its speed, so that a stop-and-go wave is a dark band running backward; the
-    ego's track in orange, and the instant its driver took over."""
+    ego's track in blue, and the instant its driver took over."""
     fig, ax = plt.subplots(figsize=(10, 5))
     others = fcd[fcd["id"] != EGO_ID]
     # one colour scale for every ring picture up to 10 m/s (the ring's waves stay below it), so that two compare
     dots = ax.scatter(others["time"], others["ring_pos"], c=others["speed"], s=0.6, cmap="RdYlGn",
                       vmin=0.0, vmax=max(float(fcd["speed"].max()), RING_SPEED_SCALE_MPS), rasterized=True)
     ego = fcd[fcd["id"] == EGO_ID]
-    ax.scatter(ego["time"], ego["ring_pos"], color=EGO_COLOUR, s=0.8, label="ego", rasterized=True)
+    # blue, a colour the red-yellow-green speed scale has not (orange was lost in its 3-4 m/s band)
+    ax.scatter(ego["time"], ego["ring_pos"], color=RING_EGO_COLOUR, s=2.5, label="ego", rasterized=True, zorder=3)
     if control_from_s > fcd["time"].min():
         ax.axvline(control_from_s, color="black", lw=1.5, ls="--", label=f"the ego's driver takes over ({control_from_s:g} s)")
     fig.colorbar(dots, ax=ax, label="speed (m/s)")

@@ -10,6 +10,8 @@ instant the ego's footprint overlaps another vehicle's.
 from __future__ import annotations
 
 import json
+import logging
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +24,7 @@ from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.road.network import NetworkRoad
 
+log = logging.getLogger(__name__)
 HARSH_BRAKING_MPS2 = -3.0  # harsher than comfortable braking; every sample below it counts
 
 
@@ -73,6 +76,11 @@ def on_road(fcd: pd.DataFrame, fcd_path: Path, net: Path | None = None) -> tuple
         return fcd, None
     if net is None:
         named = re.search(rb'<net-file value="([^"]+)"', fcd_path.read_bytes()[:4096])
+        if named is None and is_ring(edges):  # a ring's CSV or Parquet: the shipped ring's net, checked below
+            net = shipped_ring_net()
+            log.warning("%s names no net file: read on the shipped ring's (configs/env/ring.yaml); pass --net for "
+                        "a ring of another length", fcd_path)
+            return on_ring(fcd, _lengths_holding(fcd, edges, ring_lengths(net), fcd_path)), None
         if named is None:
             raise FcdError(f"{fcd_path}: its vehicles drive several edges of a network, and nothing names the "
                            "network's net file to map them: pass --net NET.net.xml (a CSV or Parquet FCD has no "
@@ -94,6 +102,24 @@ def on_road(fcd: pd.DataFrame, fcd_path: Path, net: Path | None = None) -> tuple
     fcd["pos"] = [where.offset for where in lanes] + fcd["pos"]
     fcd["lane_index"] = [where.road_lane for where in lanes]
     return fcd, road
+
+
+def shipped_ring_net() -> Path:
+    """The net file of the shipped ring road (built once into the cache, as an episode of it builds it)."""
+    from highway_sumo.config import load_config
+    from highway_sumo.sim.sumo_files import scenario_files
+
+    return scenario_files(load_config("ring")).net
+
+
+def _lengths_holding(fcd: pd.DataFrame, edges: pd.Series, lengths: dict[str, float], fcd_path: Path) -> dict:
+    """``lengths``, where every car's position on each edge lies within them (else the FCD is of another ring)."""
+    longest = fcd["pos"].groupby(edges).max()
+    beyond = [edge for edge, pos in longest.items() if pos > lengths.get(edge, float("inf")) + 0.5]
+    if beyond:
+        raise FcdError(f"{fcd_path}: its cars drive beyond the shipped ring's edges ({', '.join(beyond)}): it is a "
+                       "ring of another length; pass --net NET.net.xml")
+    return lengths
 
 
 def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
@@ -126,17 +152,20 @@ def fcd_metrics(fcd: pd.DataFrame, footprint: Footprint = Footprint()) -> dict:
 def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str | Path | None = None,
            seed: int | None = None, animate: bool = True, footprint: Footprint = Footprint(),
            title: str | None = None, progress: bool = False, net: str | Path | None = None,
-           from_s: float = 0.0) -> tuple[dict, Path]:
+           from_s: float | None = None) -> tuple[dict, Path]:
     """Metrics, a space-time PNG and an animation of one recorded episode, written into ``out_dir``
     (default: ``replay/STEM/`` beside the FCD file, so that a folder of FCD files stays one of FCD files).
     ``net``: the network's net file, for a network's FCD whose header does not name it. A ring road's FCD
     also gets the traffic's measures (``ring``, from the samples after ``from_s``: its warm-up) and the
-    ring's space-time picture, ``ring.png``. Every input is read and checked, and the output proved
+    ring's space-time picture, ``ring.png`` (``from_s`` None: the shipped ring's warm-up, where the FCD lasts
+    longer). Every input is read and checked, and the output proved
     writable, before anything is written."""
     from highway_sumo.analysis.episode_figures import animate_episode, ring_space_time_diagram, space_time_diagram
     from highway_sumo.files import ensure_writable, write_json
 
     fcd_path = Path(fcd_path)
+    if from_s is not None and not (math.isfinite(from_s) and from_s >= 0):
+        raise FcdError(f"--from-s {from_s}: give a time in seconds, finite and at least 0")
     fcd, road = on_road(read_fcd(fcd_path, require=EGO_ID), fcd_path, None if net is None else Path(net))
     if actions and seed is None:  # evaluate names each episode's FCD fcd_SEED.xml
         named = re.fullmatch(r"fcd_(\d+)", fcd_path.stem)
@@ -145,6 +174,13 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
     metrics = fcd_metrics(fcd, footprint)
     ring = "ring_pos" in fcd.columns
     if ring:
+        end = float(fcd["time"].max())
+        if from_s is None:  # the warm-up is the ring's traffic alone: its measures start when the ego's driver does
+            from_s = ring_warmup_s() if end > ring_warmup_s() else 0.0
+            log.warning("a ring road's FCD: its traffic measures from %g s on (the shipped ring's traffic.warmup_s, "
+                        "when the ego's driver took over); --from-s sets another start", from_s)
+        if from_s >= end:
+            raise FcdError(f"--from-s {from_s:g}: at or past the end of {fcd_path}, {end:g} s")
         metrics["ring"] = ring_measures(fcd, from_s)
     out = ensure_writable(Path(out_dir) if out_dir else fcd_path.parent / "replay" / fcd_path.stem)
     write_json(out / "metrics.json", {"fcd": str(fcd_path), **metrics})
@@ -157,6 +193,12 @@ def replay(fcd_path: str | Path, out_dir: str | Path | None = None, actions: str
         animate_episode(fcd, out / "episode.gif", footprint, actions=action_table, progress=progress, road=road,
                         collision=metrics["collision_time_s"])
     return metrics, out
+
+
+def ring_warmup_s() -> float:
+    from highway_sumo.config import load_config
+
+    return float(load_config("ring").traffic.warmup_s)
 
 
 def _title(fcd_path: Path, seed: int | None, actions: str | Path | None) -> str:

@@ -38,6 +38,7 @@ from highway_sumo.machine import machine_description
 from highway_sumo.rollout import runner
 from highway_sumo.rollout.pool import check_workers
 from highway_sumo.seeds import held_out_seeds
+from highway_sumo.sim.episode_files import remove_partials
 
 log = logging.getLogger(__name__)
 
@@ -115,11 +116,18 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     if (out / "episodes.csv").exists():
         log.warning("replacing the evaluation tables in %s", out)
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
+    if fcd_dir is not None:
+        _clear_fcd_folder(Path(fcd_dir))
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
-        summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
-                                        seed_list, fcd, progress, workers)
+        try:
+            summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
+                                            seed_list, fcd, progress, workers)
+        except BaseException:
+            if fcd_dir is not None:  # an interrupt or an error: no episode's partial FCD is left behind
+                remove_partials(Path(fcd_dir), "fcd_*")
+            raise
         if confirmatory:  # recorded first: the tables are written only for a look the ledger holds
             means = summary.set_index("metric")["mean"]
             record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
@@ -127,6 +135,17 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
                    f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
         atomic_write_many(files)  # all four or none (a full disk), never a mix of this evaluation's and an older one's
     return summary, out
+
+
+def _clear_fcd_folder(folder: Path) -> None:
+    """An FCD folder as a new evaluation finds it: the partial files of a killed one removed, and the FCDs of an
+    earlier one too, so that the folder holds this evaluation's episodes only (said in one line)."""
+    stale = remove_partials(folder, "fcd_*") + [p for p in sorted(folder.glob("fcd_*"))
+                                                 if p.is_file() and p.suffix in (".xml", ".csv", ".parquet")]
+    for path in stale:
+        path.unlink(missing_ok=True)
+    if stale:
+        log.warning("removed %d FCD files of an earlier evaluation from %s", len(stale), folder)
 
 
 def evaluation_done(out_dir: str | Path) -> bool:

@@ -15,6 +15,19 @@ from highway_sumo.errors import SumoError
 from highway_sumo.sim.fcd import looks_whole
 
 
+def partial_name(final: Path) -> Path:
+    """The hidden file SUMO writes ``final`` into until the episode is whole."""
+    return final.with_name(f".{final.stem}.partial{final.suffix}")
+
+
+def remove_partials(folder: Path, stem: str = "*") -> list[Path]:
+    """The partial files of episodes that never finished in ``folder`` (a killed run's), removed."""
+    stale = sorted(Path(folder).glob(f".{stem}.partial.*"))
+    for path in stale:
+        path.unlink(missing_ok=True)
+    return stale
+
+
 class EpisodeFiles:
     def __init__(self, fcd_output: str | Path | None, ssm_output: str | Path | None):
         self.fcd_output, self.ssm_output = fcd_output, ssm_output
@@ -30,7 +43,7 @@ class EpisodeFiles:
     def begin(self, episode: int, seed: int | None) -> tuple[Path | None, Path | None]:
         """Where SUMO writes episode ``episode``'s FCD (its partial file; None: no FCD) and SSM output."""
         final = self.path(self.fcd_output, episode, seed)
-        partial = None if final is None else final.with_name(f".{final.stem}.partial{final.suffix}")
+        partial = None if final is None else partial_name(final)
         self._pending = None if final is None else (partial, final)
         return partial, self.path(self.ssm_output, episode, seed)
 
