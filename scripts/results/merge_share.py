@@ -36,7 +36,8 @@ from highway_sumo.env.controlled_share import ControlledShare
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import with_t_interval
-from highway_sumo.files import atomic_write_many
+from highway_sumo.errors import HighwaySumoError
+from highway_sumo.files import atomic_write_many, ensure_writable
 from highway_sumo.seeds import TEST_SEED_BASE
 from highway_sumo.sim.fcd import read_fcd
 
@@ -114,9 +115,23 @@ def main() -> None:
     parser.add_argument("--out", default=None, help="write table.md and per_seed.csv here")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
+    try:
+        run(args)
+    except HighwaySumoError as err:  # one line, before any episode where the inputs are at fault
+        sys.exit(f"merge_share.py: error: {err}")
+
+
+def run(args: argparse.Namespace) -> None:
     if args.seeds < 1 or not all(0 < s < 1 for s in args.shares):
         sys.exit("--seeds: at least 1; --shares: each between 0 and 1")
+    twice = sorted({s for s in args.shares if args.shares.count(s) > 1})
+    if twice:
+        sys.exit(f"--shares: {', '.join(f'{s:g}' for s in twice)} named twice (a row each share)")
+    if args.out:
+        ensure_writable(Path(args.out))  # a file where the folder goes: now, not after every episode
     config = load_config(args.config)
+    if config.traffic.source != "flows":
+        sys.exit(f"--config {args.config}: a merge's flows are needed (traffic.source flows), not {config.traffic.source}")
     seeds = list(range(TEST_SEED_BASE, TEST_SEED_BASE + args.seeds))
     progress = not args.no_progress
     learned = []
@@ -124,6 +139,10 @@ def main() -> None:
         label, _, folder = spec.rpartition("=")
         loaded = load_policy(PolicySpec.parse(folder))
         learned.append((label or loaded.name, loaded))
+    labels = [label for label, _ in learned]
+    if len(set(labels)) < len(labels) or {"human", "hold", "crawl"} & set(labels):
+        sys.exit(f"--learned: the labels {labels} must differ from each other and from human, hold and crawl "
+                 "(LABEL=RUN names a row)")
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         tables = [measure("human", config, 0.0, None, None, seeds, work, progress)]

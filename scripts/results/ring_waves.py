@@ -31,7 +31,8 @@ from highway_sumo.analysis.tables import markdown
 from highway_sumo.config import load_config
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.statistics import with_t_interval
-from highway_sumo.files import atomic_write_many
+from highway_sumo.errors import HighwaySumoError
+from highway_sumo.files import atomic_write_many, ensure_writable
 from highway_sumo.rollout.episode import drive
 from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
 
@@ -122,11 +123,48 @@ def main() -> None:
                         help="with --learned: also a row of each learned policy driving K cars at once")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
+    try:
+        run(args)
+    except HighwaySumoError as err:  # one line, before any episode where the inputs are at fault
+        sys.exit(f"ring_waves.py: error: {err}")
+
+
+def _learned(args: argparse.Namespace, config) -> list:
+    """Every --learned run loaded and checked before any episode: (label, loaded policy)."""
+    learned = []
+    for spec in args.learned:
+        label, _, folder = spec.rpartition("=")
+        loaded = load_policy(PolicySpec.parse(folder))
+        if loaded.env_config is None or the_ring(loaded.env_config) != the_ring(config):
+            sys.exit(f"{folder} was trained on another ring than {args.config}: the rows would not compare")
+        learned.append((label or "learned", loaded))
+    labels = [label for label, _ in learned]
+    if len(set(labels)) < len(labels):
+        sys.exit(f"--learned: the labels {labels} must differ (LABEL=RUN names a row)")
+    return learned
+
+
+def run(args: argparse.Namespace) -> None:
     if args.seeds < 1:
         sys.exit("--seeds: give at least 1")
+    for flag, values in (("--follower-stopper", args.follower_stopper), ("--tune-follower-stopper",
+                                                                           args.tune_follower_stopper)):
+        twice = sorted({u for u in values or [] if values.count(u) > 1})
+        if twice:
+            sys.exit(f"{flag}: {', '.join(f'{u:g}' for u in twice)} named twice (a row each desired speed)")
+    ring = load_config(args.config)
+    if ring.road.network != "ring":
+        sys.exit(f"--config {args.config}: its road is {ring.road.network!r}; this table is of the ring road "
+                 "(configs/env/ring.yaml)")
+    cars = ring.traffic.vehicles + 1  # the ego among them
+    if not 0 <= args.shared <= cars:
+        sys.exit(f"--shared {args.shared}: from 0 (no such row) to the ring's {cars} cars")
+    if args.shared and not args.learned:
+        sys.exit("--shared drives a --learned policy's cars: name one")
+    learned = _learned(args, ring)
     out = Path(args.out) if args.out else None
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        ensure_writable(out)
     progress = not args.no_progress
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -148,12 +186,7 @@ def main() -> None:
             for u in args.follower_stopper or [config.follower_stopper.desired_speed_mps]:
                 tuned = load_config(args.config, follower_stopper={"desired_speed_mps": u})
                 tables.append(measure(f"follower_stopper_U{u:g}", tuned, act, overrides, seeds, work, out, progress))
-            for spec in args.learned:
-                label, _, folder = spec.rpartition("=")
-                label = label or "learned"
-                loaded = load_policy(PolicySpec.parse(folder))
-                if the_ring(loaded.env_config) != the_ring(config):
-                    sys.exit(f"{folder} was trained on another ring than {args.config}: the rows would not compare")
+            for label, loaded in learned:
                 tables.append(measure(label, loaded.env_config, loaded.act, {}, seeds, work, out, progress))
                 if args.shared:
                     tables.append(measure_shared(f"{label}_shared_{args.shared}", loaded, args.shared, seeds, work,
