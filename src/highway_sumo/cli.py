@@ -7,6 +7,7 @@ never a traceback.
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import logging
 import os
@@ -62,12 +63,20 @@ def _cmd_train(args: argparse.Namespace) -> None:
     from highway_sumo.training.train import train  # after the config: a bad one fails before ~8 s of torch import
 
     out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
-    print(f"training {agent.name} (seed {agent.training.seed}, {agent.training.episodes} episodes) into {out}",
-          flush=True)
-    run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
+
+    def started() -> None:  # once the run folder is checked: a refused start says only why
+        print(f"training {agent.name} (seed {agent.training.seed}, {agent.training.episodes} episodes) into {out}",
+              flush=True)
+
+    run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite,
+                started=started)
     print(Path(run.summary).read_text())
-    print(f"run folder: {run.root}\nnext: highway-sumo evaluate --policy {run.root}   (held-out test seeds), then "
-          f"highway-sumo scenarios --policy {run.root}   (the critical scenarios)")
+    if env.road.network == "straight":
+        print(f"run folder: {run.root}\nnext: highway-sumo evaluate --policy {run.root}   (held-out test seeds), then "
+              f"highway-sumo scenarios --policy {run.root}   (the critical scenarios)")
+    else:  # the critical scenarios are scripted on the straight road
+        print(f"run folder: {run.root}\nnext: highway-sumo evaluate --policy {run.root} --fcd {run.root}/fcd   "
+              f"(held-out test seeds on its {env.road.network} road), then highway-sumo replay on one of the FCDs")
 
 
 def _settings(pairs: list[str]) -> dict:
@@ -94,6 +103,10 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
                             progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
                             ledger=args.ledger, workers=args.workers)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    if (out / "evaluation.json").exists() and json.loads((out / "evaluation.json").read_text()).get("road") == "ring":
+        print("the ring road: return is eq. (27) as the paper writes it (negative every step), normalised_return its "
+              "[0, 1] per step form; the traffic's flow and stop-and-go come from its FCD: --fcd DIR, then "
+              "highway-sumo replay DIR/fcd_SEED.xml")
     print("ci95: 95 % interval of the mean (Wilson for a rate, else a bootstrap over seeds, then episodes); "
           "t_low/t_high: Student-t over the episodes pooled (cut at 0 for quantities that cannot be negative); "
           "n: episodes; seeds: training seeds pooled; per_seed: each seed's mean")
@@ -205,7 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
     p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: the baselines reference, "
-                   "tuned_reference, competent, lookahead, or the degenerate idle, random, brake, crawl")
+                   "tuned_reference, competent, lookahead, the degenerate idle, random, brake, crawl, or the ring "
+                   "road's human and follower_stopper")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
@@ -227,7 +241,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_evaluate)
 
     p = sub.add_parser("scorecard", help="one page and one picture for any driver: random traffic, every critical "
-                       "family, and the driver against the baselines (reference, tuned_reference, competent, lookahead)")
+                       "family, and the driver against the baselines (reference, tuned_reference, competent, lookahead)",
+                       description="One page (scorecard.md) and one picture (scorecard.png) for any driver: its random "
+                       "traffic on the paper road, every critical family under the calibrated judge, and the driver "
+                       "against the baselines reference, tuned_reference, competent and lookahead on the same seeds "
+                       "and samples. The baselines are computed once and kept in --baselines for the next scorecard "
+                       "of the same seeds, families and code (at the defaults that first run takes tens of minutes, "
+                       "mostly the look-ahead planner; --episodes 2 --samples 1 about two).")
     p.add_argument("--policy", required=True, help="a run folder, or a fixed policy (see evaluate)")
     p.add_argument("--episodes", type=int, default=50, help="random-traffic episodes, the development test seeds "
                    "from 1e9 (default: %(default)s)")
@@ -337,8 +357,24 @@ def _show_warnings() -> None:
         package.propagate = False
 
 
+def _parse(parser: argparse.ArgumentParser, argv: list[str] | None) -> argparse.Namespace:
+    """The arguments; a flag the subcommand does not know is its error, with its usage and the nearest flag
+    (argparse's own names the top-level usage and suggests nothing)."""
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices[args.command]
+        flags = [flag for action in sub._actions for flag in action.option_strings]
+        hints = []
+        for word in unknown:
+            close = difflib.get_close_matches(word.split("=", 1)[0], flags, n=1, cutoff=0.6) if word.startswith("-") else []
+            if close:
+                hints.append(f"{word.split('=', 1)[0]}: did you mean {close[0]}?")
+        sub.error(f"unrecognized arguments: {' '.join(unknown)}" + (f" ({'; '.join(hints)})" if hints else ""))
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = _parse(build_parser(), argv)
     _quiet_torchrl()
     _show_warnings()
     try:

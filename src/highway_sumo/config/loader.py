@@ -140,7 +140,17 @@ def config_path(name: str | Path, kind: str) -> Path:
         return shipped
     names = sorted(p.relative_to(PACKAGED_CONFIGS / kind).with_suffix("").as_posix()
                    for p in (PACKAGED_CONFIGS / kind).rglob("*.yaml"))
-    raise ConfigError(f"{name!r} is neither a config file nor a shipped {kind} config ({', '.join(names)})")
+    hint = ""
+    if kind == "agent" and (PACKAGED_CONFIGS / "env" / f"{name}.yaml").exists():
+        # an env config (a road and its traffic) where an agent config goes: name the agents that train there
+        there = [n for n in names if f"config: ../env/{name}.yaml" in (PACKAGED_CONFIGS / kind / f"{n}.yaml").read_text()]
+        hint = (f"; {name} is an env config (a road and its traffic), not an agent: train there with "
+                + (f"--config {' or --config '.join(there)}" if there else
+                   f"an agent YAML of yours whose env: config: names {name}"))
+    close = difflib.get_close_matches(str(name), names, n=1, cutoff=0.7)
+    if close and not hint:
+        hint = f"; did you mean {close[0]}?"
+    raise ConfigError(f"{name!r} is neither a config file nor a shipped {kind} config ({', '.join(names)}){hint}")
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

@@ -194,7 +194,8 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS)
-    about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "episodes": len(seed_list),
+    about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "road": env_config.road.network,
+             "episodes": len(seed_list),
              "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,
              "test_time_per_episode_s": test_time / len(seed_list), "workers": workers,
              "machine": machine_description()}

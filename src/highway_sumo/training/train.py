@@ -20,6 +20,7 @@ import time
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import torch
@@ -157,12 +158,13 @@ def save_model(path: Path, agent: DqnAgent, env_config: EnvConfig, episodes: int
 
 
 def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path, resume: bool = False,
-          progress: bool = True, overwrite: bool = False) -> RunFolder:
+          progress: bool = True, overwrite: bool = False, started: Callable[[], None] | None = None) -> RunFolder:
     """Train until ``agent_config.training.episodes`` episodes have finished; returns the run folder.
 
     The folder is locked while training (a second process fails at once). A plain start refuses a
     folder holding a checkpointed or finished run (``resume`` continues it, ``overwrite`` starts
     again); a start that never reached its first checkpoint left nothing to resume and is redone.
+    ``started()`` is told once the folder has been checked, before the first episode.
     """
     run = RunFolder(out_dir)
     with run.lock():
@@ -175,6 +177,8 @@ def train(agent_config: AgentConfig, env_config: EnvConfig, out_dir: str | Path,
                 raise RunFolderError(f"{run.root} already holds a {state} run: pass --resume to continue it, "
                                      "--overwrite to start it again, or choose another --out")
             run.clear()
+        if started is not None:
+            started()
         try:
             return _train_locked(run, agent_config, env_config, resume, progress)
         except WriteError as err:  # a full disk: every file written so far is whole (files.py)
