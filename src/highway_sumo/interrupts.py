@@ -125,6 +125,19 @@ def end_with_parent() -> None:
         os._exit(1)
 
 
+def end_with_forking_parent(parent: int) -> None:
+    """In a child made by ``os.fork`` of process ``parent``: end when it dies (the death signal a process asked
+    for is not inherited by its forks: a planner's rollouts outlived their killed parent by 5 s). Linux only;
+    elsewhere the fork is short-lived and ends on its own."""
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # it died before the signal was asked for
+        os._exit(1)
+
+
 def _alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)

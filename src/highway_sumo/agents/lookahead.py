@@ -148,11 +148,12 @@ class _Planner:
                         info["distance"] - start)
 
     def _forked(self, actions: list[int], steps: int) -> list[_Outcome]:
-        children = []
+        children, me = [], os.getpid()
         for action in actions:
             read, write = os.pipe()
             pid = os.fork()
             if pid == 0:  # the child: a copy of the mirror, played one way and thrown away
+                interrupts.end_with_forking_parent(me)
                 os.close(read)
                 try:
                     payload = pickle.dumps(self._rollout(action, steps))
