@@ -289,3 +289,88 @@ def test_a_ring_run_is_pointed_to_evaluate_and_its_evaluation_to_replay(agent_ya
     assert main(["evaluate", "--policy", str(run), "--episodes", "1", "--out", str(tmp_path / "ev"),
                  "--no-progress"]) == 0
     assert "the ring road: return is eq. (27)" in capsys.readouterr().out
+
+
+def test_a_ring_csv_is_replayed_on_the_shipped_rings_net(tmp_path):
+    from highway_sumo.analysis.replay import replay
+
+    fcd = tmp_path / "ring.csv"
+    env = highway_sumo.parallel_env(1, fcd_output=str(fcd), **{"traffic.warmup_s": 4.0, "simulation.episode_s": 2.0})
+    try:
+        env.reset(seed=1)
+        while env.agents:
+            env.step({a: 1 for a in env.agents})
+    finally:
+        env.close()
+    metrics, _ = replay(fcd, tmp_path / "r", animate=False, from_s=1.0)
+    assert metrics["ring"]["cars"] == 22 and metrics["ring"]["ring_length_m"] == pytest.approx(260.0, abs=1.0)
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="prctl is Linux's")
+def test_no_planner_process_outlives_an_evaluation_killed_by_sigkill(tmp_path):
+    proc = subprocess.Popen([sys.executable, "-m", "highway_sumo.cli", "evaluate", "--policy", "lookahead",
+                             "--episodes", "4", "--workers", "2", "--out", str(tmp_path / "out"), "--no-progress",
+                             "--set", "simulation.episode_s=20"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(_group(proc.pid)) < 4:  # the command, a helper, their planners
+        time.sleep(0.2)
+    assert len(_group(proc.pid)) >= 4, "the planners never started"
+    proc.kill()  # the parent alone, as the OOM killer does
+    proc.wait()
+    deadline = time.monotonic() + 3
+    while time.monotonic() < deadline and _group(proc.pid):
+        time.sleep(0.1)
+    assert not _group(proc.pid)
+
+
+def _group(pgid: int) -> list[int]:
+    """The live processes of process group ``pgid`` (zombies are already dead)."""
+    alive = []
+    for entry in Path("/proc").iterdir():
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if fields[0] != "Z" and int(fields[2]) == pgid:
+            alive.append(int(entry.name))
+    return alive
+
+
+FORK_PROBE = """
+import os, sys, time
+from highway_sumo import interrupts
+me = os.getpid()
+pid = os.fork()
+if pid == 0:  # as the planner's rollouts are made (agents/lookahead.py)
+    if sys.argv[1] == "ends":
+        interrupts.end_with_forking_parent(me)
+    time.sleep(30)
+    os._exit(0)
+print(pid, flush=True)
+time.sleep(30)
+"""
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="prctl is Linux's")
+@pytest.mark.parametrize("asked, outlives", [("ends", False), ("does not ask", True)])
+def test_a_fork_that_asks_ends_with_its_killed_parent(tmp_path, asked, outlives):
+    script = tmp_path / "probe.py"
+    script.write_text(FORK_PROBE)
+    proc = subprocess.Popen([sys.executable, str(script), asked], stdout=subprocess.PIPE, text=True)
+    child = int(proc.stdout.readline())
+    proc.kill()
+    proc.wait()
+    time.sleep(1.5)
+    alive = _alive(child)
+    if alive:
+        os.kill(child, signal.SIGKILL)
+    assert alive == outlives  # the control: without asking, the fork goes on
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"

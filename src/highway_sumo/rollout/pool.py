@@ -140,6 +140,10 @@ def _shared(task: Callable, arguments: list[tuple], helpers: int, bar: tqdm, siz
                 mine.add(k)
                 bar.update(sizes[k])
         theirs = {futures[k]: k for k in range(len(arguments)) if k not in mine}
+        if not theirs:
+            log.warning("workers %d: this process drove all the work before a helper process had started (each "
+                        "starts its own SUMO, and torch for a network): on work this short one process is as fast",
+                        helpers + 1)
         pending: set[Future] = set(theirs)
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
