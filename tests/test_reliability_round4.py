@@ -219,10 +219,8 @@ def test_an_evaluation_clears_a_killed_runs_partial_and_stale_fcds(tmp_path, cap
 
 
 # ------------------------------------------------------------------ 13. replay
-def test_replay_refuses_a_from_s_that_is_no_time_before_the_end(tmp_path):
-    from highway_sumo.analysis.replay import replay
-
-    fcd = tmp_path / "fcd_1.xml"
+def _record_a_short_ring(fcd: Path) -> None:
+    """A ring episode's FCD: 4 s of warm-up, 2 s of the ego's driver (IDLE)."""
     env = highway_sumo.parallel_env(1, fcd_output=str(fcd), **{"traffic.warmup_s": 4.0, "simulation.episode_s": 2.0})
     try:
         env.reset(seed=1)
@@ -230,6 +228,13 @@ def test_replay_refuses_a_from_s_that_is_no_time_before_the_end(tmp_path):
             env.step({a: 1 for a in env.agents})
     finally:
         env.close()
+
+
+def test_replay_refuses_a_from_s_that_is_no_time_before_the_end(tmp_path):
+    from highway_sumo.analysis.replay import replay
+
+    fcd = tmp_path / "fcd_1.xml"
+    _record_a_short_ring(fcd)
     for bad, message in ((float("nan"), "--from-s nan: give a time"), (float("inf"), "--from-s inf: give a time"),
                          (50.0, "--from-s 50: at or past the end")):
         with pytest.raises(FcdError, match=message):
@@ -295,13 +300,7 @@ def test_a_ring_csv_is_replayed_on_the_shipped_rings_net(tmp_path):
     from highway_sumo.analysis.replay import replay
 
     fcd = tmp_path / "ring.csv"
-    env = highway_sumo.parallel_env(1, fcd_output=str(fcd), **{"traffic.warmup_s": 4.0, "simulation.episode_s": 2.0})
-    try:
-        env.reset(seed=1)
-        while env.agents:
-            env.step({a: 1 for a in env.agents})
-    finally:
-        env.close()
+    _record_a_short_ring(fcd)
     metrics, _ = replay(fcd, tmp_path / "r", animate=False, from_s=1.0)
     assert metrics["ring"]["cars"] == 22 and metrics["ring"]["ring_length_m"] == pytest.approx(260.0, abs=1.0)
 
