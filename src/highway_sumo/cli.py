@@ -218,8 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
     p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: the baselines reference, "
-                   "tuned_reference, competent, lookahead, the degenerate idle, random, brake, crawl, or the ring "
-                   "road's human and follower_stopper")
+                   "tuned_reference, competent, lookahead, the degenerate idle, random, brake, crawl, the blind "
+                   "controls timer, idle_layer, timer_layer (the last two on the safety layer), or the ring road's "
+                   "human and follower_stopper")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
@@ -328,7 +329,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("episode", help="run episodes of a fixed policy and print their summary")
     p.add_argument("--config", default=None, help="env YAML (default: the paper's road and traffic)")
     p.add_argument("--policy", default="reference", choices=["reference", "tuned_reference", "competent", "random", "idle", "brake",
-                                                            "crawl", "human", "follower_stopper"],
+                                                            "crawl", "timer", "idle_layer", "timer_layer", "human",
+                                                            "follower_stopper"],
                    help="a fixed policy; human and follower_stopper: the ring road's drivers (--config ring)")
     p.add_argument("--episodes", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)

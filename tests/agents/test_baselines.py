@@ -98,3 +98,21 @@ def test_the_planner_passes_samples_the_competent_driver_cannot_and_its_mirror_k
     assert not samples.iloc[0]["avoidable"]  # the competent driver collided there
     act, _ = fixed_policy("lookahead", 0)
     act.close()
+
+
+def test_the_timer_asks_a_lane_change_every_10_s_left_then_right_and_sees_nothing():
+    from types import SimpleNamespace
+
+    from highway_sumo.agents.reference import fixed_policy, layer_overrides
+
+    timer, overrides = fixed_policy("timer", 0)
+    assert overrides == {}
+    timer.start_episode(SimpleNamespace(simulation=SimpleNamespace(policy_period_s=1.0)), 7)
+    actions = [timer(None, {}) for _ in range(31)]  # it reads neither the observation nor the info
+    asked = {k: a for k, a in enumerate(actions) if a != 1}
+    assert asked == {0: 0, 10: 2, 20: 0, 30: 2}  # LANE_LEFT at 0 s, LANE_RIGHT at 10 s, ...
+    timer.start_episode(SimpleNamespace(simulation=SimpleNamespace(policy_period_s=0.5)), 8)
+    assert [timer(None, {}) for _ in range(21)].index(2) == 20  # every 10 s of the episode, not every 10 steps
+    for name in ("idle_layer", "timer_layer"):
+        assert fixed_policy(name, 0)[1] == layer_overrides()
+    assert layer_overrides()["ego.longitudinal_safety"] == "rss"

@@ -54,3 +54,39 @@ def test_the_reference_and_the_competent_driver_pass_what_they_should():
             assert row.collisions == row.unavoidable_collisions >= 1
         else:
             assert row.passed >= 0.9 * SAMPLES, row
+
+
+# On the driver study's safety layer (configs/policies/layer.yaml) the layer's braking keeps a degenerate driver
+# from the collisions above, so the judge can fail it only where it obstructs. Measured on these samples (issue
+# 44): brake fails 69 of 70, crawl cut_in, fast_approach and mixed_speeds (it is slower than the traffic) but
+# passes where the layer stops it for what stands ahead; random on the layer passes 58 of 70 and IDLE 65: the
+# layer's 10 s bound keeps random's lane changes within the families' bound. On the layer the samples measure
+# the layer; random traffic's progress against the blind controls (timer_layer) is what judges its tactics.
+ON_THE_LAYER_MUST_FAIL = {
+    "brake": EVERY_FAMILY,
+    "crawl": ("cut_in", "fast_approach", "mixed_speeds"),
+}
+
+
+@pytest.mark.parametrize("policy", sorted(ON_THE_LAYER_MUST_FAIL))
+def test_on_the_layer_a_degenerate_driver_still_fails_where_it_obstructs(policy):
+    from functools import partial
+
+    import pandas as pd
+    from tqdm import tqdm
+
+    from highway_sumo.agents.reference import fixed_policy, layer_overrides
+    from highway_sumo.env.scenarios import load_scenarios, sample
+    from highway_sumo.evaluation.policy import PolicySpec, policy_act
+    from highway_sumo.rollout import runner
+
+    concretes = [sample(s, k) for s in load_scenarios(list(ON_THE_LAYER_MUST_FAIL[policy])) for k in range(SAMPLES)]
+    act, overrides = fixed_policy(policy, 0)
+    with tqdm(disable=True) as bar:
+        baselines = runner.competent_baselines(concretes, 1, bar)
+        rows = runner.samples(partial(policy_act, PolicySpec.parse(policy)), concretes, None,
+                              {**overrides, **layer_overrides()}, baselines, None, 1, bar, act)
+    table = pd.DataFrame(rows)
+    assert not table["collision"].any()  # the layer keeps it safe ...
+    for scenario, group in table.groupby("scenario"):  # ... and the judge still fails it for obstructing
+        assert (~group["passed"]).sum() >= 0.9 * len(group), f"{policy} on the layer passes {scenario}"

@@ -5,7 +5,7 @@ import pytest
 
 from highway_sumo.agents.reference import BASELINES
 from highway_sumo.cli import main
-from highway_sumo.evaluation.scorecard import random_traffic_row
+from highway_sumo.evaluation.scorecard import COMPARED, random_traffic_row
 
 
 def test_a_scorecard_holds_the_driver_against_every_baseline(tmp_path, capsys):
@@ -18,7 +18,8 @@ def test_a_scorecard_holds_the_driver_against_every_baseline(tmp_path, capsys):
         assert heading in page
     assert (out / "scorecard.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     random = pd.read_csv(out / "random_traffic.csv")
-    assert list(random["driver"]) == ["crawl", *BASELINES]
+    assert list(random["driver"]) == ["crawl", *COMPARED] and set(BASELINES) < set(COMPARED)
+    assert "| timer_layer (the layer alone) |" in page
     assert (random["episodes"] == 2).all()
     # crawling at 10 m/s: the slowest in random traffic, and the judge fails it on progress
     assert random.set_index("driver")["progress_m"].idxmin() == "crawl"

@@ -37,10 +37,14 @@ COMPETENT_OVERRIDES = {"ego.driver": "competent"}  # also the judge's baseline o
 BRAKING_GRID_MPS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)  # brake's: down to a standstill
 TUNED_REFERENCE_FILE = PACKAGED_CONFIGS / "policies" / "tuned_reference.yaml"
 RING_DRIVERS = ("human", "follower_stopper")  # the ring road's (configs/env/ring.yaml): the ego's driver by name
+LAYER_FILE = PACKAGED_CONFIGS / "policies" / "layer.yaml"  # the driver study's safety layer
+# blind controls: drivers that decide nothing from what they see; on the layer they drive its lower level alone
+BLIND_CONTROLS = ("timer", "idle_layer", "timer_layer")
 FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl",
-                  *RING_DRIVERS)
+                  *BLIND_CONTROLS, *RING_DRIVERS)
 BASELINES = ("reference", "tuned_reference", "competent", "lookahead")  # what a learner must beat
 DEGENERATE_POLICIES = ("idle", "random", "brake", "crawl")
+TIMER_INTERVAL_S = 10.0  # timer: one lane change asked this often, the families' bound on lane changes
 
 
 # fixed policies that do not fit a road kind, and why (refused by name before any episode: run, they stood
@@ -81,6 +85,12 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
         return (lambda obs, info: int(MetaAction.IDLE)), {"ego.driver": name}
     if name == "idle":
         return (lambda obs, info: int(MetaAction.IDLE)), {}
+    if name == "idle_layer":
+        return (lambda obs, info: int(MetaAction.IDLE)), layer_overrides()
+    if name == "timer":
+        return TimerPolicy(), {}
+    if name == "timer_layer":
+        return TimerPolicy(), layer_overrides()
     if name == "random":
         return RandomPolicy(seed), {}
     if name == "brake":
@@ -96,6 +106,36 @@ def tuned_reference_overrides() -> dict:
     if set(data) != {"reference_driver"}:
         raise ConfigError(f"{TUNED_REFERENCE_FILE}: expected one section, reference_driver")
     return {**REFERENCE_OVERRIDES, "reference_driver": data["reference_driver"]}
+
+
+def layer_overrides() -> dict:
+    """The driver study's safety layer (configs/policies/layer.yaml) as env overrides."""
+    data = load_yaml(LAYER_FILE)
+    if set(data) != {"env_overrides"} or not isinstance(data["env_overrides"], dict):
+        raise ConfigError(f"{LAYER_FILE}: expected one section, env_overrides")
+    return dict(data["env_overrides"])
+
+
+class TimerPolicy:
+    """A blind control: one lane change asked every TIMER_INTERVAL_S from the start, left then right by turns, and IDLE
+    (its lane and speed held) otherwise; it sees nothing. Where the asked change is not allowed it acts
+    as IDLE (env/actions.py), and the next one is asked 10 s later. On the safety layer (``timer_layer``)
+    the layer decides whether each change is safe: what a learned driver there must beat."""
+
+    def __init__(self, interval_s: float = TIMER_INTERVAL_S):
+        self.interval_s, self.period_s, self.step, self.asked = interval_s, 1.0, 0, 0
+
+    def start_episode(self, config, episode_seed: int) -> None:
+        self.period_s = config.simulation.policy_period_s
+        self.step, self.asked = 0, 0
+
+    def __call__(self, obs, info) -> int:
+        now, self.step = self.step, self.step + 1  # the decision at now * period_s into the episode
+        every = max(1, round(self.interval_s / self.period_s))
+        if now % every:  # asked at 0, 10, 20 s ... (the run of issue 44: 2124 m on the layer, 1.82 changes)
+            return int(MetaAction.IDLE)
+        self.asked += 1
+        return int(MetaAction.LANE_LEFT if self.asked % 2 else MetaAction.LANE_RIGHT)
 
 
 class RandomPolicy:

@@ -3,7 +3,8 @@ the calibrated judge, and the driver against the baselines a learner must beat.
 
 The drivers: the policy asked for, then ``reference`` (the paper's IDM + MOBIL), ``tuned_reference``
 (the same with the ego's own tuned parameters), ``competent`` (UN R157's careful driver, in its lane)
-and ``lookahead`` (the look-ahead planner: privileged, slow, the frontier's estimate). All drive the
+and ``lookahead`` (the look-ahead planner: privileged, slow, a lower bound of the frontier), and "the layer
+alone": ``idle_layer`` and ``timer_layer``, blind drivers on the driver study's safety layer. All drive the
 same development test seeds of the paper scenario (from 1e9) and the same development samples of
 every family; the baselines' results are kept in ``baselines_dir`` and reused by the next scorecard
 with the same episodes and samples (the planner takes minutes).
@@ -27,6 +28,11 @@ import pandas as pd
 
 from highway_sumo import __version__
 from highway_sumo.agents.reference import BASELINES
+
+# beside the baselines: the safety layer under blind drivers (IDLE, and a lane change asked every 10 s), what a
+# learned driver on that layer must add to (docs/results/driver/: a timer there is level with the learned ones)
+LAYER_ALONE = ("idle_layer", "timer_layer")
+COMPARED = (*BASELINES, *LAYER_ALONE)
 from highway_sumo.config import PACKAGED_CONFIGS
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios
 from highway_sumo.errors import ArgumentError
@@ -89,7 +95,7 @@ def _baselines_key(episodes: int, samples: int, scenarios: Sequence[LogicalScena
     families = {s.name: hashlib.sha256(json.dumps(s.model_dump(mode="json"), sort_keys=True).encode()).hexdigest()[:16]
                 for s in scenarios}
     return {"seeds": list(held_out_seeds(episodes, None, False)), "samples": samples, "families": families,
-            "baselines": list(BASELINES), "code": code_version()}
+            "baselines": list(COMPARED), "code": code_version()}
 
 
 def _cached_baselines(folder: Path, key: dict) -> bool:
@@ -119,7 +125,7 @@ def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir
     own = _name(policy)
     out = Path(out_dir) if out_dir else Path("runs") / f"scorecard_{Path(own).name or 'policy'}"
     cache, key = Path(baselines_dir), _baselines_key(episodes, samples, scenarios)
-    baselines = [b for b in BASELINES if b != own]
+    baselines = [b for b in COMPARED if b != own]
     with exclusive_folder(out, "writing a scorecard"):
         staging = out / STAGING
         shutil.rmtree(staging, ignore_errors=True)  # a killed scorecard's
@@ -156,9 +162,9 @@ def _write_scorecard(policy: str | Path, own: str, baselines: list[str], episode
     if not _cached_baselines(cache, key):  # the baselines once, for every later scorecard of the same inputs
         with exclusive_folder(cache, "computing the scorecard's baselines"):
             (cache / "baselines.json").unlink(missing_ok=True)  # no key over half-replaced results
-            for name in BASELINES:
+            for name in COMPARED:
                 _random_traffic(name, episodes, cache / "random" / name, progress, workers)
-            _, table = run_scenarios(list(BASELINES), families, samples, out_dir=cache / "scenarios",
+            _, table = run_scenarios(list(COMPARED), families, samples, out_dir=cache / "scenarios",
                                      progress=progress, workers=workers)
             atomic_write_text(cache / "samples.csv", table.to_csv(index=False))
             atomic_write_text(cache / "baselines.json", json.dumps(key))
@@ -201,6 +207,10 @@ def _interval(mean: float, low: float, high: float, digits: int = 0) -> str:
     return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
+def _label(driver: str) -> str:
+    return f"{driver} (the layer alone)" if driver in LAYER_ALONE else driver
+
+
 def page(own: str, random_table: pd.DataFrame, family_table: pd.DataFrame, episodes: int, samples: int) -> str:
     lines = [f"# Scorecard: {own}", "",
              f"Random traffic: the paper scenario, {episodes} development test seeds from 1e9, the same for every "
@@ -210,7 +220,7 @@ def page(own: str, random_table: pd.DataFrame, family_table: pd.DataFrame, episo
              "| driver | progress in 100 s (m) | collisions | lane changes an episode | median time headway (s) "
              f"| time below {SHORT_HEADWAY_S:g} s headway |", "| --- | --- | --- | --- | --- | --- |"]
     for r in random_table.itertuples():
-        lines.append(f"| {r.driver} | {_interval(r.progress_m, r.progress_low, r.progress_high)} | "
+        lines.append(f"| {_label(r.driver)} | {_interval(r.progress_m, r.progress_low, r.progress_high)} | "
                      f"{r.collisions}/{r.episodes} [{r.collision_low:.3f}, {r.collision_high:.3f}] | "
                      f"{_interval(r.lane_changes, r.lane_changes_low, r.lane_changes_high, 1)} | "
                      f"{r.median_time_headway_s:.2f} | {r.short_headway_share:.1%} |")
@@ -224,7 +234,7 @@ def page(own: str, random_table: pd.DataFrame, family_table: pd.DataFrame, episo
         by = group.set_index("scenario")
         a = by.loc["all"]
         cells = [f"{int(by.loc[s, 'passed'])}/{int(by.loc[s, 'samples'])}" for s in scenarios]
-        lines.append(f"| {driver} | " + " | ".join(cells) + f" | {a.pass_rate:.2f} [{a.pass_low:.2f}, {a.pass_high:.2f}] "
+        lines.append(f"| {_label(driver)} | " + " | ".join(cells) + f" | {a.pass_rate:.2f} [{a.pass_low:.2f}, {a.pass_high:.2f}] "
                      f"| {int(a.failed_safety)} | {int(a.failed_progress)} | {int(a.failed_comfort)} | "
                      f"{int(a.collisions)} ({int(a.unavoidable_collisions)}) |")
     lines += ["", "## Against the baselines", ""]
@@ -234,7 +244,7 @@ def page(own: str, random_table: pd.DataFrame, family_table: pd.DataFrame, episo
         o = random_table.set_index("driver").loc[other]
         o_all = family_table[(family_table["driver"] == other) & (family_table["scenario"] == "all")].iloc[0]
         worse = [s for s in scenarios if _passed(family_table, own, s) < _passed(family_table, other, s)]
-        lines.append(f"- **{other}**: progress {mine.progress_m - o.progress_m:+.0f} m; collisions "
+        lines.append(f"- **{_label(other)}**: progress {mine.progress_m - o.progress_m:+.0f} m; collisions "
                      f"{int(mine.collisions)} against {int(o.collisions)}; samples passed {int(mine_all.passed)} "
                      f"against {int(o_all.passed)}; "
                      + (f"passes fewer samples in {', '.join(worse)}" if worse else "at least as many in every family"))
