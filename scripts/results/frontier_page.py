@@ -5,6 +5,8 @@ intervals, in one picture and one table (docs/results/frontier/).
         --label "runs/best_safe=models/best, safer lower level" \\
         --evaluated "ddqn_rss=runs/driver_dev/rss_nohw_seed0/evaluation,runs/driver_dev/scenarios/samples.csv,POLICY" \\
         --out docs/results/frontier
+    python scripts/results/frontier_page.py --from-csv docs/results/frontier/frontier.csv --drop lookahead \\
+        --evaluated "lookahead on the RSS layer=docs/results/frontier/lookahead_rss,..." --out docs/results/frontier
 
 Reads each scorecard folder's random_traffic.csv and families.csv (``highway-sumo scorecard``: the
 drivers of the calibrated judge, with the same cached baselines), a driver's own evaluation folder and
@@ -52,8 +54,9 @@ def evaluated_row(label: str, spec: str) -> dict:
         eval_dir, samples_csv, policy = spec.split(",")
     except ValueError:
         raise SystemExit(f"--evaluated {label}={spec}: expected EVAL_DIR,SAMPLES_CSV,POLICY") from None
-    r = random_traffic_row(label, pd.read_csv(Path(eval_dir) / "episodes.csv"),
-                           pd.read_csv(Path(eval_dir) / "actions.csv"))
+    actions = Path(eval_dir) / "actions.csv"  # not committed for every row: then no headway measure
+    steps = pd.read_csv(actions) if actions.exists() else pd.DataFrame({"time_headway_s": []})
+    r = random_traffic_row(label, pd.read_csv(Path(eval_dir) / "episodes.csv"), steps)
     samples = pd.read_csv(samples_csv)
     if policy not in set(samples["policy"]):
         raise SystemExit(f"--evaluated {label}: {samples_csv} has no samples of the policy {policy}")
@@ -129,7 +132,11 @@ def markdown(table: pd.DataFrame) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scorecard", action="append", required=True, help="a scorecard folder (repeatable)")
+    parser.add_argument("--scorecard", action="append", default=[], help="a scorecard folder (repeatable)")
+    parser.add_argument("--from-csv", default=None, metavar="FRONTIER_CSV",
+                        help="start from an earlier page's frontier.csv (its scorecard folders need not exist)")
+    parser.add_argument("--drop", action="append", default=[], metavar="DRIVER",
+                        help="with --from-csv: leave out this row (repeatable), e.g. one measured again")
     parser.add_argument("--evaluated", action="append", default=[], metavar="LABEL=EVAL_DIR,SAMPLES_CSV,POLICY",
                         help="a driver's evaluation folder and its scenario samples (repeatable)")
     parser.add_argument("--label", action="append", default=[], metavar="DRIVER=LABEL",
@@ -137,7 +144,17 @@ def main() -> None:
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
     labels = dict(item.split("=", 1) for item in args.label)
+    if not args.scorecard and not args.from_csv:
+        parser.error("name a --scorecard folder or an earlier --from-csv")
     rows, seen = [], set()
+    if args.from_csv:
+        earlier = pd.read_csv(args.from_csv)
+        unknown = sorted(set(args.drop) - set(earlier["driver"]))
+        if unknown:
+            parser.error(f"--drop {', '.join(unknown)}: no such row in {args.from_csv}")
+        earlier = earlier[~earlier["driver"].isin(args.drop) & (earlier["judge"] == "calibrated")]
+        rows += earlier.to_dict("records")  # its first-judge rows come again from committed_rows()
+        seen |= set(earlier["driver"])
     for folder in args.scorecard:
         for row in scorecard_rows(Path(folder), labels):
             if row["driver"] not in seen:  # the baselines appear on every scorecard, the same
