@@ -90,3 +90,16 @@ def test_on_the_layer_a_degenerate_driver_still_fails_where_it_obstructs(policy)
     assert not table["collision"].any()  # the layer keeps it safe ...
     for scenario, group in table.groupby("scenario"):  # ... and the judge still fails it for obstructing
         assert (~group["passed"]).sum() >= 0.9 * len(group), f"{policy} on the layer passes {scenario}"
+
+
+def test_the_competent_drivers_cut_in_trigger_is_a_knob_that_acts():
+    # esmini's ALKS reference driver reacts to a cut-in only under a TTC of 2 s; R157's model as written
+    # (the default, null) to every perceived one: the sample's baseline moves with it
+    from highway_sumo.env.scenarios import load_scenario, sample
+    from highway_sumo.rollout.samples import competent_baseline
+
+    concrete = sample(load_scenario("cut_in"), 0)
+    every = competent_baseline(concrete)
+    gated = competent_baseline(concrete, {"cut_in_reaction_ttc_s": 2.0})
+    assert every == competent_baseline(concrete, {"cut_in_reaction_ttc_s": None})
+    assert gated["distance"] != every["distance"]

@@ -434,6 +434,10 @@ class CompetentDriverConfig(Section):
                                 "under this is a hazard (a stopped or slow car the cruise does not slow for)")
     hazard_decel_mps2: float = Field(5.0, gt=0, description="a leader braking harder than this is a hazard "
                                      "(R157, esmini: 5 m/s2)")
+    cut_in_reaction_ttc_s: float | None = Field(
+        None, gt=0, description="a perceived cut-in is a hazard only while the time to collision with the cutter "
+        "is under this (esmini's ALKS reference driver: 2 s); null: every perceived cut-in (R157's model as "
+        "written; docs/scenarios.md gives the verdicts' sensitivity to it)")
     cruise_time_headway_s: float = Field(2.0, gt=0, description="the time gap it keeps while cruising (IDM's T; "
                                          "a careful two-second gap)")
     cruise_min_gap_m: float = Field(2.0, ge=0, description="the bumper gap it keeps at a standstill (IDM's s0)")

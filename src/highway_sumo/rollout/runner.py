@@ -47,13 +47,15 @@ def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, se
                        overrides, None if fcd is None else str(fcd))
 
 
-def _baseline_chunk(concretes: list[ConcreteScenario]) -> list[dict]:
-    return [competent_baseline(c) for c in concretes]
+def _baseline_chunk(competent: dict | None, concretes: list[ConcreteScenario]) -> list[dict]:
+    return [competent_baseline(c, competent) for c in concretes]
 
 
-def competent_baselines(concretes: Sequence[ConcreteScenario], workers: int, bar: tqdm) -> list[dict]:
-    """The calibrated competent driver's measures on each of ``concretes``, in order (samples.py)."""
-    return map_chunked(_baseline_chunk, concretes, workers, bar)
+def competent_baselines(concretes: Sequence[ConcreteScenario], workers: int, bar: tqdm,
+                        competent: dict | None = None) -> list[dict]:
+    """The calibrated competent driver's measures on each of ``concretes``, in order (samples.py);
+    ``competent``: overrides of its ``competent_driver`` keys."""
+    return map_chunked(_baseline_chunk, concretes, workers, bar, competent)
 
 
 def _play(act: Policy, base: EnvConfig | None, overrides: dict, pairs: list[tuple[ConcreteScenario, dict]],

@@ -109,9 +109,11 @@ def measure_sample(act: Policy, concrete: ConcreteScenario, base: EnvConfig | No
             "parameters": json.dumps(concrete.parameters, sort_keys=True)}
 
 
-def competent_baseline(concrete: ConcreteScenario) -> dict:
-    """The calibrated competent driver's measures on ``concrete``: the baseline it is judged against."""
-    return measure_sample(lambda obs, info: 1, concrete, None, COMPETENT_OVERRIDES)
+def competent_baseline(concrete: ConcreteScenario, competent: dict | None = None) -> dict:
+    """The calibrated competent driver's measures on ``concrete``: the baseline it is judged against
+    (``competent``: overrides of its ``competent_driver`` keys, for the verdicts' sensitivity to them)."""
+    extra = {f"competent_driver.{key}": value for key, value in (competent or {}).items()}
+    return measure_sample(lambda obs, info: 1, concrete, None, {**COMPETENT_OVERRIDES, **extra})
 
 
 def verdict(row: dict, concrete: ConcreteScenario, baseline: dict) -> dict:

@@ -202,9 +202,10 @@ class CompetentDriver:
         self.focus_id: str | None = None
         self.cut_out_seen: dict[str, int] = {}  # a leader moving out: the step it passed the wandering threshold
 
-    def _focus(self, sim: SimulationView, snap: TrafficSnapshot, ego: VehicleState) -> tuple[VehicleState | None, bool]:
-        """The nearest car ahead that it sees in its lane, and whether that car just cut in or was just
-        revealed (a hazard on its own)."""
+    def _focus(self, sim: SimulationView, snap: TrafficSnapshot,
+               ego: VehicleState) -> tuple[VehicleState | None, bool, bool]:
+        """The nearest car ahead that it sees in its lane, whether that car just cut in, and whether it was
+        just revealed (each a hazard on its own)."""
         p, step = self.params, sim.step_index
         nearest, nearest_gap, cutting_in, revealed = None, math.inf, False, False
         for v in snap.by_id.values():
@@ -231,7 +232,7 @@ class CompetentDriver:
                 nearest, nearest_gap = v, gap
                 cutting_in = change is not None and change.to_lane == ego.lane
         is_new = nearest is not None and nearest.id != self.focus_id
-        return nearest, is_new and (cutting_in or revealed)
+        return nearest, is_new and cutting_in, is_new and revealed and not cutting_in
 
     def _enter(self, phase: str, step: int) -> None:
         self.phase, self.phase_start = phase, step
@@ -241,13 +242,15 @@ class CompetentDriver:
         if step == 0:
             self._new_episode(speed)
         p, ego = self.params, snap.by_id[EGO_ID]
-        focus, sudden = self._focus(sim, snap, ego)
+        focus, cut_in, revealed = self._focus(sim, snap, ego)
         self.focus_id = focus.id if focus is not None else None
         gap = snap.gap(ego, focus) if focus is not None else math.inf
         closing = speed - focus.speed if focus is not None else 0.0
         elapsed = (step - self.phase_start) * self.dt + 1e-9
+        if cut_in and p.cut_in_reaction_ttc_s is not None:  # esmini's: a cut-in far enough ahead is no hazard
+            cut_in = closing > 0 and gap / closing < p.cut_in_reaction_ttc_s
         if self.phase == "cruise" and focus is not None:
-            if sudden:  # a cut-in is perceived by its lateral movement, a revealed car by the cut-out's
+            if cut_in or revealed:  # a cut-in is perceived by its lateral movement, a revealed car by the cut-out's
                 self._enter("react", step)
             elif (closing > 0 and gap / closing < p.hazard_ttc_s) or \
                     sim.traci.vehicle.getAcceleration(focus.id) < -p.hazard_decel_mps2:
