@@ -53,7 +53,8 @@ def crawl(obs, info) -> int:
 def measure(label: str, config, share: float, act, view, seeds: list[int], work: Path, progress: bool) -> pd.DataFrame:
     """One row's episodes: the ego by the reference model, ``share`` of the main road's cars by ``act``."""
     env = HighwaySumoEnv(config, fcd_output=str(work / "fcd_{seed}.xml"),
-                         **{"ego.driver": "reference", "traffic.controlled_share": share})
+                         **{"ego.driver": "reference", "traffic.controlled_share": share,
+                            "sumo.fcd_emissions": True})  # every car's fuel in the FCD: fuel per km
     controlled = ControlledShare(env, view) if share else None
     played = []
     try:
@@ -95,6 +96,7 @@ def summary_table(per_seed: pd.DataFrame) -> pd.DataFrame:
             "merge stretch speed (m/s)": with_t_interval(table["merge_mean_speed"].to_numpy(), 2),
             "ramp cars' speed (m/s)": with_t_interval(table["ramp_mean_speed"].to_numpy(), 2),
             "stop-and-go (m/s)": with_t_interval(table["stop_and_go"].to_numpy(), 2),
+            "fuel (g/km)": with_t_interval(table["fuel_g_per_km"].to_numpy(), 1),
             "humans braking > b (share)": with_t_interval(table["humans_hard_braking_share"].to_numpy(), 4),
             "outflow - humans'": "-" if label == "human" else with_t_interval(
                 (table.loc[paired, "outflow_veh_per_h"] - human.loc[paired, "outflow_veh_per_h"]).to_numpy(), 0),

@@ -36,6 +36,9 @@ from highway_sumo.files import atomic_write_many, ensure_writable
 from highway_sumo.rollout.episode import drive
 from highway_sumo.seeds import TEST_SEED_BASE, validation_seeds
 
+FUEL = {"sumo.fcd_emissions": True}  # every car's fuel in the FCD (SUMO's emissions device): fuel per km
+
+
 def the_ring(config) -> dict:
     """What makes the ring and its humans, which every row must share."""
     data = config.model_dump(mode="json")
@@ -47,6 +50,7 @@ def measure(label: str, config, act, overrides: dict, seeds: list[int], work: Pa
     """The ring measures of each seed's episode (from its FCD, after the warm-up); the first seed's ring
     picture copied into ``pictures`` as ``ring_LABEL.png``."""
     # every episode first: an episode's FCD file is whole (and named) once the next one begins
+    overrides = {**overrides, **FUEL}
     played = [summary for summary, _ in tqdm(drive(config, act, seeds, work / "fcd_{seed}.xml", overrides),
                                              total=len(seeds), desc=label, disable=not progress)]
     return measure_fcd(label, config.traffic.warmup_s, seeds, [bool(s["collision"]) for s in played], work, pictures)
@@ -58,7 +62,7 @@ def measure_shared(label: str, loaded, cars: int, seeds: list[int], work: Path, 
     cars - 1 others, highway_sumo.parallel_env), each from its own observation."""
     import highway_sumo
 
-    env = highway_sumo.parallel_env(cars, config=loaded.env_config, fcd_output=str(work / "fcd_{seed}.xml"))
+    env = highway_sumo.parallel_env(cars, config=loaded.env_config, fcd_output=str(work / "fcd_{seed}.xml"), **FUEL)
     collisions = []
     try:
         for seed in tqdm(seeds, desc=label, disable=not progress):
@@ -103,6 +107,7 @@ def summary_table(per_seed: pd.DataFrame, human_label: str) -> pd.DataFrame:
             "speed spread (m/s)": with_t_interval(table["speed_spread"].to_numpy(), 2),
             "others braking > 1.5 m/s2 (share)": with_t_interval(table["others_hard_braking_share"].to_numpy(), 3),
             "others' hardest braking (m/s2)": f"{table['others_hardest_braking_mps2'].max():.2f}",
+            "fuel (g/km)": with_t_interval(table["fuel_g_per_km"].to_numpy(), 1),
             "seeds damped": f"{damped}/{len(table)}",
         })
     return pd.DataFrame(rows)

@@ -51,3 +51,13 @@ def test_a_crawling_share_slows_the_merge_and_fails_the_verdict(tmp_path):
     # the controlled cars' own braking is not counted as braking forced on the humans
     assert crawl["humans_hard_braking_share"] == merge_measures(
         crawl_fcd[~crawl_fcd["id"].isin(cars)], ())["humans_hard_braking_share"]
+
+
+def test_the_merges_fuel_per_km_is_every_cars_over_its_distance():
+    import pandas as pd
+
+    from highway_sumo.sim.fcd import per_km
+
+    samples = pd.DataFrame({"speed": [10.0, 20.0, 0.0], "fuel": [600.0, 900.0, 300.0]})  # mg/s
+    assert per_km(samples) == pytest.approx(1800.0 / 30.0)  # mg/s over m/s: mg/m, that is g/km
+    assert per_km(samples.drop(columns="fuel")) != per_km(samples.drop(columns="fuel"))  # NaN without fuel

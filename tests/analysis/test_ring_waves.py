@@ -68,3 +68,20 @@ def test_follower_stopper_damps_the_waves_and_a_driver_that_stops_the_ring_does_
     assert stopped["flow_veh_per_h"] < 0.5 * human["flow_veh_per_h"]  # the negative control: it stops everyone
     assert not damps_waves(stopped, human)
     assert not damps_waves(human, human)
+
+
+def test_fuel_per_km_comes_from_sumos_emissions_device_without_changing_the_traffic(tmp_path):
+    short = {"traffic": {"warmup_s": 10.0}, "simulation": {"episode_s": 10.0}}
+    act, overrides = fixed_policy("human", 0)
+    fcds = {}
+    for emissions in (False, True):
+        config = load_config("ring", sumo={"fcd_emissions": emissions}, **short)
+        fcds[emissions] = tmp_path / f"ring_{emissions}.xml"
+        list(drive(config, act, [SEED], fcds[emissions], overrides))
+    plain, measured = read_fcd(fcds[False]), read_fcd(fcds[True])
+    # the device measures; it does not move a car
+    assert plain.equals(measured[plain.columns]) and {"fuel", "CO2"} <= set(measured.columns)
+    with_fuel = replay(fcds[True], tmp_path / "r1", animate=False, from_s=5.0)[0]["ring"]
+    without = replay(fcds[False], tmp_path / "r2", animate=False, from_s=5.0)[0]["ring"]
+    assert 20.0 < with_fuel["fuel_g_per_km"] < 500.0 and with_fuel["co2_g_per_km"] > with_fuel["fuel_g_per_km"]
+    assert without["fuel_g_per_km"] != without["fuel_g_per_km"]  # NaN: the FCD has no fuel to sum

@@ -24,6 +24,7 @@ from collections.abc import Collection
 
 import pandas as pd
 
+from highway_sumo.sim.fcd import per_km
 from highway_sumo.sim.sumo_files import EGO_ID
 
 MERGE_BRAKING_THRESHOLD_MPS2 = 5.0  # the paper's IDM b (configs/env/paper.yaml): braking harder than comfortable
@@ -66,6 +67,8 @@ def merge_measures(fcd: pd.DataFrame, controlled: Collection[str] = (), out_edge
         "stop_and_go": float(window.groupby("id")["speed"].std(ddof=0).mean()),
         "humans_hard_braking_share": float((braking > braking_threshold_mps2).mean()),
         "humans_hardest_braking_mps2": float(braking.max()),
+        "fuel_g_per_km": per_km(window, "fuel"),  # every car's, SUMO's emissions device (sumo.fcd_emissions)
+        "co2_g_per_km": per_km(window, "CO2"),
     }
 
 

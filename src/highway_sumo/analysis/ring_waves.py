@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 import sumolib
 
+from highway_sumo.sim.fcd import per_km
 from highway_sumo.sim.road.built_in_nets import RING_EDGES
 from highway_sumo.sim.road.ring import centred
 from highway_sumo.sim.sumo_files import EGO_ID
@@ -87,6 +88,8 @@ def ring_measures(fcd: pd.DataFrame, since_s: float = 0.0,
         "ego_mean_speed": float(window.loc[window["id"] == EGO_ID, "speed"].mean()),
         "others_hard_braking_share": float((braking > braking_threshold_mps2).mean()) if len(braking) else float("nan"),
         "others_hardest_braking_mps2": float(braking.max()) if len(braking) else float("nan"),
+        "fuel_g_per_km": per_km(window, "fuel"),  # every car's, SUMO's emissions device (sumo.fcd_emissions)
+        "co2_g_per_km": per_km(window, "CO2"),
     }
 
 

@@ -715,6 +715,10 @@ class SumoConfig(Section):
         (3.0, 3.0, 2.0), description="SSM: a conflict is logged while TTC < a (s), DRAC > b (m/s2) or PET < c (s) "
         "(SUMO's defaults)"
     )
+    fcd_emissions: bool = Field(
+        False, description="the FCD output also gives every car's fuel and CO2 (mg/s) from SUMO's emissions device "
+        "(its default HBEFA4 passenger car): the ring's and the merge's fuel per km (replay)"
+    )
 
     @field_validator("ssm_output")
     @classmethod

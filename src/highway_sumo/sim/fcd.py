@@ -21,12 +21,25 @@ import sumolib
 
 from highway_sumo.errors import HighwaySumoError
 
-XML_ATTRIBUTES = ["id", "x", "y", "angle", "type", "speed", "pos", "lane", "slope", "acceleration"]
+XML_ATTRIBUTES = ["id", "x", "y", "angle", "type", "speed", "pos", "lane", "slope", "acceleration", "accelerationLat", "CO2",
+                  "fuel"]  # in the order SUMO writes them: sumolib matches them in order
 COLUMNS = ["time", "id", "x", "y", "angle", "speed", "pos", "lane", "lane_index", "acceleration"]
+EMISSIONS = ["CO2", "fuel"]  # mg/s per car, in an FCD written with sumo.fcd_emissions (SUMO's emissions device)
 _TABLE_NAMES = {  # SUMO's CSV / Parquet column names
     "timestep_time": "time", "vehicle_id": "id", "vehicle_x": "x", "vehicle_y": "y", "vehicle_angle": "angle",
     "vehicle_speed": "speed", "vehicle_pos": "pos", "vehicle_lane": "lane", "vehicle_acceleration": "acceleration",
+    "vehicle_fuel": "fuel", "vehicle_CO2": "CO2",
 }
+
+
+def per_km(samples: pd.DataFrame, quantity: str = "fuel") -> float:
+    """``quantity`` (fuel or CO2, mg/s a car) per kilometre driven over the FCD ``samples``, in g/km: summed
+    over the samples and divided by the distance they drove (mg/s over m/s: mg/m, g/km). NaN where the FCD
+    has no such column (written without ``sumo.fcd_emissions``) or nothing moved."""
+    if quantity not in samples.columns:
+        return float("nan")
+    moved = float(samples["speed"].sum())
+    return float(samples[quantity].sum()) / moved if moved > 0 else float("nan")
 
 
 class FcdError(HighwaySumoError):
@@ -108,7 +121,7 @@ def _read_xml(path: Path) -> pd.DataFrame:
         raise FcdError(f"{path}: not an FCD file: not UTF-8 text past byte {err.start} of a block") from None
     _check_xml_whole(path, len(times))
     frame = pd.DataFrame({"time": times, **cols})
-    numeric = ["time", "x", "y", "angle", "speed", "pos", "acceleration"]
+    numeric = ["time", "x", "y", "angle", "speed", "pos", "acceleration", *EMISSIONS]
     try:
         frame[numeric] = frame[numeric].apply(pd.to_numeric)
     except (ValueError, TypeError) as err:
@@ -207,7 +220,9 @@ def read_fcd(path: str | Path, require: str | None = None) -> pd.DataFrame:
     frame["lane_index"] = _lane_index(frame["lane"].astype(str))
     if "acceleration" not in frame.columns:
         frame["acceleration"] = np.nan
-    frame = frame[COLUMNS].astype({"time": float, "x": float, "y": float, "speed": float, "pos": float})
+    emissions = [c for c in EMISSIONS if c in frame.columns and frame[c].notna().any()]
+    frame = frame[COLUMNS + emissions].astype({"time": float, "x": float, "y": float, "speed": float, "pos": float,
+                                               **dict.fromkeys(emissions, float)})
     if require is not None and not (frame["id"] == require).any():
         raise FcdError(f"{path}: no vehicle '{require}' in it")
     _check_regular_steps(path, frame["time"].to_numpy())

@@ -64,6 +64,10 @@ class FastCalls:
         return calls
 
 
+# the FCD's default attributes (sim/fcd.py reads them) and the emissions device's fuel and CO2
+FCD_EMISSION_ATTRIBUTES = "x,y,angle,type,speed,pos,lane,slope,acceleration,fuel,CO2"
+
+
 def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_output: Path | None,
                    ssm_output: Path | None = None) -> list[str]:
     """SUMO's command line (without the program name) for one episode.
@@ -93,6 +97,8 @@ def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_outpu
     if fcd_output is not None:
         fcd_output.parent.mkdir(parents=True, exist_ok=True)
         args += ["--fcd-output", str(fcd_output), "--fcd-output.acceleration", "true", "--precision", "6"]
+        if config.sumo.fcd_emissions:  # SUMO's emissions device on every car, its fuel and CO2 in the FCD
+            args += ["--device.emissions.probability", "1", "--fcd-output.attributes", FCD_EMISSION_ATTRIBUTES]
     if ssm_output is not None:  # SUMO's own surrogate safety measures of the ego's conflicts
         ssm_output.parent.mkdir(parents=True, exist_ok=True)
         ttc, drac, pet = config.sumo.ssm_thresholds
