@@ -97,7 +97,8 @@ def test_script_lines_name_scripts_and_flags_that_exist():
 
 def test_the_readme_test_command_is_what_ci_runs():
     readme_tests = [c for p, c in commands() if p == "README.md" and "pytest" in c]
-    command = "python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && .venv/bin/pytest -q -n auto --dist worksteal"
+    command = ("python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && "
+               ".venv/bin/pytest -q -n auto --dist worksteal")
     assert readme_tests == [command]
     assert command in (REPO / ".ci" / "run").read_text()
 

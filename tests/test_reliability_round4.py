@@ -278,8 +278,9 @@ def test_the_help_names_every_fixed_policy_and_the_scorecards_cost(capsys):
 
 def test_a_fixed_policys_worker_imports_no_torch():
     # what a rollout worker imports to drive a fixed policy's chunk (rollout/runner.py, evaluation/policy.py)
-    probe = ("import sys\nfrom highway_sumo.rollout import runner\nfrom highway_sumo.evaluation.policy import PolicySpec, "
-             "policy_act\npolicy_act(PolicySpec.parse('reference'))\nprint('torch' in sys.modules)")
+    probe = ("import sys\nfrom highway_sumo.rollout import runner\n"
+             "from highway_sumo.evaluation.policy import PolicySpec, policy_act\n"
+             "policy_act(PolicySpec.parse('reference'))\nprint('torch' in sys.modules)")
     proc = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and proc.stdout.strip() == "False", proc.stderr[-2000:]
 

@@ -133,7 +133,8 @@ def run(args: argparse.Namespace) -> None:
         ensure_writable(Path(args.out))  # a file where the folder goes: now, not after every episode
     config = load_config(args.config)
     if config.traffic.source != "flows":
-        sys.exit(f"--config {args.config}: a merge's flows are needed (traffic.source flows), not {config.traffic.source}")
+        sys.exit(f"--config {args.config}: a merge's flows are needed (traffic.source flows), "
+                 f"not {config.traffic.source}")
     seeds = list(range(TEST_SEED_BASE, TEST_SEED_BASE + args.seeds))
     progress = not args.no_progress
     learned = []

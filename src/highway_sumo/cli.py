@@ -242,7 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_evaluate)
 
     p = sub.add_parser("scorecard", help="one page and one picture for any driver: random traffic, every critical "
-                       "family, and the driver against the baselines (reference, tuned_reference, competent, lookahead)",
+                       "family, and the driver against the baselines (reference, tuned_reference, competent, "
+                       "lookahead)",
                        description="One page (scorecard.md) and one picture (scorecard.png) for any driver: its random "
                        "traffic on the paper road, every critical family under the calibrated judge, and the driver "
                        "against the baselines reference, tuned_reference, competent and lookahead on the same seeds "
@@ -368,9 +369,10 @@ def _parse(parser: argparse.ArgumentParser, argv: list[str] | None) -> argparse.
         flags = [flag for action in sub._actions for flag in action.option_strings]
         hints = []
         for word in unknown:
-            close = difflib.get_close_matches(word.split("=", 1)[0], flags, n=1, cutoff=0.6) if word.startswith("-") else []
+            flag = word.split("=", 1)[0]
+            close = difflib.get_close_matches(flag, flags, n=1, cutoff=0.6) if word.startswith("-") else []
             if close:
-                hints.append(f"{word.split('=', 1)[0]}: did you mean {close[0]}?")
+                hints.append(f"{flag}: did you mean {close[0]}?")
         sub.error(f"unrecognized arguments: {' '.join(unknown)}" + (f" ({'; '.join(hints)})" if hints else ""))
     return args
 

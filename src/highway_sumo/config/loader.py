@@ -143,7 +143,8 @@ def config_path(name: str | Path, kind: str) -> Path:
     hint = ""
     if kind == "agent" and (PACKAGED_CONFIGS / "env" / f"{name}.yaml").exists():
         # an env config (a road and its traffic) where an agent config goes: name the agents that train there
-        there = [n for n in names if f"config: ../env/{name}.yaml" in (PACKAGED_CONFIGS / kind / f"{n}.yaml").read_text()]
+        there = [n for n in names
+                 if f"config: ../env/{name}.yaml" in (PACKAGED_CONFIGS / kind / f"{n}.yaml").read_text()]
         hint = (f"; {name} is an env config (a road and its traffic), not an agent: train there with "
                 + (f"--config {' or --config '.join(there)}" if there else
                    f"an agent YAML of yours whose env: config: names {name}"))

@@ -63,7 +63,8 @@ class RingParallelEnv(ParallelEnv):
             raise ConfigError(f"render_mode={overrides['render_mode']!r}: parallel_env draws nothing; write the "
                               "episode's FCD (fcd_output=) and replay it (highway-sumo replay FILE)")
         traffic = overrides.get("traffic")
-        if "traffic.controlled_vehicles" in overrides or (isinstance(traffic, dict) and "controlled_vehicles" in traffic):
+        if "traffic.controlled_vehicles" in overrides or \
+                (isinstance(traffic, dict) and "controlled_vehicles" in traffic):
             raise ConfigError("traffic.controlled_vehicles is parallel_env's to set, from its controlled_vehicles "
                               "argument (the agents, the ego among them): pass that instead")
         controlled_vehicles = int(controlled_vehicles)

@@ -116,11 +116,11 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     if (out / "episodes.csv").exists():
         log.warning("replacing the evaluation tables in %s", out)
     fcd = None if fcd_dir is None else Path(fcd_dir) / f"fcd_{{seed}}.{fcd_format}"
-    if fcd_dir is not None:
-        _clear_fcd_folder(Path(fcd_dir))
     # Checked writable and locked before the episodes (not after): a second evaluate into the same
     # folder fails at once instead of interleaving its tables with ours.
     with exclusive_folder(out, "evaluating"):
+        if fcd_dir is not None:  # under the lock: a refused second evaluate leaves the first one's FCDs alone
+            _clear_fcd_folder(Path(fcd_dir))
         try:
             summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
                                             seed_list, fcd, progress, workers)

@@ -130,7 +130,8 @@ def scorecard(policy: str | Path, episodes: int = 50, samples: int = 20, out_dir
         staging = out / STAGING
         shutil.rmtree(staging, ignore_errors=True)  # a killed scorecard's
         try:
-            _write_scorecard(policy, own, baselines, episodes, samples, families, cache, key, staging, progress, workers)
+            _write_scorecard(policy, own, baselines, episodes, samples, families, cache, key, staging, progress,
+                             workers)
             _replace_whole(staging, out)
         finally:
             shutil.rmtree(staging, ignore_errors=True)
@@ -234,7 +235,8 @@ def page(own: str, random_table: pd.DataFrame, family_table: pd.DataFrame, episo
         by = group.set_index("scenario")
         a = by.loc["all"]
         cells = [f"{int(by.loc[s, 'passed'])}/{int(by.loc[s, 'samples'])}" for s in scenarios]
-        lines.append(f"| {_label(driver)} | " + " | ".join(cells) + f" | {a.pass_rate:.2f} [{a.pass_low:.2f}, {a.pass_high:.2f}] "
+        lines.append(f"| {_label(driver)} | " + " | ".join(cells)
+                     + f" | {a.pass_rate:.2f} [{a.pass_low:.2f}, {a.pass_high:.2f}] "
                      f"| {int(a.failed_safety)} | {int(a.failed_progress)} | {int(a.failed_comfort)} | "
                      f"{int(a.collisions)} ({int(a.unavoidable_collisions)}) |")
     lines += ["", "## Against the baselines", ""]

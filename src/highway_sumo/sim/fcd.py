@@ -21,8 +21,9 @@ import sumolib
 
 from highway_sumo.errors import HighwaySumoError
 
-XML_ATTRIBUTES = ["id", "x", "y", "angle", "type", "speed", "pos", "lane", "slope", "acceleration", "accelerationLat", "CO2",
-                  "fuel"]  # in the order SUMO writes them: sumolib matches them in order
+# in the order SUMO writes them: sumolib matches them in order
+XML_ATTRIBUTES = ["id", "x", "y", "angle", "type", "speed", "pos", "lane", "slope", "acceleration", "accelerationLat",
+                  "CO2", "fuel"]
 COLUMNS = ["time", "id", "x", "y", "angle", "speed", "pos", "lane", "lane_index", "acceleration"]
 EMISSIONS = ["CO2", "fuel"]  # mg/s per car, in an FCD written with sumo.fcd_emissions (SUMO's emissions device)
 _TABLE_NAMES = {  # SUMO's CSV / Parquet column names
