@@ -1,5 +1,7 @@
 """The scorecard of any driver against the baselines, end to end on real SUMO (2 episodes, 1 sample)."""
 
+from pathlib import Path
+
 import pandas as pd
 import pytest
 
@@ -27,6 +29,8 @@ def test_a_scorecard_holds_the_driver_against_every_baseline(tmp_path, capsys):
     mine = families[(families["driver"] == "crawl") & (families["scenario"] == "all")].iloc[0]
     assert mine["passed"] == 0 and mine["failed_progress"] == 1
     assert "**reference**" in page and "passes fewer samples in cut_in" in page
+    failed = pd.read_csv(out / "samples.csv").query("policy == 'crawl' and not passed")["fcd"]
+    assert len(failed) and all(Path(f).is_file() for f in failed)  # named where they lie, not in the staging folder
     # the baselines are kept and reused by the next scorecard of the same size
     kept = (cache / "samples.csv").stat().st_mtime_ns
     assert main(args[:2] + ["idle"] + args[3:]) == 0

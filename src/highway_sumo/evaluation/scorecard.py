@@ -178,6 +178,8 @@ def _write_scorecard(policy: str | Path, own: str, baselines: list[str], episode
     baseline_samples = baseline_samples[baseline_samples["policy"].isin(baselines)]
     _, mine = run_scenarios([policy], families, samples, out_dir=out / "scenarios", progress=progress,
                             workers=workers)
+    if "fcd" in mine:  # a failed sample's FCD is named where it will lie once the staging folder is moved
+        mine = mine.assign(fcd=mine["fcd"].fillna("").astype(str).str.replace(str(out), str(out.parent), regex=False))
     table = pd.concat([mine.assign(policy=own), baseline_samples], ignore_index=True)
     family_table = family_rows(table, [own] + baselines)
     atomic_write_text(out / "random_traffic.csv", random_table.to_csv(index=False))
