@@ -101,7 +101,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> None:
     summary, out = evaluate(args.policy, episodes=args.episodes, seeds=args.seeds, fcd_dir=args.fcd,
                             out_dir=args.out, env_config=args.config, env_overrides=_settings(args.set),
                             progress=not args.no_progress, model=args.model, confirmatory=args.confirmatory,
-                            ledger=args.ledger, workers=args.workers)
+                            ledger=args.ledger, workers=args.workers, task=args.task)
     print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     if (out / "evaluation.json").exists() and json.loads((out / "evaluation.json").read_text()).get("road") == "ring":
         print("the ring road: return is eq. (27) as the paper writes it (negative every step), normalised_return its "
@@ -123,6 +123,21 @@ def _cmd_scorecard(args: argparse.Namespace) -> None:
                     workers=args.workers)
     print((out / "scorecard.md").read_text())
     print(f"scorecard in {out / 'scorecard.md'} and {out / 'scorecard.png'}")
+
+
+def _cmd_benchmark(args: argparse.Namespace) -> None:
+    from highway_sumo.analysis.benchmark import benchmark, task_list
+
+    if args.list:
+        print(task_list())
+        return
+    if args.policy is None:
+        raise ArgumentError("policy", None, "benchmark a driver (a run folder, a fixed policy or an SB3 model), or "
+                            "--list the tasks")
+    out = benchmark(args.policy, tasks=args.tasks, episodes=args.episodes, seeds=args.seeds, workers=args.workers,
+                    out_dir=args.out, baselines_dir=args.baselines, progress=not args.no_progress)
+    print((out / "leaderboard.md").read_text())
+    print(f"benchmark in {out / 'benchmark.csv'}, {out / 'leaderboard.md'} and {out / 'benchmark.png'}")
 
 
 def _cmd_select(args: argparse.Namespace) -> None:
@@ -231,6 +246,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "the paper's for the reference); a run keeps its observation and speed grid")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override an env key, e.g. --set traffic.density=1.5 (repeatable)")
+    p.add_argument("--task", default=None, help="a benchmark task (see benchmark --list) or a task file: its road, "
+                   "traffic, development seeds (confirmatory ones with --confirmatory) and judge; episodes.csv then "
+                   "carries progress, passed and reasons, and tuned_reference and frontier drive with the task's own "
+                   "parameters")
     p.add_argument("--model", default=None, help="the run's network file (default model.pt; model_last.pt: the "
                    "last network of a run whose model.pt was selected on validation seeds)")
     p.add_argument("--confirmatory", action="store_true", help="evaluate on the confirmatory seeds (1.25e9 + k), "
@@ -263,6 +282,28 @@ def build_parser() -> argparse.ArgumentParser:
                    "own SUMO; the same tables with any number (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_scorecard)
+
+    p = sub.add_parser("benchmark", help="a driver on every task where decisions matter, judged and paired with "
+                       "each task's reference, tuned_reference and frontier estimate",
+                       description="A driver on every benchmark task (--list names them): each task's development "
+                       "seeds, every episode judged by the random-traffic judge, paired on the same seeds with the "
+                       "task's reference, tuned_reference and frontier estimate (the frontier planner searches, "
+                       "privileged and slow: at the defaults the first benchmark computes the baselines for tens of "
+                       "minutes and keeps them in --baselines; --episodes 3 takes a few).")
+    p.add_argument("--list", action="store_true", help="list the tasks and stop")
+    p.add_argument("--policy", default=None, help="a run folder, or a fixed policy (see evaluate)")
+    p.add_argument("--tasks", nargs="+", default=None, help="shipped task names or task files (default: every "
+                   "shipped task)")
+    p.add_argument("--episodes", type=int, default=None, help="the first N development seeds of each task "
+                   "(default: the task's development count, 50)")
+    p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit development seeds instead")
+    p.add_argument("--workers", type=int, default=1, help="processes driving the episodes; the same tables with any "
+                   "number (default: 1)")
+    p.add_argument("--out", default=None, help="output folder (default: runs/benchmark_NAME)")
+    p.add_argument("--baselines", default="runs/benchmark_baselines", help="where the baselines' episodes are kept, "
+                   "keyed by each task's contents, the seeds and the code (default: %(default)s)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_benchmark)
 
     p = sub.add_parser("select", help="choose a run's model.pt among its candidate networks on validation seeds")
     p.add_argument("run", help="a run folder trained with training.validation.episodes > 0")

@@ -51,56 +51,132 @@ class LookaheadSettings:
     min_gap_m: float = 2.0
     max_forced_braking_mps2: float = 3.0
     max_rear_braking_mps2: float = 3.0
+    # The frontier planner's search (a benchmark task's ``frontier``, config/task.py); the defaults are the
+    # look-ahead's one decision a second. With second_decision_s, every plan is a first action, the
+    # continuation, one of second_actions at that time, then the continuation: a search of depth 2.
+    second_decision_s: float | None = None
+    second_actions: tuple[int, ...] = ()
+    replan_every_s: float = 1.0  # the best plan's actions are played this long before the next search
+    stranding: bool = False  # a plan that ends at a lane's end off the route violates (the route is known)
+
+
+def settings_from(planner: dict, source: str) -> LookaheadSettings:
+    """LookaheadSettings from a mapping (the planner section of a config), errors naming ``source``."""
+    unknown = set(planner) - set(LookaheadSettings.__dataclass_fields__)
+    if unknown:
+        raise ConfigError(f"{source}: planner: unknown key(s) {sorted(unknown)}")
+    values = {}
+    for key, value in planner.items():
+        if key == "second_actions":
+            values[key] = tuple(int(MetaAction[a]) if isinstance(a, str) else int(a) for a in value)
+        elif key in ("continuation", "stranding") or value is None:
+            values[key] = value
+        else:
+            values[key] = float(value)
+    settings = LookaheadSettings(**values)
+    if settings.continuation not in ("faster", "idle"):
+        raise ConfigError(f"{source}: planner.continuation {settings.continuation!r}: faster or idle")
+    if settings.horizon_s < 1:
+        raise ConfigError(f"{source}: planner.horizon_s {settings.horizon_s:g}: plan at least one second ahead")
+    return settings
+
+
+def frontier_settings(task: str | None = None) -> tuple[LookaheadSettings, dict]:
+    """The frontier planner of a benchmark ``task`` (its ``frontier`` search, judged on its ``judge``'s
+    thresholds; config/task.py), or of the defaults there without one, and the env overrides it drives with."""
+    from highway_sumo.config.task import FrontierConfig, JudgeConfig, load_task
+
+    if task is None:
+        frontier, judge = FrontierConfig(), JudgeConfig()
+    else:
+        loaded = load_task(task)
+        frontier, judge = loaded.frontier, loaded.judge
+    planner = {"horizon_s": frontier.horizon_s, "continuation": frontier.continuation,
+               "lane_change_gain_m": frontier.lane_change_gain_m,
+               "lane_change_interval_s": frontier.lane_change_interval_s,
+               "min_ttc_s": judge.min_ttc_s or 0.0, "min_gap_m": judge.min_gap_m or 0.0,
+               "max_forced_braking_mps2": judge.max_forced_braking_mps2 or math.inf,
+               "max_rear_braking_mps2": judge.max_rear_braking_mps2 or math.inf,
+               "second_decision_s": frontier.second_decision_s, "second_actions": frontier.second_actions,
+               "replan_every_s": frontier.replan_every_s, "stranding": judge.stranding}
+    return settings_from(planner, f"task {task}'s frontier"), dict(frontier.env_overrides)
 
 
 def load_settings() -> tuple[LookaheadSettings, dict]:
     """The planner's settings and the env overrides it drives with, from configs/policies/lookahead.yaml."""
     data = load_yaml(SETTINGS_FILE)
-    planner = dict(data.get("planner", {}))
-    unknown = set(planner) - set(LookaheadSettings.__dataclass_fields__)
-    if unknown:
-        raise ConfigError(f"{SETTINGS_FILE}: planner: unknown key(s) {sorted(unknown)}")
-    settings = LookaheadSettings(**{k: (v if k == "continuation" else float(v)) for k, v in planner.items()})
-    if settings.continuation not in ("faster", "idle"):
-        raise ConfigError(f"{SETTINGS_FILE}: planner.continuation {settings.continuation!r}: faster or idle")
-    if settings.horizon_s < 1:
-        raise ConfigError(f"{SETTINGS_FILE}: planner.horizon_s {settings.horizon_s:g}: plan at least one second ahead")
-    return settings, dict(data.get("env_overrides", {}))
+    return settings_from(dict(data.get("planner", {})), str(SETTINGS_FILE)), dict(data.get("env_overrides", {}))
 
 
 @dataclass
 class _Outcome:
-    action: int
+    action: int  # the plan's first action
     violations: int
     collision: bool
     min_ttc_s: float
-    distance: float
+    distance: float  # how far the plan got over the horizon (an arrival credited, see _Planner._rollout)
+    plan: tuple[int, ...] = ()  # every action of the plan (empty: the action, then the continuation)
+
+    @property
+    def changes_lane(self) -> bool:
+        return any(a in LANE_CHANGES for a in (self.plan or (self.action,)))
 
 
-def _violations(safety: dict, collision: bool, s: LookaheadSettings) -> int:
+def _violations(safety: dict, collision: bool, s: LookaheadSettings, stranded: bool = False) -> int:
     return (int(collision) + int(safety["min_ttc_s"] < s.min_ttc_s) + int(safety["min_gap_m"] < s.min_gap_m)
             + int(safety["forced_braking_mps2"] > s.max_forced_braking_mps2)
-            + int(safety["rear_braking_mps2"] > s.max_rear_braking_mps2))
+            + int(safety["rear_braking_mps2"] > s.max_rear_braking_mps2) + int(s.stranding and stranded))
 
 
-def choose(outcomes: list[_Outcome], settings: LookaheadSettings, lane_change_allowed: bool) -> int:
-    """The decision rule over the candidates' outcomes (pure: tested on its own)."""
+def choose_outcome(outcomes: list[_Outcome], settings: LookaheadSettings, lane_change_allowed: bool) -> _Outcome:
+    """The decision rule over the plans' outcomes (pure: tested on its own)."""
     candidates = [o for o in outcomes if lane_change_allowed or o.action not in LANE_CHANGES]
     safe = [o for o in candidates if o.violations == 0]
     if not safe:
-        return min(candidates, key=lambda o: (o.violations, -o.min_ttc_s, -o.distance)).action
-    in_lane = [o for o in safe if o.action not in LANE_CHANGES]
+        return min(candidates, key=lambda o: (o.violations, -o.min_ttc_s, -o.distance))
+    in_lane = [o for o in safe if not o.changes_lane]
     best_in_lane = max((o.distance for o in in_lane), default=-math.inf)
-    best = max(safe, key=lambda o: (o.distance - (settings.lane_change_gain_m if o.action in LANE_CHANGES else 0.0),
+    best = max(safe, key=lambda o: (o.distance - (settings.lane_change_gain_m if o.changes_lane else 0.0),
                                     o.action == MetaAction.IDLE))
-    if best.action in LANE_CHANGES and best.distance < best_in_lane + settings.lane_change_gain_m:
+    if best.changes_lane and best.distance < best_in_lane + settings.lane_change_gain_m:
         best = max(in_lane, key=lambda o: (o.distance, o.action == MetaAction.IDLE))
-    return best.action
+    return best
+
+
+def choose(outcomes: list[_Outcome], settings: LookaheadSettings, lane_change_allowed: bool) -> int:
+    """The first action of :func:`choose_outcome`'s plan."""
+    return choose_outcome(outcomes, settings, lane_change_allowed).action
+
+
+def plans(first_actions: list[int], settings: LookaheadSettings, period_s: float,
+          since_lane_change_s: float) -> list[tuple[int, ...]]:
+    """The sequences searched: each allowed first action, the continuation, and (with ``second_decision_s``)
+    each of ``second_actions`` at that time, then the continuation, ``horizon_s`` long in all. A second lane
+    change is tried only where the lane-change interval allows it by then."""
+    steps = max(1, round(settings.horizon_s / period_s))
+    then = int(MetaAction.FASTER if settings.continuation == "faster" else MetaAction.IDLE)
+    out: list[tuple[int, ...]] = []
+    for first in first_actions:
+        base = [first] + [then] * (steps - 1)
+        if settings.second_decision_s is None:
+            out.append(tuple(base))
+            continue
+        at = min(steps - 1, max(1, round(settings.second_decision_s / period_s)))
+        last_change_s = 0.0 if first in LANE_CHANGES else since_lane_change_s
+        for second in settings.second_actions:
+            if second in LANE_CHANGES and last_change_s + at * period_s < settings.lane_change_interval_s:
+                continue
+            plan = tuple(base[:at] + [second] + base[at + 1:])
+            if plan not in out:
+                out.append(plan)
+        if tuple(base) not in out:
+            out.append(tuple(base))
+    return out
 
 
 class _Planner:
     """The worker side: a mirror of the episode in its own simulation, which plays every action the episode
-    takes; each candidate is played in a fork of it (the simulation copied whole, exactly, by the OS), or,
+    takes; each plan is played in a fork of it (the simulation copied whole, exactly, by the OS), or,
     where the OS cannot fork, in a replay of the episode so far."""
 
     def __init__(self, settings: LookaheadSettings):
@@ -109,6 +185,7 @@ class _Planner:
         self.config_json: dict | None = None
         self.seed = 0
         self.history: list[int] = []
+        self.committed: list[int] = []  # the rest of the chosen plan's actions before the next search
         self.info: dict = {}
         self.running = False
         self.forks = hasattr(os, "fork")
@@ -123,7 +200,7 @@ class _Planner:
             self.env = HighwaySumoEnv(make_config(config_json, source="the lookahead planner's scenario"),
                                       measure_safety=True)
             self.config_json = config_json
-        self.seed, self.history = seed, []
+        self.seed, self.history, self.committed = seed, [], []
         _, self.info = self.env.reset(seed=seed)
         self.running = True
 
@@ -132,31 +209,35 @@ class _Planner:
         self.history.append(action)
         self.running = not (terminated or truncated)
 
-    def _rollout(self, action: int, steps: int) -> _Outcome:
-        """``action`` then the continuation from where the mirror is, measured over that horizon alone."""
+    def _rollout(self, plan: tuple[int, ...]) -> _Outcome:
+        """``plan`` played from where the mirror is, measured over it alone. An arrival at the destination
+        ends it early: the rest of the horizon is credited at the top speed, so that arriving beats driving
+        on and arriving sooner beats arriving later."""
         start = self.info["distance"]
         self.env.sim.safety.new_record()
-        info, collided = self.info, False
-        then = int(MetaAction.FASTER if self.settings.continuation == "faster" else MetaAction.IDLE)
-        for k in range(steps):
-            _, _, terminated, truncated, info = self.env.step(action if k == 0 else then)
+        info, collided, credit = self.info, False, 0.0
+        period = self.env.config.simulation.policy_period_s
+        for k, action in enumerate(plan):
+            _, _, terminated, truncated, info = self.env.step(action)
             collided = collided or info["collision"]
             if terminated or truncated:
+                if info["arrived"]:
+                    credit = (len(plan) - k - 1) * period * self.env.config.ego.max_speed_mps
                 break
         safety = info["safety"]
-        return _Outcome(action, _violations(safety, collided, self.settings), collided, safety["min_ttc_s"],
-                        info["distance"] - start)
+        return _Outcome(plan[0], _violations(safety, collided, self.settings, info["stranded"]), collided,
+                        safety["min_ttc_s"], info["distance"] - start + credit, plan)
 
-    def _forked(self, actions: list[int], steps: int) -> list[_Outcome]:
+    def _forked(self, plans: list[tuple[int, ...]]) -> list[_Outcome]:
         children, me = [], os.getpid()
-        for action in actions:
+        for plan in plans:
             read, write = os.pipe()
             pid = os.fork()
             if pid == 0:  # the child: a copy of the mirror, played one way and thrown away
                 interrupts.end_with_forking_parent(me)
                 os.close(read)
                 try:
-                    payload = pickle.dumps(self._rollout(action, steps))
+                    payload = pickle.dumps(self._rollout(plan))
                 except BaseException as err:  # noqa: BLE001 - reported through the pipe
                     payload = pickle.dumps(RuntimeError(f"{type(err).__name__}: {err}"))
                 with os.fdopen(write, "wb") as out:
@@ -174,13 +255,13 @@ class _Planner:
             outcomes.append(outcome)
         return outcomes
 
-    def _replayed(self, actions: list[int], steps: int) -> list[_Outcome]:
+    def _replayed(self, plans: list[tuple[int, ...]]) -> list[_Outcome]:
         outcomes, history = [], list(self.history)
-        for action in actions:
+        for plan in plans:
             self.start(self.config_json, self.seed)
             for past in history:
                 self._step(past)
-            outcomes.append(self._rollout(action, steps))
+            outcomes.append(self._rollout(plan))
         self.start(self.config_json, self.seed)
         for past in history:
             self._step(past)
@@ -194,15 +275,22 @@ class _Planner:
                                f"{self.info['distance']:.6f} m, the episode {len(history)} and {distance:.6f} m")
         if not self.running:
             return int(MetaAction.IDLE)
+        if self.committed:  # the chosen plan goes on until the next search
+            action = self.committed.pop(0)
+            self._step(action)
+            return action
         period = self.env.config.simulation.policy_period_s
-        steps = max(1, round(self.settings.horizon_s / period))
         changes = [k for k, a in enumerate(history) if a in LANE_CHANGES]
-        allowed = not changes or (len(history) - changes[-1]) * period >= self.settings.lane_change_interval_s
+        since = math.inf if not changes else (len(history) - changes[-1]) * period
+        allowed = since >= self.settings.lane_change_interval_s
         actions = [int(a) for a in MetaAction if self.info["action_mask"][a]]
-        outcomes = self._forked(actions, steps) if self.forks else self._replayed(actions, steps)
-        action = choose(outcomes, self.settings, allowed)
-        self._step(action)  # the episode takes it: so does the mirror
-        return action
+        searched = plans(actions, self.settings, period, since)
+        outcomes = self._forked(searched) if self.forks else self._replayed(searched)
+        best = choose_outcome(outcomes, self.settings, allowed)
+        keep = max(1, round(self.settings.replan_every_s / period))
+        self.committed = list(best.plan[1:keep])
+        self._step(best.action)  # the episode takes it: so does the mirror
+        return best.action
 
     def close(self) -> None:
         if self.env is not None:

@@ -40,8 +40,8 @@ RING_DRIVERS = ("human", "follower_stopper")  # the ring road's (configs/env/rin
 LAYER_FILE = PACKAGED_CONFIGS / "policies" / "layer.yaml"  # the driver study's safety layer
 # blind controls: drivers that decide nothing from what they see; on the layer they drive its lower level alone
 BLIND_CONTROLS = ("timer", "idle_layer", "timer_layer")
-FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "idle", "random", "brake", "crawl",
-                  *BLIND_CONTROLS, *RING_DRIVERS)
+FIXED_POLICIES = ("reference", "tuned_reference", "competent", "lookahead", "frontier", "idle", "random", "brake",
+                  "crawl", *BLIND_CONTROLS, *RING_DRIVERS)
 BASELINES = ("reference", "tuned_reference", "competent", "lookahead")  # what a learner must beat
 DEGENERATE_POLICIES = ("idle", "random", "brake", "crawl")
 TIMER_INTERVAL_S = 10.0  # timer: one lane change asked this often, the families' bound on lane changes
@@ -53,6 +53,7 @@ UNFIT = {
     ("ring", "competent"): "UN R157's careful driver is a model of a highway lane: on the ring it stops behind "
                            "a wave and freezes the ring",
     ("ring", "lookahead"): "the planner's speed grid (up to 40 m/s) is a highway's, above the ring's 12 m/s",
+    ("ring", "frontier"): "the planner's speed grid (up to 40 m/s) is a highway's, above the ring's 12 m/s",
     ("ring", "brake"): "its speed grid (up to 40 m/s) is a highway's, above the ring's 12 m/s",
     ("ring", "tuned_reference"): "its parameters were tuned on the paper highway (a desired speed of 38 m/s, "
                                  "above the ring's 12 m/s)",
@@ -68,16 +69,23 @@ def check_fits(name: str, road_network: str) -> None:
                           f"{', '.join(fitting)}")
 
 
-def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
-    """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego."""
+def fixed_policy(name: str, seed: int, task: str | None = None) -> tuple[Policy, dict]:
+    """A policy by name, with the env overrides it needs. ``reference`` lets IDM + MOBIL drive the ego. On a
+    benchmark ``task`` (a shipped name or a task file), ``tuned_reference`` drives with the parameters tuned on
+    that task and ``frontier`` searches as the task says (config/task.py)."""
     if name == "reference":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(REFERENCE_OVERRIDES)
     if name == "tuned_reference":
-        return (lambda obs, info: int(MetaAction.IDLE)), tuned_reference_overrides()
+        return (lambda obs, info: int(MetaAction.IDLE)), tuned_reference_overrides(task)
     if name == "lookahead":
         from highway_sumo.agents.lookahead import LookaheadPolicy, load_settings
 
         settings, overrides = load_settings()
+        return LookaheadPolicy(settings), overrides
+    if name == "frontier":
+        from highway_sumo.agents.lookahead import LookaheadPolicy, frontier_settings
+
+        settings, overrides = frontier_settings(task)
         return LookaheadPolicy(settings), overrides
     if name == "competent":
         return (lambda obs, info: int(MetaAction.IDLE)), dict(COMPETENT_OVERRIDES)
@@ -100,8 +108,17 @@ def fixed_policy(name: str, seed: int) -> tuple[Policy, dict]:
     raise ValueError(f"unknown policy {name!r}: one of {', '.join(FIXED_POLICIES)}")
 
 
-def tuned_reference_overrides() -> dict:
-    """The reference model with the ego's own tuned parameters (configs/policies/tuned_reference.yaml)."""
+def tuned_reference_overrides(task: str | None = None) -> dict:
+    """The reference model with the ego's own tuned parameters (configs/policies/tuned_reference.yaml, tuned
+    on the paper highway; on a ``task``, that task's own ``tuned_reference``)."""
+    if task is not None:
+        from highway_sumo.config.task import load_task
+
+        tuned = load_task(task).tuned_reference
+        if tuned is None:
+            raise ConfigError(f"task {task} has no tuned_reference yet: tune it with python "
+                              f"scripts/results/tune_reference.py --task {task} --write-policy")
+        return {**REFERENCE_OVERRIDES, "reference_driver": dict(tuned)}
     data = load_yaml(TUNED_REFERENCE_FILE)
     if set(data) != {"reference_driver"}:
         raise ConfigError(f"{TUNED_REFERENCE_FILE}: expected one section, reference_driver")

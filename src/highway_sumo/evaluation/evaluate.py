@@ -15,6 +15,7 @@ import json
 import logging
 import re
 import time
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import Sequence
@@ -26,6 +27,7 @@ from highway_sumo.agents.reference import Policy, check_fits
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config, with_agent_view,
 )
+from highway_sumo.config.task import TaskConfig, load_task, task_env
 from highway_sumo.env.controlled_share import refuse_controlled_share
 from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ArgumentError, ConfigError
@@ -36,6 +38,7 @@ from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.rollout import runner
+from highway_sumo.rollout.episode_judge import baseline_of, judge_episode, reference_baselines
 from highway_sumo.rollout.pool import check_workers
 from highway_sumo.seeds import held_out_seeds
 from highway_sumo.sim.episode_files import remove_partials
@@ -72,17 +75,34 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
              fcd_dir: str | Path | None = None, out_dir: str | Path | None = None,
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
              fcd_format: str = "xml", progress: bool = False, model: str | None = None, confirmatory: bool = False,
-             ledger: str | Path = DEFAULT_LEDGER, workers: int = 1) -> tuple[pd.DataFrame, Path]:
+             ledger: str | Path = DEFAULT_LEDGER, workers: int = 1,
+             task: str | Path | None = None) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
     evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
     drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
     ``env_overrides`` change the scenario (e.g. the denser test); ``model`` names the run's network
     file (default model.pt). With ``confirmatory`` the seeds come from the confirmatory range (seeds.py),
     the tables go to ``evaluation_confirmatory`` by default, and the evaluation is recorded in
-    ``ledger``. ``workers`` processes drive the episodes (the same tables with any number). Returns the
-    summary and the folder."""
+    ``ledger``. ``workers`` processes drive the episodes (the same tables with any number). On a benchmark
+    ``task`` (config/task.py) the task brings the road, traffic, episode length and seeds (its development
+    seeds, or with ``confirmatory`` its confirmatory ones), and every episode's row carries the task's
+    ``progress`` and the random-traffic judge's verdict (``passed``, ``reasons``; rollout/episode_judge.py).
+    Returns the summary and the folder."""
     label = _scenario_label(env_config, env_overrides)  # of the scenario asked for, before it is resolved
     spec = PolicySpec.parse(policy, model)
+    task_config = None
+    if task is not None:
+        if env_config is not None:
+            raise ArgumentError("config", env_config, "a task brings its own road and traffic: give --task or --config")
+        task_config = load_task(task)
+        env_config = task_env(task_config)
+        label = f"_task_{task_config.name}" + label
+        if spec.fixed is not None:  # tuned_reference and frontier drive with the task's own parameters
+            spec = replace(spec, task=str(task))
+        if seeds is None:
+            seeds = (task_config.seeds.confirmatory_seeds()[:episodes] if confirmatory
+                     else task_config.seeds.development_seeds(episodes))
+            episodes = len(seeds)
     check_workers(workers)
     loaded = load_policy(spec, act=workers == 1)  # workers load the network themselves: no torch import here
     trained_in = loaded.env_config
@@ -123,7 +143,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
             _clear_fcd_folder(Path(fcd_dir))
         try:
             summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
-                                            seed_list, fcd, progress, workers)
+                                            seed_list, fcd, progress, workers, task_config)
         except BaseException:
             if fcd_dir is not None:  # an interrupt or an error: no episode's partial FCD is left behind
                 remove_partials(Path(fcd_dir), "fcd_*")
@@ -176,16 +196,27 @@ def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict |
 
 def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_config: EnvConfig, overrides: dict,
                    seed_list: Sequence[int], fcd: Path | None, progress: bool,
-                   workers: int = 1) -> tuple[pd.DataFrame, dict]:
+                   workers: int = 1, task: TaskConfig | None = None) -> tuple[pd.DataFrame, dict]:
     """The episodes of ``seed_list`` (in ``workers`` processes): the summary, and the four tables of the
-    module docstring for ``out``."""
+    module docstring for ``out``; on a ``task``, each episode judged."""
     rows, steps = [], []
     t0 = time.perf_counter()
-    with tqdm(total=len(seed_list), desc=f"evaluate {name}", unit="ep", disable=not progress,
-              dynamic_ncols=True) as bar:
-        played = runner.episodes(partial(policy_act, spec), env_config, overrides, seed_list, fcd, workers, bar, act)
-    for k, (seed, (summary, infos)) in enumerate(zip(seed_list, played)):
-        rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary})
+    with tqdm(total=len(seed_list), desc=f"evaluate {name}" + (f" on {task.name}" if task else ""), unit="ep",
+              disable=not progress, dynamic_ncols=True) as bar:
+        played = runner.episodes(partial(policy_act, spec), env_config, overrides, seed_list, fcd, workers, bar, act,
+                                 measure_safety=task is not None)
+    period = env_config.simulation.policy_period_s
+    baselines = [None] * len(seed_list)
+    if task is not None:  # the judge reads the traffic behind against the reference's episode of each seed
+        if spec.fixed == "reference":
+            baselines = [baseline_of(summary, infos, period) for summary, infos in played]
+        else:
+            with tqdm(total=len(seed_list), desc=f"the reference's baseline on {task.name}", unit="ep",
+                      disable=not progress, dynamic_ncols=True) as bar:
+                baselines = reference_baselines(task, env_config, seed_list, workers, bar)
+    for k, (seed, (summary, infos), baseline) in enumerate(zip(seed_list, played, baselines)):
+        judged = {} if task is None else {"task": task.name, **judge_episode(task, summary, infos, period, baseline)}
+        rows.append({"policy": name, "episode": k + 1, "seed": seed, **summary, **judged})
         steps += [{"episode": k + 1, "seed": seed, "step": i, "action": info["action"], "speed": info["speed"],
                    "lane": info["lane"], "distance": info["distance"], "collision": info["collision"],
                    "time_headway_s": info["time_headway_s"]}
@@ -193,8 +224,9 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
     test_time = time.perf_counter() - t0
 
     table = pd.DataFrame(rows)
-    summary = summarise([table], SUMMARY_METRICS)
+    summary = summarise([table], SUMMARY_METRICS + ([] if task is None else ["progress", "passed"]))
     about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "road": env_config.road.network,
+             "task": None if task is None else task.name,
              "episodes": len(seed_list),
              "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,
              "test_time_per_episode_s": test_time / len(seed_list), "workers": workers,

@@ -27,6 +27,7 @@ class PolicySpec:
     fixed: str | None = None  # one of FIXED_POLICIES
     run: Path | None = None  # a run folder holding config.yaml and model.pt
     model: str = "model.pt"  # the run's network file (model_last.pt: the last one where model.pt was selected)
+    task: str | None = None  # a benchmark task: tuned_reference and frontier drive with that task's own parameters
 
     def __post_init__(self):
         if (self.fixed is None) == (self.run is None):
@@ -70,7 +71,7 @@ def load_policy(spec: PolicySpec, seed: int = 0, act: bool = True) -> LoadedPoli
     loaded here (its ``act`` is None), for a caller whose worker processes load it themselves: this process
     then never imports torch (~5 s)."""
     if spec.fixed is not None:
-        act, overrides = fixed_policy(spec.fixed, seed)
+        act, overrides = fixed_policy(spec.fixed, seed, spec.task)
         return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
     run = RunFolder(spec.run)

@@ -19,7 +19,7 @@ from scipy import stats
 
 BOOTSTRAP_RESAMPLES = 4000
 BOOTSTRAP_SEED = 0  # fixed: the same files give the same report
-RATE_METRICS = ("collision",)
+RATE_METRICS = ("collision", "passed")  # shares of episodes: Wilson intervals
 SAFE_SPEED = "mean_speed_collision_free"
 
 

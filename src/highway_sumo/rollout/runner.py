@@ -28,23 +28,25 @@ def _config(config_json: dict | None) -> EnvConfig | None:
 
 
 def _episode_chunk(make_policy: MakePolicy, config_json: dict, overrides: dict, fcd: str | None,
-                   seeds: list[int]) -> list[tuple[dict, list[dict]]]:
-    return list(drive(_config(config_json), make_policy(), seeds, fcd, overrides))
+                   measure_safety: bool, seeds: list[int]) -> list[tuple[dict, list[dict]]]:
+    return list(drive(_config(config_json), make_policy(), seeds, fcd, overrides, measure_safety=measure_safety))
 
 
 def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, seeds: Sequence[int],
-             fcd: Path | None, workers: int, bar: tqdm, act: Policy | None = None) -> list[tuple[dict, list[dict]]]:
-    """Every episode of ``seeds``, in order: each one's summary and the infos of its steps."""
+             fcd: Path | None, workers: int, bar: tqdm, act: Policy | None = None,
+             measure_safety: bool = False) -> list[tuple[dict, list[dict]]]:
+    """Every episode of ``seeds``, in order: each one's summary and the infos of its steps (with
+    ``measure_safety``, the last one's ``safety`` record: what a benchmark task's judge reads)."""
     seeds = list(seeds)
     if check_workers(workers) == 1 and act is not None:
         out = []
-        for played in drive(env_config, act, seeds, fcd, overrides):
+        for played in drive(env_config, act, seeds, fcd, overrides, measure_safety=measure_safety):
             out.append(played)
             bar.set_postfix(collisions=sum(summary["collision"] for summary, _ in out), refresh=False)
             bar.update()
         return out
     return map_chunked(_episode_chunk, seeds, workers, bar, make_policy, env_config.model_dump(mode="json"),
-                       overrides, None if fcd is None else str(fcd))
+                       overrides, None if fcd is None else str(fcd), measure_safety)
 
 
 def _baseline_chunk(competent: dict | None, concretes: list[ConcreteScenario]) -> list[dict]:

@@ -1,0 +1,8 @@
+# The exit 600 m ahead, reached from the deceleration lane on the right across 2000 through cars/h; missing
+# it strands the ego. Progress: the mean speed of the way to the off-ramp. Keys: src/highway_sumo/config/task.py.
+description: reach the off-ramp across three lanes of 2000 cars/h; progress the speed of the way there
+env: exit
+episode_s: 100.0
+progress: route_speed
+seeds:
+  confirmatory_first: 1250030000

@@ -1,0 +1,6 @@
+# The paper highway (Liao et al.): 30 cars at 20-23 m/s ahead of the ego on three lanes, 100 s. Kept as the
+# study's task; its headroom was measured flat (docs/results/benchmark/). Keys: src/highway_sumo/config/task.py.
+description: the paper's highway, 30 cars at 20-23 m/s on three lanes
+env: paper
+episode_s: 100.0
+progress: distance
