@@ -6,3 +6,9 @@ episode_s: 100.0
 progress: route_speed
 seeds:
   confirmatory_first: 1250030000
+frontier:                   # the route: two or three lane changes to the right, ten seconds apart at the most
+  horizon_s: 16.0
+  lane_change_times_s: [0.0, 4.0, 8.0]
+  repeat_lane_change: true
+  route_lane_change_m: 200.0
+  route_room_m: 250.0

@@ -8,3 +8,6 @@ episode_s: 100.0
 progress: distance
 seeds:
   confirmatory_first: 1250040000
+frontier:                   # the route: off the ending lane well before it ends
+  route_lane_change_m: 300.0
+  route_room_m: 300.0

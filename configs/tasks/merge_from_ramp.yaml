@@ -6,3 +6,8 @@ episode_s: 100.0
 progress: distance
 seeds:
   confirmatory_first: 1250020000
+frontier:                   # the route: the acceleration lane owes one lane change to the left
+  continuation: idle        # a speed is chosen, then held: merging asks for the traffic's speed
+  replan_every_s: 2.0       # a merge's timing matters
+  route_lane_change_m: 100.0
+  route_room_m: 50.0

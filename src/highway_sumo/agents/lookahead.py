@@ -27,7 +27,7 @@ import math
 import multiprocessing
 import os
 import pickle
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -52,12 +52,14 @@ class LookaheadSettings:
     max_forced_braking_mps2: float = 3.0
     max_rear_braking_mps2: float = 3.0
     # The frontier planner's search (a benchmark task's ``frontier``, config/task.py); the defaults are the
-    # look-ahead's one decision a second. With second_decision_s, every plan is a first action, the
-    # continuation, one of second_actions at that time, then the continuation: a search of depth 2.
-    second_decision_s: float | None = None
-    second_actions: tuple[int, ...] = ()
+    # look-ahead's one decision a second. With lane_change_times_s, the plans are: hold the speed (IDLE, FASTER or
+    # SLOWER, then the continuation), or change lane at one of those times (see :func:`plans`).
+    lane_change_times_s: tuple[float, ...] = ()
+    repeat_lane_change: bool = False
     replan_every_s: float = 1.0  # the best plan's actions are played this long before the next search
-    stranding: bool = False  # a plan that ends at a lane's end off the route violates (the route is known)
+    stranding: bool = False  # a plan that ends at a lane's end off the route violates
+    route_lane_change_m: float = 0.0  # each lane change owed to the route at a plan's end costs this much
+    route_room_m: float = 0.0  # owing changes with less road than this per change left: counted as stranded
 
 
 def settings_from(planner: dict, source: str) -> LookaheadSettings:
@@ -67,9 +69,9 @@ def settings_from(planner: dict, source: str) -> LookaheadSettings:
         raise ConfigError(f"{source}: planner: unknown key(s) {sorted(unknown)}")
     values = {}
     for key, value in planner.items():
-        if key == "second_actions":
-            values[key] = tuple(int(MetaAction[a]) if isinstance(a, str) else int(a) for a in value)
-        elif key in ("continuation", "stranding") or value is None:
+        if key == "lane_change_times_s":
+            values[key] = tuple(float(t) for t in value)
+        elif key in ("continuation", "stranding", "repeat_lane_change"):
             values[key] = value
         else:
             values[key] = float(value)
@@ -97,8 +99,10 @@ def frontier_settings(task: str | None = None) -> tuple[LookaheadSettings, dict]
                "min_ttc_s": judge.min_ttc_s or 0.0, "min_gap_m": judge.min_gap_m or 0.0,
                "max_forced_braking_mps2": judge.max_forced_braking_mps2 or math.inf,
                "max_rear_braking_mps2": judge.max_rear_braking_mps2 or math.inf,
-               "second_decision_s": frontier.second_decision_s, "second_actions": frontier.second_actions,
-               "replan_every_s": frontier.replan_every_s, "stranding": judge.stranding}
+               "lane_change_times_s": frontier.lane_change_times_s,
+               "repeat_lane_change": frontier.repeat_lane_change, "replan_every_s": frontier.replan_every_s,
+               "stranding": judge.stranding, "route_lane_change_m": frontier.route_lane_change_m,
+               "route_room_m": frontier.route_room_m}
     return settings_from(planner, f"task {task}'s frontier"), dict(frontier.env_overrides)
 
 
@@ -116,21 +120,31 @@ class _Outcome:
     min_ttc_s: float
     distance: float  # how far the plan got over the horizon (an arrival credited, see _Planner._rollout)
     plan: tuple[int, ...] = ()  # every action of the plan (empty: the action, then the continuation)
+    violated: frozenset[str] = frozenset()  # the criteria it violates (their count: violations)
 
     @property
     def changes_lane(self) -> bool:
         return any(a in LANE_CHANGES for a in (self.plan or (self.action,)))
 
 
-def _violations(safety: dict, collision: bool, s: LookaheadSettings, stranded: bool = False) -> int:
-    return (int(collision) + int(safety["min_ttc_s"] < s.min_ttc_s) + int(safety["min_gap_m"] < s.min_gap_m)
-            + int(safety["forced_braking_mps2"] > s.max_forced_braking_mps2)
-            + int(safety["rear_braking_mps2"] > s.max_rear_braking_mps2) + int(s.stranding and stranded))
+def _violated(safety: dict, collision: bool, s: LookaheadSettings, stranded: bool = False) -> frozenset[str]:
+    checks = {"collision": collision, "min_ttc_s": safety["min_ttc_s"] < s.min_ttc_s,
+              "min_gap_m": safety["min_gap_m"] < s.min_gap_m,
+              "forced_braking": safety["forced_braking_mps2"] > s.max_forced_braking_mps2,
+              "rear_braking": safety["rear_braking_mps2"] > s.max_rear_braking_mps2,
+              "stranding": s.stranding and stranded}
+    return frozenset(name for name, violated in checks.items() if violated)
 
 
 def choose_outcome(outcomes: list[_Outcome], settings: LookaheadSettings, lane_change_allowed: bool) -> _Outcome:
-    """The decision rule over the plans' outcomes (pure: tested on its own)."""
+    """The decision rule over the plans' outcomes (pure: tested on its own). With the frontier's plans
+    (``lane_change_times_s``), a criterion that every plan violates is the traffic's doing, not a plan's (the
+    cars behind braking in a jam whatever the ego does): it does not tell the plans apart."""
     candidates = [o for o in outcomes if lane_change_allowed or o.action not in LANE_CHANGES]
+    if settings.lane_change_times_s and all(o.violated for o in candidates):
+        common = frozenset.intersection(*(o.violated for o in candidates))
+        candidates = [replace(o, violated=o.violated - common, violations=len(o.violated - common))
+                      for o in candidates]
     safe = [o for o in candidates if o.violations == 0]
     if not safe:
         return min(candidates, key=lambda o: (o.violations, -o.min_ttc_s, -o.distance))
@@ -150,27 +164,32 @@ def choose(outcomes: list[_Outcome], settings: LookaheadSettings, lane_change_al
 
 def plans(first_actions: list[int], settings: LookaheadSettings, period_s: float,
           since_lane_change_s: float) -> list[tuple[int, ...]]:
-    """The sequences searched: each allowed first action, the continuation, and (with ``second_decision_s``)
-    each of ``second_actions`` at that time, then the continuation, ``horizon_s`` long in all. A second lane
-    change is tried only where the lane-change interval allows it by then."""
+    """The sequences searched, ``horizon_s`` long: without ``lane_change_times_s``, each allowed first action, then
+    the continuation (the look-ahead); with them, each allowed first action that keeps the lane, then the
+    continuation, and each lane change (left, right) started at each of those times with the continuation
+    around it (with ``repeat_lane_change``, also twice the same way, one lane-change interval apart). A lane
+    change is tried only where it is allowed now (``first_actions``, the action mask) or, later, where the
+    lane-change interval has run out by then."""
     steps = max(1, round(settings.horizon_s / period_s))
     then = int(MetaAction.FASTER if settings.continuation == "faster" else MetaAction.IDLE)
-    out: list[tuple[int, ...]] = []
-    for first in first_actions:
-        base = [first] + [then] * (steps - 1)
-        if settings.second_decision_s is None:
-            out.append(tuple(base))
-            continue
-        at = min(steps - 1, max(1, round(settings.second_decision_s / period_s)))
-        last_change_s = 0.0 if first in LANE_CHANGES else since_lane_change_s
-        for second in settings.second_actions:
-            if second in LANE_CHANGES and last_change_s + at * period_s < settings.lane_change_interval_s:
+    if not settings.lane_change_times_s:
+        return [tuple([first] + [then] * (steps - 1)) for first in first_actions]
+    out = [tuple([first] + [then] * (steps - 1)) for first in first_actions if first not in LANE_CHANGES]
+    gap = max(1, round(settings.lane_change_interval_s / period_s))
+    for change in LANE_CHANGES:
+        for at_s in settings.lane_change_times_s:
+            at = round(at_s / period_s)
+            if at == 0 and int(change) not in first_actions:
                 continue
-            plan = tuple(base[:at] + [second] + base[at + 1:])
-            if plan not in out:
-                out.append(plan)
-        if tuple(base) not in out:
-            out.append(tuple(base))
+            if at > 0 and since_lane_change_s + at * period_s < settings.lane_change_interval_s:
+                continue
+            times = [at] + ([at + gap] if settings.repeat_lane_change and at + gap < steps else [])
+            for count in range(1, len(times) + 1):
+                plan = [then] * steps
+                for k in times[:count]:
+                    plan[k] = int(change)
+                if tuple(plan) not in out:
+                    out.append(tuple(plan))
     return out
 
 
@@ -225,8 +244,14 @@ class _Planner:
                     credit = (len(plan) - k - 1) * period * self.env.config.ego.max_speed_mps
                 break
         safety = info["safety"]
-        return _Outcome(plan[0], _violations(safety, collided, self.settings, info["stranded"]), collided,
-                        safety["min_ttc_s"], info["distance"] - start + credit, plan)
+        stranded, progress = info["stranded"], info["distance"] - start + credit
+        if not (collided or stranded or info["arrived"]) and (self.settings.route_lane_change_m
+                                                               or self.settings.route_room_m):
+            owed, ahead = self.env.sim.ego_route_debt()  # the route beyond the horizon
+            progress -= owed * self.settings.route_lane_change_m
+            stranded = owed > 0 and ahead < owed * self.settings.route_room_m
+        violated = _violated(safety, collided, self.settings, stranded)
+        return _Outcome(plan[0], len(violated), collided, safety["min_ttc_s"], progress, plan, violated)
 
     def _forked(self, plans: list[tuple[int, ...]]) -> list[_Outcome]:
         children, me = [], os.getpid()

@@ -28,7 +28,7 @@ import pandas as pd
 
 from highway_sumo.config.task import TaskConfig, load_task, task_digest, task_names
 from highway_sumo.errors import ArgumentError
-from highway_sumo.evaluation.evaluate import evaluated_episodes
+from highway_sumo.evaluation.evaluate import evaluated_episodes, evaluation_done, judge_baselines_of
 from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.scorecard import code_version
 from highway_sumo.evaluation.statistics import t_interval
@@ -42,15 +42,16 @@ FLAT_PCT = 3.0  # a task whose headroom's lower bound is under this share of tun
 
 
 def driver_episodes(policy: str | Path, task: str, seeds: Sequence[int], folder: Path, workers: int,
-                    progress: bool) -> pd.DataFrame:
+                    progress: bool, reference: pd.DataFrame | None = None) -> pd.DataFrame:
     """``policy``'s judged episodes of ``seeds`` on ``task``: those evaluated into ``folder`` earlier where they
-    are whole there and of the same seeds, else evaluated now."""
-    episodes = evaluated_episodes(policy, folder, task=task, seeds=list(seeds), workers=workers, progress=progress)
-    if list(episodes["seed"]) != list(seeds):  # an older evaluation of other seeds: evaluated again
-        (folder / "evaluation.json").unlink()
-        episodes = evaluated_episodes(policy, folder, task=task, seeds=list(seeds), workers=workers,
-                                      progress=progress)
-    return episodes
+    are whole there and of the same seeds, else evaluated now (judged against ``reference``, the reference's
+    episodes of the same seeds, where given)."""
+    seeds = list(seeds)
+    baselines = None if reference is None else judge_baselines_of(reference, seeds)
+    if evaluation_done(folder) and list(pd.read_csv(folder / "episodes.csv")["seed"]) != seeds:
+        (folder / "evaluation.json").unlink()  # an older evaluation of other seeds: evaluated again
+    return evaluated_episodes(policy, folder, task=task, seeds=seeds, workers=workers, progress=progress,
+                              judge_baselines=baselines)
 
 
 def baselines_folder(root: Path, task: TaskConfig, seeds: Sequence[int]) -> Path:
@@ -157,10 +158,12 @@ def benchmark(policy: str | Path, tasks: Sequence[str] | None = None, episodes: 
         for task_file, task in resolved:
             seed_list = seed_lists[task.name]
             folder = baselines_folder(Path(baselines_dir), task, seed_list)
-            baselines = {name: driver_episodes(name, task_file, seed_list, folder / name, workers, progress)
-                         for name in BASELINES}
+            reference = driver_episodes("reference", task_file, seed_list, folder / "reference", workers, progress)
+            baselines = {"reference": reference,
+                         **{name: driver_episodes(name, task_file, seed_list, folder / name, workers, progress,
+                                                  reference) for name in BASELINES if name != "reference"}}
             own = (baselines[str(policy)] if str(policy) in BASELINES else
-                   driver_episodes(policy, task_file, seed_list, out / task.name, workers, progress))
+                   driver_episodes(policy, task_file, seed_list, out / task.name, workers, progress, reference))
             rows.append(benchmark_row(task, loaded.name, own, baselines))
         table = pd.DataFrame(rows)
         atomic_write_text(out / "benchmark.csv", table.to_csv(index=False))

@@ -72,6 +72,9 @@ class JudgeConfig(Section):
     max_rear_braking_mps2: float | None = Field(3.0, gt=0, description="the braking the ego asks of the car "
                                                 "behind it")
     min_rear_ttc_s: float | None = Field(1.0, gt=0, description="the car behind closing in on the ego")
+    min_progress_ratio: float | None = Field(
+        0.7, ge=0, le=2, description="the ego must make at least this share of the reference model's progress on "
+        "the same seed: standing or crawling without cause fails (a queue that slows everyone fails nobody)")
     max_lane_changes_per_min: float | None = Field(6.0, gt=0, description="comfort: one lane change every 10 s "
                                                    "(the families' bound)")
     max_jerk_mps3: float | None = Field(None, gt=0, description="comfort: the ego's hardest jerk (null: reported "
@@ -83,32 +86,41 @@ class JudgeConfig(Section):
 
 
 class FrontierConfig(Section):
-    """The frontier planner's search on this task (agents/lookahead.py): sequences of meta-actions played ahead
-    in SUMO itself, each judged on the task's criteria over the horizon."""
+    """The frontier planner's search on this task (agents/lookahead.py): plans of meta-actions played ahead in
+    SUMO itself, each judged on the task's criteria over the horizon. A plan holds the speed (the first action:
+    IDLE, FASTER or SLOWER, then the continuation), or changes lane left or right at one of
+    ``lane_change_times_s`` (and, with ``repeat_lane_change``, once more the same way a lane-change interval
+    later): the plans searched at each decision are those sequences, the best one's actions are played for
+    ``replan_every_s``, then the search runs again."""
 
-    horizon_s: float = Field(12.0, ge=1, description="each sequence is played this far ahead")
-    second_decision_s: float | None = Field(
-        4.0, gt=0, description="the search's depth: each first action is followed at this time by each of "
-        "second_actions (a sequence of two decisions, then the continuation); null: one decision (depth 1)")
-    second_actions: tuple[Literal["LANE_LEFT", "IDLE", "LANE_RIGHT", "FASTER", "SLOWER"], ...] = Field(
-        ("LANE_LEFT", "LANE_RIGHT", "FASTER"), description="the second decisions tried after each first one")
-    continuation: Literal["faster", "idle"] = Field("faster", description="what follows the last decision")
-    replan_every_s: float = Field(1.0, gt=0, description="the best sequence's actions are played this long "
-                                  "before the next search")
+    horizon_s: float = Field(10.0, ge=1, description="each plan is played this far ahead")
+    lane_change_times_s: tuple[float, ...] = Field((0.0, 3.0, 6.0), description="when a plan's lane change "
+                                                   "starts, from now (each inside the horizon)")
+    repeat_lane_change: Bool = Field(False, description="plans that change lane twice the same way, the second a "
+                                     "lane-change interval after the first (an exit across lanes)")
+    continuation: Literal["faster", "idle"] = Field("faster", description="what fills a plan between its decisions")
+    replan_every_s: float = Field(3.0, gt=0, description="the best plan's actions are played this long before the "
+                                  "next search")
     lane_change_gain_m: float = Field(2.0, ge=0, description="a plan that changes lane must gain this much over "
                                       "the best that does not")
-    lane_change_interval_s: float = Field(10.0, ge=0, description="no lane change within this long of the last")
+    lane_change_interval_s: float = Field(10.0, ge=0, description="no lane change within this long of the last "
+                                          "(the judge's lane changes a minute)")
+    route_lane_change_m: float = Field(0.0, ge=0, description="the route: each lane change the ego still owes it at "
+                                       "a plan's end costs the plan this much progress")
+    route_room_m: float = Field(0.0, ge=0, description="the route: a plan that ends owing lane changes with less "
+                                "than this much road per change before its lane ends counts as stranded")
     env_overrides: dict[str, Any] = Field(
         default_factory=lambda: {"ego.target_speeds_mps": [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0],
-                                 "ego.longitudinal_safety": "idm", "ego.lane_change_safety": "mobil_and_rss"},
+                                 "ego.longitudinal_safety": "idm", "ego.lane_change_safety": "mobil"},
         description="the lower level it drives through (default: a grid down to a standstill, IDM's distance, "
-        "which keeps R157's following distance, and the layer's lane-change check)")
+        "which keeps R157's following distance, and MOBIL's safety criterion on lane changes, as the reference's "
+        "ego has; the plans are judged over the horizon besides)")
 
     @model_validator(mode="after")
-    def _depth(self) -> "FrontierConfig":
-        if self.second_decision_s is not None and self.second_decision_s >= self.horizon_s:
-            raise ValueError(f"second_decision_s {self.second_decision_s:g} must fall inside horizon_s "
-                             f"{self.horizon_s:g}")
+    def _inside(self) -> "FrontierConfig":
+        late = [t for t in self.lane_change_times_s if t < 0 or t >= self.horizon_s]
+        if late:
+            raise ValueError(f"lane_change_times_s {late[0]:g} must fall inside [0, horizon_s {self.horizon_s:g})")
         return self
 
 

@@ -38,7 +38,7 @@ from highway_sumo.evaluation.statistics import summarise
 from highway_sumo.files import atomic_write_many, ensure_writable, exclusive_folder
 from highway_sumo.machine import machine_description
 from highway_sumo.rollout import runner
-from highway_sumo.rollout.episode_judge import baseline_of, judge_episode, reference_baselines
+from highway_sumo.rollout.episode_judge import BASELINE_MEASURES, baseline_of, judge_episode, reference_baselines
 from highway_sumo.rollout.pool import check_workers
 from highway_sumo.seeds import held_out_seeds
 from highway_sumo.sim.episode_files import remove_partials
@@ -76,7 +76,8 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
              env_config: EnvConfig | str | Path | None = None, env_overrides: dict | None = None,
              fcd_format: str = "xml", progress: bool = False, model: str | None = None, confirmatory: bool = False,
              ledger: str | Path = DEFAULT_LEDGER, workers: int = 1,
-             task: str | Path | None = None) -> tuple[pd.DataFrame, Path]:
+             task: str | Path | None = None, judge_baselines: Sequence[dict] | None = None
+             ) -> tuple[pd.DataFrame, Path]:
     """``policy``: a run folder, or a fixed policy by name (``reference``, ``idle``, ``random``; see
     evaluation/policy.py). A fixed policy drives in ``env_config`` (default the paper scenario); a run
     drives in its own scenario, or in ``env_config`` with its own observation and speed grid.
@@ -86,8 +87,9 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
     ``ledger``. ``workers`` processes drive the episodes (the same tables with any number). On a benchmark
     ``task`` (config/task.py) the task brings the road, traffic, episode length and seeds (its development
     seeds, or with ``confirmatory`` its confirmatory ones), and every episode's row carries the task's
-    ``progress`` and the random-traffic judge's verdict (``passed``, ``reasons``; rollout/episode_judge.py).
-    Returns the summary and the folder."""
+    ``progress`` and the random-traffic judge's verdict (``passed``, ``reasons``; rollout/episode_judge.py),
+    judged against the reference's episode of each seed: played here, or ``judge_baselines`` (one per seed,
+    :func:`judge_baselines_of` the reference's episodes.csv on the task). Returns the summary and the folder."""
     label = _scenario_label(env_config, env_overrides)  # of the scenario asked for, before it is resolved
     spec = PolicySpec.parse(policy, model)
     task_config = None
@@ -143,7 +145,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
             _clear_fcd_folder(Path(fcd_dir))
         try:
             summary, files = _evaluate_into(out, loaded.name, spec, loaded.act, env_config, loaded.env_overrides,
-                                            seed_list, fcd, progress, workers, task_config)
+                                            seed_list, fcd, progress, workers, task_config, judge_baselines)
         except BaseException:
             if fcd_dir is not None:  # an interrupt or an error: no episode's partial FCD is left behind
                 remove_partials(Path(fcd_dir), "fcd_*")
@@ -166,6 +168,15 @@ def _clear_fcd_folder(folder: Path) -> None:
         path.unlink(missing_ok=True)
     if stale:
         log.warning("removed %d FCD files of an earlier evaluation from %s", len(stale), folder)
+
+
+def judge_baselines_of(reference_episodes: pd.DataFrame, seeds: Sequence[int]) -> list[dict]:
+    """What the judge reads of the reference's episode of each of ``seeds``, from its episodes.csv on the task."""
+    table = reference_episodes.set_index("seed")
+    missing = [s for s in seeds if s not in table.index]
+    if missing:
+        raise ArgumentError("seeds", missing[0], "the reference's episodes do not hold this seed")
+    return [{key: float(table.loc[s, key]) for key in ("progress", *BASELINE_MEASURES)} for s in seeds]
 
 
 def evaluation_done(out_dir: str | Path) -> bool:
@@ -196,7 +207,8 @@ def _scenario_label(env_config: EnvConfig | str | Path | None, overrides: dict |
 
 def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_config: EnvConfig, overrides: dict,
                    seed_list: Sequence[int], fcd: Path | None, progress: bool,
-                   workers: int = 1, task: TaskConfig | None = None) -> tuple[pd.DataFrame, dict]:
+                   workers: int = 1, task: TaskConfig | None = None,
+                   judge_baselines: Sequence[dict] | None = None) -> tuple[pd.DataFrame, dict]:
     """The episodes of ``seed_list`` (in ``workers`` processes): the summary, and the four tables of the
     module docstring for ``out``; on a ``task``, each episode judged."""
     rows, steps = [], []
@@ -208,8 +220,12 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
     period = env_config.simulation.policy_period_s
     baselines = [None] * len(seed_list)
     if task is not None:  # the judge reads the traffic behind against the reference's episode of each seed
-        if spec.fixed == "reference":
-            baselines = [baseline_of(summary, infos, period) for summary, infos in played]
+        if judge_baselines is not None:
+            if len(judge_baselines) != len(seed_list):
+                raise ArgumentError("judge_baselines", len(judge_baselines), f"one a seed: {len(seed_list)} seeds")
+            baselines = list(judge_baselines)
+        elif spec.fixed == "reference":
+            baselines = [baseline_of(task, summary, infos, period) for summary, infos in played]
         else:
             with tqdm(total=len(seed_list), desc=f"the reference's baseline on {task.name}", unit="ep",
                       disable=not progress, dynamic_ncols=True) as bar:

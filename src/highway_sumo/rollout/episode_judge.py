@@ -9,7 +9,9 @@ The traffic behind is judged as the critical scenarios judge it against the comp
 the reference model (IDM + MOBIL, the traffic's own driver) on the same seed, its *baseline*: in a
 congested merge or lane drop the cars behind brake hard whoever drives, so the braking asked of the car
 behind fails only above both the bar and the reference's, and the rear time to collision only below both.
-The braking forced on a new follower by a lane change is R157's absolute bound (5.2.5).
+The braking forced on a new follower by a lane change is R157's absolute bound (5.2.5). Progress is judged
+against the reference's too: standing on a ramp, or crawling on a free road, makes less than
+``min_progress_ratio`` of its progress and fails.
 
 UN R157 5.2.3.3 sets a minimum following distance by speed (``R157_TIME_GAP``, linear in between, 1.6 s
 from 60 km/h on, as amended for speeds up to 130 km/h), and allows it to be short for a while when others
@@ -76,7 +78,7 @@ def measures(summary: dict, infos: list[dict], period_s: float) -> dict:
             "short_gap_share": short_gap_share(infos)}
 
 
-BASELINE_MEASURES = ("rear_braking_mps2", "min_rear_ttc_s")  # what the reference's episode of a seed lends
+BASELINE_MEASURES = ("rear_braking_mps2", "min_rear_ttc_s")  # the reference's measures that move the bars
 
 
 def violations(judge: JudgeConfig, summary: dict, measured: dict, baseline: dict | None = None) -> list[Violation]:
@@ -109,6 +111,11 @@ def violations(judge: JudgeConfig, summary: dict, measured: dict, baseline: dict
         value = measured[measure]
         if (value < bar) if op == "<" else (value > bar):
             found.append(Violation(key, kind, text.format(value, bar)))
+    ratio = judge.min_progress_ratio
+    if ratio is not None and baseline is not None and not summary["collision"] and not summary["stranded"] \
+            and measured["progress"] < ratio * baseline["progress"]:
+        found.append(Violation("min_progress_ratio", "progress", f"progress {measured['progress']:.1f} below {ratio:g} "
+                               f"x the reference's {baseline['progress']:.1f} on the same seed"))
     return found
 
 
@@ -116,15 +123,15 @@ def judge_episode(task: TaskConfig, summary: dict, infos: list[dict], period_s: 
                   baseline: dict | None = None) -> dict:
     """One episode's progress, measures and verdict (``passed``, ``reasons`` ...) as columns of its row;
     ``baseline``: :func:`baseline_of` the reference's episode of the same seed."""
-    measured = measures(summary, infos, period_s)
-    found = violations(task.judge, summary, measured, baseline)
-    return {"progress": progress(task, summary, period_s), **measured, **judged(found)}
+    measured = {"progress": progress(task, summary, period_s), **measures(summary, infos, period_s)}
+    return {**measured, **judged(violations(task.judge, summary, measured, baseline))}
 
 
-def baseline_of(summary: dict, infos: list[dict], period_s: float) -> dict:
-    """What the reference's episode of a seed lends the judge of every other driver's episode of that seed."""
+def baseline_of(task: TaskConfig, summary: dict, infos: list[dict], period_s: float) -> dict:
+    """What the reference's episode of a seed lends the judge of every other driver's episode of that seed: its
+    progress and the measures of the traffic behind it."""
     measured = measures(summary, infos, period_s)
-    return {key: measured[key] for key in BASELINE_MEASURES}
+    return {"progress": progress(task, summary, period_s), **{key: measured[key] for key in BASELINE_MEASURES}}
 
 
 def _reference_act(obs, info) -> int:
@@ -138,7 +145,7 @@ def reference_baselines(task: TaskConfig, env: EnvConfig, seeds: Sequence[int], 
 
     played = runner.episodes(_make_reference, env, dict(REFERENCE_OVERRIDES), seeds, None, workers, bar,
                              _reference_act, measure_safety=True)
-    return [baseline_of(summary, infos, env.simulation.policy_period_s) for summary, infos in played]
+    return [baseline_of(task, summary, infos, env.simulation.policy_period_s) for summary, infos in played]
 
 
 def _make_reference():

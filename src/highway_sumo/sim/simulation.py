@@ -290,6 +290,13 @@ class HighwaySimulation:
         """The ego's road lane (0 = the road's rightmost)."""
         return self.road.lane(self.traci.vehicle, EGO_ID)
 
+    def ego_route_debt(self) -> tuple[int, float]:
+        """The lane changes the ego still owes its route (how many lanes its lane is from the nearest that leads
+        on) and how far ahead its lane stops leading on (0 and inf where it leads to the route's end)."""
+        v = self.traci.vehicle
+        ahead, offset = self.road.lane_ends(v, EGO_ID).get(self.road.lane(v, EGO_ID), (math.inf, 0))
+        return abs(int(offset)), float(ahead)
+
     def ego_lane_from_right(self) -> int:
         """The ego's lane counted from the rightmost lane of its edge that leads on along its route (the
         reward's lane term; on the straight road SUMO's lane index)."""
