@@ -60,9 +60,15 @@ def _cmd_train(args: argparse.Namespace) -> None:
     if args.device is not None:
         overrides["training.device"] = args.device
     agent, env = load_agent_config(args.config, **overrides)
+    task = ""
+    if args.task:  # the task's road, traffic and episode length; the agent's observation, controller and reward
+        from highway_sumo.config.task import load_task, task_training_env
+
+        loaded = load_task(args.task)
+        env, task = task_training_env(loaded, env), f"_{loaded.name}"
     from highway_sumo.training.train import train  # after the config: a bad one fails before ~8 s of torch import
 
-    out = args.out or f"runs/{agent.name}_seed{agent.training.seed}"
+    out = args.out or f"runs/{agent.name}{task}_seed{agent.training.seed}"
 
     def started() -> None:  # once the run folder is checked: a refused start says only why
         print(f"training {agent.name} (seed {agent.training.seed}, {agent.training.episodes} episodes) into {out}",
@@ -71,7 +77,10 @@ def _cmd_train(args: argparse.Namespace) -> None:
     run = train(agent, env, out, resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite,
                 started=started)
     print(Path(run.summary).read_text())
-    if env.road.network == "straight":
+    if args.task:
+        print(f"run folder: {run.root}\nnext: highway-sumo evaluate --task {args.task} --policy {run.root}   (the task's "
+              f"development seeds, judged), then highway-sumo benchmark --tasks {args.task} --policy {run.root}")
+    elif env.road.network == "straight":
         print(f"run folder: {run.root}\nnext: highway-sumo evaluate --policy {run.root}   (held-out test seeds), then "
               f"highway-sumo scenarios --policy {run.root}   (the critical scenarios)")
     else:  # the critical scenarios are scripted on the straight road
@@ -224,7 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="override training.seed")
     p.add_argument("--device", default=None, help="override training.device: cpu, cuda, cuda:N, auto (a GPU "
                    "when present)")
-    p.add_argument("--out", default=None, help="run folder (default: runs/NAME_seedS)")
+    p.add_argument("--task", default=None, help="train on a benchmark task's road, traffic and episode length (see "
+                   "benchmark --list), with the agent's own observation, controller and reward; then evaluate --task")
+    p.add_argument("--out", default=None, help="run folder (default: runs/NAME_seedS, or runs/NAME_TASK_seedS)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its last checkpoint")
     p.add_argument("--overwrite", action="store_true", help="start again in an --out that holds a run (its files "
                    "are replaced)")

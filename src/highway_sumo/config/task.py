@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 from pydantic import Field, PrivateAttr, ValidationError, model_validator
 
-from highway_sumo.config.env import EnvConfig, load_config, make_config
+from highway_sumo.config.env import AGENT_VIEW_KEYS, RUNTIME_KEYS, EnvConfig, config_value, load_config, make_config
 from highway_sumo.config.loader import (
     PACKAGED_CONFIGS, Bool, Int, PositiveInt, Section, config_path, format_validation_error, load_yaml,
 )
@@ -194,6 +194,13 @@ def task_env(task: TaskConfig) -> EnvConfig:
         return make_config(base.model_dump(mode="json"), **{**task.env_overrides, "simulation.episode_s": task.episode_s})
     except ConfigError as err:
         raise ConfigError(f"task {task.name} ({path}): {err}") from None
+
+
+def task_training_env(task: TaskConfig, agent_env: EnvConfig) -> EnvConfig:
+    """The env an agent trains in on ``task`` (``train --task``): the task's road, traffic and episode length, with
+    the agent's observation, controller, reward and SUMO options (those of its own env config)."""
+    return make_config(task_env(task).model_dump(mode="json"),
+                       **{key: config_value(agent_env, key) for key in (*AGENT_VIEW_KEYS, "reward", *RUNTIME_KEYS)})
 
 
 def task_digest(task: TaskConfig) -> str:
