@@ -177,3 +177,46 @@ def test_merge_share_tabulates_the_shares_against_the_human_merge(tmp_path):
     table = (out / "table.md").read_text()
     assert "| human | 0 | 1 | 0 | 0.0 |" in table
     assert table.splitlines()[-1].startswith("| crawl | 0.3 | 1 |") and table.rstrip().endswith("| 0/1 |")
+
+
+TINY_TASK = """description: a short paper highway for the scripts
+env: paper
+episode_s: 6.0
+frontier: {horizon_s: 2.0, lane_change_times_s: [0.0], replan_every_s: 2.0}
+tuned_reference: {}
+"""
+
+
+def test_benchmark_rows_measure_every_driver_and_the_headroom(tmp_path):
+    import pandas as pd
+
+    task = tmp_path / "tiny.yaml"
+    task.write_text(TINY_TASK)
+    out = tmp_path / "rows"
+    command = [sys.executable, str(SCRIPTS / "results" / "benchmark_rows.py"), "--out", str(out), "--tasks", str(task),
+               "--episodes", "2", "--runs", str(tmp_path / "runs")]
+    proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rows = pd.read_csv(out / "rows.csv")
+    assert set(rows["driver"]) == {"idle_layer", "timer_layer", "crawl", "reference", "tuned_reference", "frontier"}
+    headroom = pd.read_csv(out / "headroom.csv")
+    assert list(headroom["task"]) == ["tiny"] and {"headroom_pct_low", "flat"} <= set(headroom.columns)
+    assert (out / "episodes" / "tiny" / "frontier.csv").exists() and (out / "headroom.png").exists()
+    again = subprocess.run([*command, "--tables-only"], capture_output=True, text=True, timeout=300)  # no episode
+    assert again.returncode == 0, again.stderr[-2000:]
+    pd.testing.assert_frame_equal(pd.read_csv(out / "rows.csv"), rows)
+
+
+def test_tuning_on_a_task_writes_its_winner_into_the_task_file(tmp_path):
+    import yaml
+
+    task = tmp_path / "tiny.yaml"
+    task.write_text(TINY_TASK.replace("tuned_reference: {}\n", ""))
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "tune_reference.py"), "--task", str(task),
+                           "--candidates", "3", "--quick-episodes", "2", "--finalists", "1", "--episodes", "2",
+                           "--workers", "1", "--out", str(tmp_path / "tuning"), "--write-policy"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    written = yaml.safe_load(task.read_text())
+    assert isinstance(written["tuned_reference"], dict) and written["description"].startswith("a short")
+    assert "# tuned_reference: candidate" in task.read_text() and (tmp_path / "tuning" / "search.csv").exists()

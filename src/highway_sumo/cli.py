@@ -198,7 +198,8 @@ def _cmd_scenarios(args: argparse.Namespace) -> None:
         return
     families, _ = run_scenarios(args.policy or ["reference"], args.family, samples=args.samples, out_dir=args.out,
                                 progress=not args.no_progress, first_sample=args.first_sample,
-                                confirmatory=args.confirmatory, ledger=args.ledger, workers=args.workers)
+                                confirmatory=args.confirmatory, ledger=args.ledger, workers=args.workers,
+                                task=args.task)
     shown = families[["policy", "scenario", "samples", "passed", "pass_rate", "pass_ci95_low", "pass_ci95_high",
                       "collisions", "ego_fault_collisions", "unavoidable_collisions", "mean_progress_ratio",
                       "lane_changes_per_min"]]
@@ -359,6 +360,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--first-sample", type=int, default=0, help="index of the first sample (default: 0)")
     p.add_argument("--out", default="runs/scenarios", help="output folder (default: %(default)s)")
     p.add_argument("--list", action="store_true", help="list the shipped scenarios and stop")
+    p.add_argument("--task", default=None, help="a benchmark task of the straight road (paper, overtaking): "
+                   "tuned_reference and frontier drive with its own parameters, and every family is judged on its "
+                   "R157 following-distance bar too")
     p.add_argument("--confirmatory", action="store_true", help="the confirmatory samples (kept for a frozen "
                    "configuration), each policy's run recorded in --ledger")
     p.add_argument("--ledger", default="docs/results/confirmatory_ledger.csv", help="the ledger of confirmatory "

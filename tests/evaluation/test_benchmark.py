@@ -16,7 +16,8 @@ from highway_sumo.config.task import load_task, task_digest, task_names
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.evaluate import evaluate
-from highway_sumo.rollout.episode_judge import r157_time_gap_s, short_gap_share, violations
+from highway_sumo.rollout.episode_judge import violations
+from highway_sumo.rollout.following_distance import r157_time_gap_s, short_gap_share
 
 SHORT_TASK = {
     "description": "a short paper highway",
@@ -194,3 +195,15 @@ def test_train_on_a_task_takes_its_road_and_keeps_the_agents_view(short_task, tm
     _, env = RunFolder(out).read_config()
     assert (env.road.network, env.simulation.episode_s) == ("merge", 6.0)
     assert env.observation.layout == "nearest"  # the agent's own
+
+
+def test_scenarios_on_a_task_judge_the_families_on_r157s_following_distance_too(short_task, tmp_path):
+    from highway_sumo.evaluation.scenarios import run_scenarios
+
+    tailgater = short_task(tuned_reference={"time_headway_s": 0.5, "min_gap_m": 2.0, "desired_speed_mps": 38.0})
+    _, judged = run_scenarios(["tuned_reference"], ["mixed_speeds"], samples=1, out_dir=None, task=tailgater)
+    assert not judged["passed"].any() and "R157" in judged["reasons"].iloc[0]
+    _, plain = run_scenarios(["reference"], ["mixed_speeds"], samples=1, out_dir=None, task=tailgater)
+    assert plain["passed"].all() and plain["short_gap_share"].iloc[0] == 0.0
+    with pytest.raises(ConfigError, match="scripted on the straight"):
+        run_scenarios(["reference"], ["cut_in"], samples=1, out_dir=None, task=short_task(env="exit"))

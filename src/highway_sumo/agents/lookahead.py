@@ -12,13 +12,18 @@ simulation per process), on the same config and seed as the episode, and plays e
 episode takes: an episode is a deterministic function of its seed and its actions, so the mirror is
 exactly where the episode is. Each meaningful action is played in a fork of that process (the OS
 copies the simulation whole; no saved state to trust; where the OS cannot fork, in a replay of the
-episode so far): the action, then ``horizon_s - 1`` seconds of IDLE, measuring what the critical
-scenarios judge over that span: a
-collision, the time to collision and gap ahead, the braking forced on a new follower and asked of the
-car behind. Of the candidates that violate none, the one that gets furthest wins; a lane change
+episode so far): the action, then ``horizon_s - 1`` seconds of the continuation (FASTER), measuring
+what the critical scenarios judge over that span: a collision, the time to collision and gap ahead,
+the braking forced on a new follower and asked of the car behind. Of the candidates that violate none, the one that gets furthest wins; a lane change
 must gain ``lane_change_gain_m`` over the best in-lane candidate, and none starts within
 ``lane_change_interval_s`` of the last one. If every candidate violates something, the one with the
 fewest violations (then the largest time to collision) wins.
+
+The frontier planner (``--policy frontier``, a benchmark task's ``frontier:`` section, config/task.py) is the
+same machinery searching further: its plans hold the speed or change lane at one of several times (see
+:func:`plans`), each played ``horizon_s`` ahead and judged on the task's criteria, the route's outstanding
+lane changes charged at a plan's end; the best plan's actions are played for ``replan_every_s`` before the
+next search. It drives through IDM's distance and MOBIL's lane-change safety (the task's ``env_overrides``).
 """
 
 from __future__ import annotations

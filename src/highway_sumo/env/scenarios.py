@@ -69,6 +69,10 @@ class Criteria(Section):
                                          "null: reported only, as lane changes a minute)")
     max_jerk_mps3: float | None = Field(None, gt=0, description="comfort: the ego's hardest jerk "
                                         "(safety_metrics.jerk_window_s; null: reported only)")
+    max_short_gap_share: float | None = Field(
+        None, ge=0, le=1, description="UN R157 5.2.3.3: the share of the moving time the ego may follow closer than "
+        "R157's minimum following distance without opening the gap (rollout/following_distance.py; null: reported "
+        "only, as short_gap_share; the benchmark tasks' judge bounds it at 0.1)")
 
 
 class LogicalScenario(Section):

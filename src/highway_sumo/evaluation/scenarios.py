@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import logging
 import shutil
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import Sequence
@@ -27,6 +28,7 @@ from typing import Sequence
 import pandas as pd
 from tqdm import tqdm
 
+from highway_sumo.config.task import load_task, task_env
 from highway_sumo.env.scenarios import LogicalScenario, load_scenarios, sample
 from highway_sumo.errors import ArgumentError, ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
@@ -81,15 +83,30 @@ def summarise_families(samples: pd.DataFrame, scenarios: Sequence[LogicalScenari
     return pd.DataFrame(rows)
 
 
+def _on_task(logical: list[LogicalScenario], task: str | Path) -> list[LogicalScenario]:
+    """The families judged as ``task`` asks (its R157 bar), refused where its road is not the families' own."""
+    loaded = load_task(task)
+    network = task_env(loaded).road.network
+    if network != "straight":
+        raise ConfigError(f"--task {task}: its road is the network {network!r}, and the critical scenarios are "
+                          "scripted on the straight three-lane road; judge a driver there with evaluate --task")
+    bar = loaded.judge.max_short_gap_share
+    return [s.model_copy(update={"criteria": s.criteria.model_copy(update={"max_short_gap_share": bar})})
+            for s in logical]
+
+
 def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequence[str] | None = None,
                   samples: int = 20, out_dir: str | Path | None = "runs/scenarios", progress: bool = False,
                   first_sample: int = 0, confirmatory: bool = False,
-                  ledger: str | Path = DEFAULT_LEDGER, workers: int = 1) -> tuple[pd.DataFrame, pd.DataFrame]:
+                  ledger: str | Path = DEFAULT_LEDGER, workers: int = 1,
+                  task: str | Path | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every policy on samples ``first_sample`` ... ``first_sample + samples - 1`` of each scenario
     (default: every shipped one); with ``confirmatory``, counted from the confirmatory samples
     (seeds.py), each policy's run then recorded in ``ledger``. Returns the family table and the
     sample table; with ``out_dir`` also writes them there, and the FCD of each failed sample. ``workers``:
-    processes that play the samples (the tables are the same with any number)."""
+    processes that play the samples (the tables are the same with any number). On a benchmark ``task`` of the
+    straight road (the families are scripted there), tuned_reference and frontier drive with the task's own
+    parameters and every family is judged on the task's R157 following-distance bar besides its own criteria."""
     check_workers(workers)
     if not 1 <= samples <= MAX_SAMPLES:
         raise ArgumentError("samples", samples, f"must be between 1 and {MAX_SAMPLES}")
@@ -103,12 +120,16 @@ def run_scenarios(policies: Sequence[str | Path | PolicySpec], scenarios: Sequen
         raise ConfigError("name at least one --policy")
     policies = list(dict.fromkeys(policies))  # a policy named twice is one run, one ledger row
     logical = load_scenarios(list(dict.fromkeys(scenarios)) if scenarios else None)
+    if task is not None:
+        logical = _on_task(logical, task)
     names = [s.name for s in logical]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise ConfigError(f"two scenarios are named {', '.join(twice)} (a file of yours and a shipped one?): "
                           "give yours a name of its own (its name: key or its file name)")
     specs = {str(p): PolicySpec.parse(p) for p in policies}
+    if task is not None:  # the fixed policies that have a task's own parameters take them
+        specs = {name: replace(spec, task=str(task)) if spec.fixed else spec for name, spec in specs.items()}
     loaded = {name: load_policy(spec) for name, spec in specs.items()}
     for name, policy in loaded.items():
         if policy.env_config is not None and policy.env_config.road.network != "straight":

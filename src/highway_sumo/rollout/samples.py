@@ -21,6 +21,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenarios import ConcreteScenario, Criteria, scenario_config
 from highway_sumo.rollout.episode import Policy, run_episode
+from highway_sumo.rollout.following_distance import short_gap_share
 # What the baseline row contributes to a judged row, under these names.
 BASELINE_COLUMNS = {"distance": "competent_distance", "rear_braking_mps2": "competent_rear_braking_mps2",
                     "min_rear_ttc_s": "competent_min_rear_ttc_s", "collision": "competent_collision"}
@@ -53,7 +54,9 @@ def violations(criteria: Criteria, row: dict, baseline: dict) -> list[Violation]
               ("max_ego_braking_mps2", "safety", "ego_max_braking_mps2", ">", "ego braking {:.2f} m/s2 above {:g}"),
               ("min_progress_m", "progress", "distance", "<", "progress {:.1f} m below {:g} m"),
               ("max_lane_changes", "comfort", "lane_changes", ">", "{:d} lane changes, more than {:d}"),
-              ("max_jerk_mps3", "comfort", "max_jerk_mps3", ">", "jerk {:.1f} m/s3 above {:g}")]
+              ("max_jerk_mps3", "comfort", "max_jerk_mps3", ">", "jerk {:.1f} m/s3 above {:g}"),
+              ("max_short_gap_share", "safety", "short_gap_share", ">",
+               "{:.0%} of the time closer than R157's following distance, more than {:.0%}")]
     for key, kind, measure, op, text in checks:
         bar = getattr(criteria, key)
         if bar is None or (row["collision"] and measure in ("min_ttc_s", "min_gap_m", "distance")):
@@ -106,6 +109,7 @@ def measure_sample(act: Policy, concrete: ConcreteScenario, base: EnvConfig | No
             "min_rear_ttc_s": safety["min_rear_ttc_s"], "max_jerk_mps3": safety["max_jerk_mps3"],
             "distance": summary["distance"], "mean_speed": summary["mean_speed"],
             "lane_changes": summary["lane_changes"], "lane_changes_per_min": summary["lane_changes"] / minutes,
+            "short_gap_share": short_gap_share(infos),
             "parameters": json.dumps(concrete.parameters, sort_keys=True)}
 
 
