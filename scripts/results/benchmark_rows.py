@@ -79,6 +79,8 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=None)
     parser.add_argument("--drivers", nargs="+", default=list(ROW_DRIVERS))
     parser.add_argument("--episodes", type=int, default=None, help="default: each task's development seeds")
+    parser.add_argument("--frontier-episodes", type=int, default=None, help="the frontier planner on only the first "
+                        "N of them (it is slow); the headroom is paired on those (default: all)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--runs", default="runs/benchmark_rows")
     parser.add_argument("--tables-only", action="store_true")
@@ -87,6 +89,7 @@ def main() -> None:
     rows, headroom = [], []
     for task_file, task in resolve_tasks(args.tasks):
         seeds = task.seeds.development_seeds(args.episodes)
+        frontier_seeds = seeds[:args.frontier_episodes] if args.frontier_episodes else seeds
         tables = {}
         drivers = ["reference", *[d for d in args.drivers if d != "reference"]]
         for driver in drivers:
@@ -96,8 +99,11 @@ def main() -> None:
                     continue
                 tables[driver] = pd.read_csv(kept)
             else:
-                tables[driver] = driver_episodes(driver, task_file, seeds, Path(args.runs) / task.name / driver,
-                                                 args.workers, True, tables.get("reference"))
+                mine = frontier_seeds if driver == "frontier" else seeds
+                reference = tables.get("reference")
+                reference = None if reference is None else reference[reference["seed"].isin(mine)]
+                tables[driver] = driver_episodes(driver, task_file, mine, Path(args.runs) / task.name / driver,
+                                                 args.workers, True, reference)
                 kept.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(Path(args.runs) / task.name / driver / "episodes.csv", kept)
             rows.append(row(task, driver, tables[driver]))

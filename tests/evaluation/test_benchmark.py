@@ -207,3 +207,12 @@ def test_scenarios_on_a_task_judge_the_families_on_r157s_following_distance_too(
     assert plain["passed"].all() and plain["short_gap_share"].iloc[0] == 0.0
     with pytest.raises(ConfigError, match="scripted on the straight"):
         run_scenarios(["reference"], ["cut_in"], samples=1, out_dir=None, task=short_task(env="exit"))
+
+
+def test_a_confirmatory_look_on_a_task_takes_its_confirmatory_seeds_and_is_recorded(short_task, tmp_path):
+    ledger = tmp_path / "ledger.csv"
+    task = short_task(episode_s=4.0, seeds={"confirmatory_first": 1_250_500_000})
+    evaluate("reference", episodes=2, out_dir=tmp_path / "c", task=task, confirmatory=True, ledger=ledger)
+    assert list(pd.read_csv(tmp_path / "c" / "episodes.csv")["seed"]) == [1_250_500_000, 1_250_500_001]
+    row = pd.read_csv(ledger).iloc[-1]
+    assert row["command"] == f"evaluate --task {load_task(task).name}" and "judge passed" in row["result"]

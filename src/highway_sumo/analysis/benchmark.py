@@ -104,8 +104,10 @@ def benchmark_row(task: TaskConfig, policy: str, own: pd.DataFrame, baselines: d
 
 def headroom_row(task: TaskConfig, tables: dict[str, pd.DataFrame]) -> dict:
     """The frontier estimate minus the better of tuned_reference and the best blind control that passes the judge
-    as often as tuned_reference (by mean progress), paired on the seeds, as a share of tuned_reference's progress
-    (positive: the frontier is better)."""
+    as often as tuned_reference (by mean progress), paired on the seeds the frontier planner drove, as a share of
+    tuned_reference's progress there (positive: the frontier is better)."""
+    seeds = set(tables["frontier"]["seed"])  # the planner may have driven fewer seeds (it is slow): paired on those
+    tables = {name: table[table["seed"].isin(seeds)] for name, table in tables.items()}
     tuned = tables["tuned_reference"]
     rivals = ["tuned_reference"] + [b for b in BLIND_CONTROLS if b in tables
                                     and tables[b]["passed"].mean() >= tuned["passed"].mean()]

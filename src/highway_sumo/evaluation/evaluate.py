@@ -152,9 +152,12 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
             raise
         if confirmatory:  # recorded first: the tables are written only for a look the ledger holds
             means = summary.set_index("metric")["mean"]
-            record(ledger, spec, "evaluate", seed_list[0], seed_list[-1], len(seed_list),
+            judged = "" if task_config is None else (f", progress {means['progress']:.1f} {task_config.progress_unit}, "
+                                                     f"judge passed {means['passed']:.0%}")
+            record(ledger, spec, "evaluate" + ("" if task_config is None else f" --task {task_config.name}"),
+                   seed_list[0], seed_list[-1], len(seed_list),
                    f"collisions {round(means['collision'] * len(seed_list))}/{len(seed_list)}, distance "
-                   f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}")
+                   f"{means['distance']:.0f} m, normalised return {means['normalised_return']:.1f}" + judged)
         atomic_write_many(files)  # all four or none (a full disk), never a mix of this evaluation's and an older one's
     return summary, out
 
