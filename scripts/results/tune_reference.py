@@ -147,6 +147,31 @@ def feasible(table: pd.DataFrame) -> pd.Series:
     return (table["collisions"] == 0) & (table[families] >= untuned).all(axis=1)
 
 
+def search(candidates: dict[int, dict], stage, feasible_of, finalists: int, out: Path,
+           untuned_may_win: bool) -> tuple[pd.DataFrame, int]:
+    """The two stages: ``stage(candidates, 1)`` on every candidate, ``stage(finalists, 2)`` on the untuned reference
+    and the ``finalists`` fastest feasible ones; OUT/search.csv holds both. Returns stage 2's table (with its
+    ``winner`` column) and the winner: the fastest feasible of stage 2 (the untuned reference among them only with
+    ``untuned_may_win``; it is the winner where none other is feasible)."""
+    quick = stage(candidates, 1)
+    quick["feasible"] = feasible_of(quick)
+    ranked = quick[quick["feasible"] & (quick["candidate"] != 0)].sort_values("progress_m", ascending=False)
+    chosen = [0] + list(ranked["candidate"].head(finalists))
+    full = stage({i: candidates[i] for i in chosen}, 2)
+    full["feasible"] = feasible_of(full)
+    params = pd.DataFrame([{"candidate": i, **p} for i, p in candidates.items()])
+    table = params.merge(quick.add_prefix("quick_").rename(columns={"quick_candidate": "candidate"}), on="candidate")
+    table = table.merge(full.add_prefix("full_").rename(columns={"full_candidate": "candidate"}), on="candidate",
+                        how="left")
+    atomic_write_text(out / "search.csv", table.to_csv(index=False))
+    winners = full[full["feasible"] & (untuned_may_win | (full["candidate"] != 0))]
+    winners = winners.sort_values("progress_m", ascending=False)
+    winner = int(winners["candidate"].iloc[0]) if len(winners) else 0
+    shown = full.copy()
+    shown.insert(1, "winner", shown["candidate"] == winner)
+    return shown, winner
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--candidates", type=int, default=40)
@@ -168,21 +193,9 @@ def main() -> None:
     if args.task:
         tune_on_task(args, candidates, out)
         return
-    quick = run_stage(candidates, args.quick_episodes, args.quick_samples, args.workers, "stage 1")
-    quick["feasible"] = feasible(quick)
-    ranked = quick[quick["feasible"] & (quick["candidate"] != 0)].sort_values("progress_m", ascending=False)
-    finalists = [0] + list(ranked["candidate"].head(args.finalists))
-    full = run_stage({i: candidates[i] for i in finalists}, args.episodes, args.samples, args.workers, "stage 2")
-    full["feasible"] = feasible(full)
-    params = pd.DataFrame([{"candidate": i, **p} for i, p in candidates.items()])
-    table = params.merge(quick.add_prefix("quick_").rename(columns={"quick_candidate": "candidate"}), on="candidate")
-    table = table.merge(full.add_prefix("full_").rename(columns={"full_candidate": "candidate"}), on="candidate",
-                        how="left")
-    atomic_write_text(out / "search.csv", table.to_csv(index=False))
-    winners = full[full["feasible"] & (full["candidate"] != 0)].sort_values("progress_m", ascending=False)
-    winner = int(winners["candidate"].iloc[0]) if len(winners) else 0
-    shown = full.copy()
-    shown.insert(1, "winner", shown["candidate"] == winner)
+    shown, winner = search(candidates, lambda chosen, stage: run_stage(
+        chosen, args.quick_episodes if stage == 1 else args.episodes, args.quick_samples if stage == 1 else args.samples,
+        args.workers, f"stage {stage}"), feasible, args.finalists, out, untuned_may_win=False)
     text = (f"# Tuning the reference: {args.candidates} candidates, search seed {args.seed}\n\n"
             f"`python scripts/results/tune_reference.py --candidates {args.candidates} --seed {args.seed} "
             f"--out {args.out}`\n\nStage 2 ({args.episodes} development seeds from 1e9, {args.samples} development "
@@ -209,22 +222,9 @@ def task_feasible(table: pd.DataFrame) -> pd.Series:
 def tune_on_task(args: argparse.Namespace, candidates: dict[int, dict], out: Path) -> None:
     task = load_task(args.task)
     episodes = min(args.episodes, task.seeds.development)
-    quick = run_task_stage(candidates, args.quick_episodes, args.task, args.workers, f"{task.name}: stage 1")
-    quick["feasible"] = task_feasible(quick)
-    ranked = quick[quick["feasible"] & (quick["candidate"] != 0)].sort_values("progress_m", ascending=False)
-    finalists = [0] + list(ranked["candidate"].head(args.finalists))
-    full = run_task_stage({i: candidates[i] for i in finalists}, episodes, args.task, args.workers,
-                          f"{task.name}: stage 2")
-    full["feasible"] = task_feasible(full)
-    params = pd.DataFrame([{"candidate": i, **p} for i, p in candidates.items()])
-    table = params.merge(quick.add_prefix("quick_").rename(columns={"quick_candidate": "candidate"}), on="candidate")
-    table = table.merge(full.add_prefix("full_").rename(columns={"full_candidate": "candidate"}), on="candidate",
-                        how="left")
-    atomic_write_text(out / "search.csv", table.to_csv(index=False))
-    winners = full[full["feasible"]].sort_values("progress_m", ascending=False)
-    winner = int(winners["candidate"].iloc[0]) if len(winners) else 0
-    shown = full.copy()
-    shown.insert(1, "winner", shown["candidate"] == winner)
+    shown, winner = search(candidates, lambda chosen, stage: run_task_stage(
+        chosen, args.quick_episodes if stage == 1 else episodes, args.task, args.workers, f"{task.name}: stage {stage}"),
+        task_feasible, args.finalists, out, untuned_may_win=True)
     command = (f"python scripts/results/tune_reference.py --task {args.task} --candidates {args.candidates} "
                f"--seed {args.seed} --quick-episodes {args.quick_episodes} --finalists {args.finalists} "
                f"--episodes {episodes} --out {args.out}")

@@ -216,3 +216,19 @@ def test_a_confirmatory_look_on_a_task_takes_its_confirmatory_seeds_and_is_recor
     assert list(pd.read_csv(tmp_path / "c" / "episodes.csv")["seed"]) == [1_250_500_000, 1_250_500_001]
     row = pd.read_csv(ledger).iloc[-1]
     assert row["command"] == f"evaluate --task {load_task(task).name}" and "judge passed" in row["result"]
+
+
+def test_on_the_measured_suite_no_blind_or_degenerate_driver_beats_tuned_reference_while_passing():
+    """The negative control of the benchmark's own numbers (docs/results/benchmark/rows.csv, 50 development seeds a
+    task): a blind control or crawl that passed the judge as often as tuned_reference and drove further would
+    mean a task where deciding does not matter, or a judge that lets a driver through for nothing."""
+    from pathlib import Path
+
+    rows = pd.read_csv(Path(__file__).resolve().parents[2] / "docs" / "results" / "benchmark" / "rows.csv")
+    assert set(rows["task"]) == set(task_names())
+    for task, table in rows.groupby("task"):
+        mine = table.set_index("driver")
+        tuned = mine.loc["tuned_reference"]
+        for driver in ("idle_layer", "timer_layer", "crawl"):
+            row = mine.loc[driver]
+            assert row["pass_rate"] < tuned["pass_rate"] or row["progress"] <= tuned["progress"], (task, driver)
