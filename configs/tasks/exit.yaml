@@ -12,3 +12,5 @@ frontier:                   # the route: two or three lane changes to the right,
   repeat_lane_change: true
   route_lane_change_m: 200.0
   route_room_m: 250.0
+# tuned_reference: candidate 0 of 24 (search seed 0) on the 50 development seeds, by python scripts/results/tune_reference.py --task exit --candidates 24 --seed 0 --quick-episodes 10 --finalists 6 --episodes 50 --out docs/results/benchmark/tuning/exit
+tuned_reference: {}

@@ -11,3 +11,5 @@ seeds:
 frontier:                   # the route: off the ending lane well before it ends
   route_lane_change_m: 300.0
   route_room_m: 300.0
+# tuned_reference: candidate 0 of 12 (search seed 0) on the 50 development seeds, by python scripts/results/tune_reference.py --task lane_drop --candidates 12 --seed 0 --quick-episodes 10 --finalists 3 --episodes 50 --out docs/results/benchmark/tuning/lane_drop
+tuned_reference: {}

@@ -11,3 +11,5 @@ frontier:                   # the route: the acceleration lane owes one lane cha
   replan_every_s: 2.0       # a merge's timing matters
   route_lane_change_m: 100.0
   route_room_m: 50.0
+# tuned_reference: candidate 0 of 24 (search seed 0) on the 50 development seeds, by python scripts/results/tune_reference.py --task merge_from_ramp --candidates 24 --seed 0 --quick-episodes 10 --finalists 6 --episodes 50 --out docs/results/benchmark/tuning/merge_from_ramp
+tuned_reference: {}

@@ -11,3 +11,5 @@ episode_s: 100.0
 progress: distance
 seeds:
   confirmatory_first: 1250010000
+# tuned_reference: candidate 0 of 40 (search seed 0) on the 50 development seeds, by python scripts/results/tune_reference.py --task overtaking --candidates 40 --seed 0 --quick-episodes 20 --finalists 8 --episodes 50 --out docs/results/benchmark/tuning/overtaking
+tuned_reference: {}

@@ -30,7 +30,8 @@ def row(task, driver: str, episodes: pd.DataFrame) -> dict:
     low, high = t_interval(progress)
     passed = int(episodes["passed"].sum())
     p_low, p_high = wilson_interval(passed, len(episodes))
-    failed = pd.Series([c for cell in episodes["failed_criteria"].fillna("") for c in cell.split(";") if c])
+    failed = pd.Series([c for cell in episodes["failed_criteria"].astype(object).fillna("") for c in str(cell).split(";")
+                        if c])
     return {"task": task.name, "driver": driver, "progress_unit": task.progress_unit, "episodes": len(episodes),
             "progress": float(progress.mean()), "progress_low": low, "progress_high": high,
             "pass_rate": passed / len(episodes), "pass_low": p_low, "pass_high": p_high,
@@ -57,7 +58,9 @@ def picture(headroom: pd.DataFrame, rows: pd.DataFrame) -> bytes:
                               [100 * (r["progress_high"] - r["progress"]) / scale]],
                         fmt="o^sDvP"[k % 6], label=driver, capsize=2)
         h = headroom.set_index("task").loc[task]
-        ax.axhline(100 * h["frontier"] / scale, color="k", lw=0.8, ls="--", label="frontier estimate")
+        # the estimate against tuned_reference on the seeds the planner drove (the points: every seed of the row)
+        ax.axhline(100 * h["frontier"] / h["tuned_reference"], color="k", lw=0.8, ls="--",
+                   label="frontier estimate (the planner's seeds)")
         ax.set_title(f"{task}: {h['headroom_pct']:+.1f} % [{h['headroom_pct_low']:+.1f}, {h['headroom_pct_high']:+.1f}]",
                      fontsize=8)
         ax.set_xlabel("episodes passing the judge (%)", fontsize=8)
@@ -115,9 +118,9 @@ def main() -> None:
         atomic_write_text(out / "headroom.csv", headroom_table.to_csv(index=False))
         atomic_write_bytes(out / "headroom.png", picture(headroom_table, rows_table))
     shown = rows_table.drop(columns=["failed_criteria"])
-    print(markdown(shown, ".3g"))
+    print(markdown(shown, ".4g"))
     if len(headroom_table):
-        print(markdown(headroom_table, ".3g"))
+        print(markdown(headroom_table, ".4g"))
     print(f"blind controls: {', '.join(BLIND_CONTROLS)}; tables in {out}")
 
 
