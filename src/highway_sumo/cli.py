@@ -245,7 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("evaluate", help="greedy evaluation of a run (or the reference model) on held-out seeds")
     p.add_argument("--policy", required=True, help="a run folder, or a fixed policy: the baselines reference, "
-                   "tuned_reference, competent, lookahead, the degenerate idle, random, brake, crawl, the blind "
+                   "tuned_reference, competent, lookahead, frontier (with --task: the task's own tuned_reference and "
+                   "planner), the degenerate idle, random, brake, crawl, the blind "
                    "controls timer, idle_layer, timer_layer (the last two on the safety layer), or the ring road's "
                    "human and follower_stopper")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
