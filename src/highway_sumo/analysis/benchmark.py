@@ -175,7 +175,10 @@ def benchmark(policy: str | Path, tasks: Sequence[str] | None = None, episodes: 
 
 
 def _cell(value) -> str:
-    return f"{value:.3g}" if isinstance(value, float) else str(value)
+    """Whole metres for a distance, three significant digits otherwise (2124, not 2.12e+03)."""
+    if not isinstance(value, float):
+        return str(value)
+    return f"{value:.0f}" if abs(value) >= 100 else f"{value:.3g}"
 
 
 def leaderboard(table: pd.DataFrame, name: str) -> str:
