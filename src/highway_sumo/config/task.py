@@ -191,7 +191,8 @@ def task_env(task: TaskConfig) -> EnvConfig:
     source = local if local.suffix in (".yaml", ".yml") and local.exists() else config_path(env, "env")
     try:
         base = load_config(source)
-        return make_config(base.model_dump(mode="json"), **{**task.env_overrides, "simulation.episode_s": task.episode_s})
+        overrides = {**task.env_overrides, "simulation.episode_s": task.episode_s}
+        return make_config(base.model_dump(mode="json"), **overrides)
     except ConfigError as err:
         raise ConfigError(f"task {task.name} ({path}): {err}") from None
 

@@ -62,7 +62,8 @@ def violations(judge: JudgeConfig, summary: dict, measured: dict, baseline: dict
         found.append(Violation("stranding", "progress", "stranded at a lane's end off its route"))
     checks = [("min_ttc_s", "safety", "min_ttc_s", "<", "time to collision {:.2f} s below {:g} s"),
               ("min_gap_m", "safety", "min_gap_m", "<", "gap {:.2f} m below {:g} m"),
-              ("max_forced_braking_mps2", "safety", "forced_braking_mps2", ">", "forced braking {:.2f} m/s2 above {:g}"),
+              ("max_forced_braking_mps2", "safety", "forced_braking_mps2", ">",
+               "forced braking {:.2f} m/s2 above {:g}"),
               ("max_rear_braking_mps2", "safety", "rear_braking_mps2", ">",
                "braking asked of the car behind {:.2f} m/s2 above {:g}"),
               ("min_rear_ttc_s", "safety", "min_rear_ttc_s", "<", "rear time to collision {:.2f} s below {:g} s"),
