@@ -144,7 +144,8 @@ def _cmd_benchmark(args: argparse.Namespace) -> None:
         raise ArgumentError("policy", None, "benchmark a driver (a run folder, a fixed policy or an SB3 model), or "
                             "--list the tasks")
     out = benchmark(args.policy, tasks=args.tasks, episodes=args.episodes, seeds=args.seeds, workers=args.workers,
-                    out_dir=args.out, baselines_dir=args.baselines, progress=not args.no_progress)
+                    out_dir=args.out, baselines_dir=args.baselines, progress=not args.no_progress,
+                    ray_address=args.ray)
     print((out / "leaderboard.md").read_text())
     print(f"benchmark in {out / 'benchmark.csv'}, {out / 'leaderboard.md'} and {out / 'benchmark.png'}")
 
@@ -315,6 +316,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: runs/benchmark_NAME)")
     p.add_argument("--baselines", default="runs/benchmark_baselines", help="where the baselines' episodes are kept, "
                    "keyed by each task's contents, the seeds and the code (default: %(default)s)")
+    p.add_argument("--ray", default=None, metavar="ADDRESS", help="every task at once, each chunk of episodes a Ray "
+                   "task on the cluster at ADDRESS ('auto', or 'local' to start one of --workers CPUs here); the same "
+                   "tables")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_benchmark)
 

@@ -157,21 +157,27 @@ def test_the_frontier_estimate_is_the_best_judged_progress_of_each_seed():
     assert row["headroom"] == pytest.approx(0.0) and row["flat"]
 
 
-def test_benchmark_lists_the_tasks_and_writes_a_row_a_task_the_same_with_two_workers(short_task, tmp_path, capsys):
+def test_benchmark_lists_the_tasks_and_writes_a_row_a_task_the_same_with_two_workers_or_on_ray(short_task, tmp_path,
+                                                                                                 capsys):
+    ray = pytest.importorskip("ray")
     assert main(["benchmark", "--list"]) == 0
     listed = capsys.readouterr().out.splitlines()
     assert len(listed) >= 5 and listed[0].split()[0] in task_names()
-    task = short_task(episode_s=8.0)
+    tasks = [short_task(episode_s=8.0), short_task(episode_s=5.0)]  # two at once on Ray
     tables = []
-    for workers in (1, 2):
-        out = tmp_path / f"bench{workers}"
-        assert main(["benchmark", "--policy", "idle_layer", "--tasks", task, "--episodes", "2", "--workers",
-                     str(workers), "--out", str(out), "--baselines", str(tmp_path / f"baselines{workers}"),
-                     "--no-progress"]) == 0
+    for run in (["--workers", "1"], ["--workers", "2"], ["--workers", "2", "--ray", "local"]):
+        out = tmp_path / f"bench{len(tables)}"
+        try:
+            assert main(["benchmark", "--policy", "idle_layer", "--tasks", *tasks, "--episodes", "2", *run,
+                         "--out", str(out), "--baselines", str(tmp_path / f"baselines{len(tables)}"),
+                         "--no-progress"]) == 0
+        finally:
+            ray.shutdown()  # the local cluster of --ray local (none otherwise)
         tables.append(pd.read_csv(out / "benchmark.csv"))
         assert (out / "leaderboard.md").exists() and (out / "benchmark.png").stat().st_size > 1000
     pd.testing.assert_frame_equal(tables[0], tables[1])
-    assert list(tables[0]["task"]) == [load_task(task).name]
+    pd.testing.assert_frame_equal(tables[0], tables[2])
+    assert list(tables[0]["task"]) == [load_task(t).name for t in tasks]
     assert {"progress", "pass_rate", "collisions", "vs_tuned", "vs_frontier", "share_of_headroom"} <= set(tables[0])
 
 

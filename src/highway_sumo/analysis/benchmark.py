@@ -12,6 +12,9 @@ seeds.
 The baselines' episodes are kept in ``baselines_dir/TASK/KEY/``, KEY a digest of what makes them: the task's
 contents (and its env config), the seeds and the code version; a later benchmark of the same seeds reuses them.
 
+With ``ray_address`` every task runs at once in a thread of this process and every chunk of its episodes is a
+Ray task (rollout/pool.py), so a cluster takes the whole suite: tasks x drivers x seeds.
+
 Writes into ``out_dir``: ``benchmark.csv`` (one row per task), ``leaderboard.md``, ``benchmark.png`` and each
 task's evaluation tables under ``TASK/``.
 """
@@ -21,6 +24,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Sequence
 
@@ -33,7 +37,7 @@ from highway_sumo.evaluation.policy import PolicySpec, load_policy
 from highway_sumo.evaluation.scorecard import code_version
 from highway_sumo.evaluation.statistics import t_interval
 from highway_sumo.files import atomic_write_bytes, atomic_write_text, exclusive_folder
-from highway_sumo.rollout.pool import check_workers
+from highway_sumo.rollout.pool import cancel_ray_chunks, check_workers, on_ray
 
 BLIND_CONTROLS = ("idle_layer", "timer_layer", "crawl")  # decide nothing from what they see
 BASELINES = ("reference", "tuned_reference", "frontier")  # every benchmark row is paired with these
@@ -141,10 +145,13 @@ def task_seeds(task: TaskConfig, episodes: int | None, seeds: Sequence[int] | No
 
 def benchmark(policy: str | Path, tasks: Sequence[str] | None = None, episodes: int | None = None,
               seeds: Sequence[int] | None = None, workers: int = 1, out_dir: str | Path | None = None,
-              baselines_dir: str | Path = "runs/benchmark_baselines", progress: bool = False) -> Path:
+              baselines_dir: str | Path = "runs/benchmark_baselines", progress: bool = False,
+              ray_address: str | None = None) -> Path:
     """``policy`` on every task of ``tasks`` (default all), ``episodes`` development seeds of each (default
     the task's count) or the ``seeds`` given, against the task's baselines (computed once into
-    ``baselines_dir`` and reused). Returns the output folder."""
+    ``baselines_dir`` and reused). With ``ray_address`` (``local`` starts a cluster of ``workers`` CPUs here)
+    the tasks run at once and every chunk of episodes is a Ray task; the tables are the same. Returns the
+    output folder."""
     check_workers(workers)
     if episodes is not None and episodes < 1:
         raise ArgumentError("episodes", episodes, "at least one episode a task")
@@ -155,18 +162,27 @@ def benchmark(policy: str | Path, tasks: Sequence[str] | None = None, episodes: 
     resolved = resolve_tasks(tasks)
     seed_lists = {task.name: task_seeds(task, episodes, seeds) for _, task in resolved}  # too many: said now
     out = Path(out_dir) if out_dir else Path("runs") / f"benchmark_{Path(str(policy)).name}"
-    rows = []
+
+    def task_row(task_file: str, task: TaskConfig) -> dict:
+        seed_list = seed_lists[task.name]
+        folder = baselines_folder(Path(baselines_dir), task, seed_list)
+        reference = driver_episodes("reference", task_file, seed_list, folder / "reference", workers, progress)
+        baselines = {"reference": reference,
+                     **{name: driver_episodes(name, task_file, seed_list, folder / name, workers, progress,
+                                              reference) for name in BASELINES if name != "reference"}}
+        own = (baselines[str(policy)] if str(policy) in BASELINES else
+               driver_episodes(policy, task_file, seed_list, out / task.name, workers, progress, reference))
+        return benchmark_row(task, loaded.name, own, baselines)
+
     with exclusive_folder(out, "benchmarking"):
-        for task_file, task in resolved:
-            seed_list = seed_lists[task.name]
-            folder = baselines_folder(Path(baselines_dir), task, seed_list)
-            reference = driver_episodes("reference", task_file, seed_list, folder / "reference", workers, progress)
-            baselines = {"reference": reference,
-                         **{name: driver_episodes(name, task_file, seed_list, folder / name, workers, progress,
-                                                  reference) for name in BASELINES if name != "reference"}}
-            own = (baselines[str(policy)] if str(policy) in BASELINES else
-                   driver_episodes(policy, task_file, seed_list, out / task.name, workers, progress, reference))
-            rows.append(benchmark_row(task, loaded.name, own, baselines))
+        if ray_address is None:
+            rows = [task_row(*t) for t in resolved]
+        else:  # every task at once, each episode chunk a Ray task: a cluster takes the whole suite
+            with on_ray(ray_address, workers), ThreadPoolExecutor(len(resolved)) as threads:
+                try:
+                    rows = list(threads.map(lambda t: task_row(*t), resolved))
+                finally:  # an error or an interrupt: the other tasks' threads stop and the cluster drops their chunks
+                    cancel_ray_chunks()
         table = pd.DataFrame(rows)
         atomic_write_text(out / "benchmark.csv", table.to_csv(index=False))
         atomic_write_text(out / "leaderboard.md", leaderboard(table, loaded.name))

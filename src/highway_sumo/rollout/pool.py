@@ -12,6 +12,9 @@ take them from the front, each chunk claimed once. A helper costs seconds to sta
 worker imports torch), so on work shorter than that this process has done it all before any helper is
 up: ``--workers`` is never much slower than one process. At an error or an interrupt the helpers are
 killed at once: none goes on playing episodes and writing files after its parent stopped.
+
+Inside :func:`on_ray` the chunks run as Ray tasks on a cluster instead (``benchmark --ray``), cut for the
+cluster's CPUs, none in this process; the results are put back in order alike, so the tables are the same.
 """
 
 from __future__ import annotations
@@ -19,8 +22,10 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import threading
+from contextlib import contextmanager
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, as_completed, wait
-from typing import Callable, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 from tqdm import tqdm
 
@@ -115,6 +120,10 @@ def map_chunked(task: Callable, items: Sequence, workers: int, bar: tqdm, *fixed
     item of its chunk, in this process and up to ``workers - 1`` helper processes: every item's result, in
     order."""
     items = list(items)
+    if _ray is not None:
+        chunks = chunked(items, _ray_cpus)
+        return [result for part in _on_cluster(task, [(*fixed, c) for c in chunks], bar, [len(c) for c in chunks])
+                for result in part]
     workers = capped_workers(workers, len(chunked(items, check_workers(workers))))
     chunks = chunked(items, workers)
     arguments = [(*fixed, chunk) for chunk in chunks]
@@ -191,4 +200,75 @@ def in_order(task: Callable, arguments: list[tuple], workers: int, bar: tqdm, si
         kill(pool)  # a worker's error or a Ctrl-C: no waiting for the tasks still running
         raise
     pool.shutdown()
+    return results
+
+
+# ------------------------------------------------------------------ chunks as Ray tasks
+_ray: Any = None  # the ray module while the chunks run on a cluster (inside on_ray); None: here
+_ray_cpus = 1
+_ray_remotes: dict[Callable, Any] = {}
+_ray_stop = threading.Event()  # set by cancel_ray_chunks: every thread waiting on chunks cancels them and stops
+
+
+def connect_ray(address: str, cpus: int):
+    """The ray module, connected to the cluster at ``address`` (``auto``, an address, or ``local`` to start one
+    of ``cpus`` CPUs in this machine, which ends with this process)."""
+    try:
+        import ray
+    except ImportError:
+        raise ArgumentError("ray", address, "Ray is not installed: pip install 'highway-sumo[ray]'") from None
+    if not ray.is_initialized():
+        if address == "local":
+            ray.init(num_cpus=cpus, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+    return ray
+
+
+@contextmanager
+def on_ray(address: str, cpus: int) -> Iterator[None]:
+    """Inside: every chunk of :func:`map_chunked` (episodes, samples, baselines) is a Ray task on the cluster at
+    ``address`` (:func:`connect_ray`), from any thread of this process."""
+    global _ray, _ray_cpus
+    ray = connect_ray(address, cpus)
+    _ray, _ray_cpus = ray, max(1, int(ray.cluster_resources().get("CPU", 1)))
+    _ray_stop.clear()
+    _ray_remotes.clear()  # a remote function belongs to its session
+    try:
+        yield
+    finally:
+        _ray_stop.set()
+        _ray = None
+
+
+def cancel_ray_chunks() -> None:
+    """Inside :func:`on_ray`: every thread's chunks are cancelled on the cluster, and a thread that asks for more
+    gets an error (its caller stopped)."""
+    _ray_stop.set()
+
+
+def on_cluster() -> bool:
+    """Whether the chunks run on a Ray cluster now (none may run in this process then)."""
+    return _ray is not None
+
+
+def _on_cluster(task: Callable, arguments: list[tuple], bar: tqdm, sizes: Sequence[int]) -> list:
+    ray = _ray
+    if _ray_stop.is_set():
+        raise RuntimeError("the Ray chunks were cancelled: the benchmark stopped")
+    remote = _ray_remotes.setdefault(task, ray.remote(num_cpus=1)(task))
+    pending = {remote.remote(*a): k for k, a in enumerate(arguments)}
+    results: list = [None] * len(arguments)
+    try:
+        while pending:
+            if _ray_stop.is_set():
+                raise RuntimeError("the Ray chunks were cancelled: the benchmark stopped")
+            done, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
+            for ref in done:
+                k = pending.pop(ref)
+                results[k] = ray.get(ref)
+                bar.update(sizes[k])
+    finally:
+        for ref in pending:  # an error or an interrupt: the cluster plays none of the rest
+            ray.cancel(ref, force=True)
     return results

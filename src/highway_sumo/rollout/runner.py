@@ -17,7 +17,7 @@ from tqdm import tqdm
 from highway_sumo.config import EnvConfig, make_config
 from highway_sumo.env.scenarios import ConcreteScenario
 from highway_sumo.rollout.episode import Policy, drive
-from highway_sumo.rollout.pool import check_workers, map_chunked
+from highway_sumo.rollout.pool import check_workers, map_chunked, on_cluster
 from highway_sumo.rollout.samples import competent_baseline, play_sample
 
 MakePolicy = Callable[[], Policy]
@@ -38,7 +38,7 @@ def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, se
     """Every episode of ``seeds``, in order: each one's summary and the infos of its steps (with
     ``measure_safety``, the last one's ``safety`` record: what a benchmark task's judge reads)."""
     seeds = list(seeds)
-    if check_workers(workers) == 1 and act is not None:
+    if check_workers(workers) == 1 and act is not None and not on_cluster():
         out = []
         for played in drive(env_config, act, seeds, fcd, overrides, measure_safety=measure_safety):
             out.append(played)
@@ -84,7 +84,7 @@ def samples(make_policy: MakePolicy, concretes: Sequence[ConcreteScenario], base
     scenario, None for a fixed policy), its row in order; a failed sample's FCD is kept in ``fcd_folder``."""
     pairs = list(zip(concretes, baselines))
     folder = None if fcd_folder is None else str(fcd_folder)
-    if check_workers(workers) == 1 and act is not None:
+    if check_workers(workers) == 1 and act is not None and not on_cluster():
         rows = []
         for pair in pairs:
             rows += _play(act, base, overrides, [pair], folder)

@@ -35,6 +35,7 @@ from highway_sumo.config import (
 )
 from highway_sumo.evaluation.evaluate import TEST_SETS
 from highway_sumo.files import atomic_write_text
+from highway_sumo.rollout.pool import connect_ray
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
 
@@ -117,14 +118,7 @@ class RayRunner:
     """The same jobs as Ray tasks, on the cluster at ``address`` (``auto``, or ``local`` to start one)."""
 
     def __init__(self, address: str, jobs: int):
-        import ray
-
-        self.ray = ray
-        if not ray.is_initialized():
-            if address == "local":
-                ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
-            else:
-                ray.init(address=address, log_to_driver=False)
+        self.ray = connect_ray(address, jobs)
         self._remote: dict[Callable, Any] = {}
 
     def run(self, calls: list[tuple[Callable, tuple]], stage: str) -> list[str]:
