@@ -36,3 +36,39 @@ def test_the_simulation_strategies_do_not_import_the_simulation():
             if isinstance(node, ast.ImportFrom) and node.module == "highway_sumo.sim.simulation":
                 importers.append(path.name)
     assert importers == []
+
+
+def _imports() -> dict[str, set[str]]:
+    """Each module of the package -> the package's modules it imports, at its top or inside a function."""
+    modules = {}
+    for path in PACKAGE.rglob("*.py"):
+        rel = path.relative_to(PACKAGE.parent).with_suffix("")
+        modules[".".join(rel.parts[:-1] if rel.name == "__init__" else rel.parts)] = path
+    graph = {}
+    for name, path in modules.items():
+        targets = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("highway_sumo"):
+                targets |= {f"{node.module}.{a.name}" if f"{node.module}.{a.name}" in modules else node.module
+                            for a in node.names}
+            elif isinstance(node, ast.Import):
+                targets |= {a.name for a in node.names}
+        graph[name] = {t for t in targets if t in modules and t != name}
+    return graph
+
+
+def test_no_module_imports_itself_through_others():
+    """No import circle, at any depth (a circle in one layer passes the test above)."""
+    graph = _imports()
+    circles = []
+    for start in graph:  # a depth-first walk from each module, looking for a way back to it
+        seen, todo = set(), list(graph[start])
+        while todo:
+            module = todo.pop()
+            if module == start:
+                circles.append(start)
+                break
+            if module not in seen:
+                seen.add(module)
+                todo += graph[module]
+    assert circles == [], f"modules in an import circle: {circles}"

@@ -409,7 +409,7 @@ def _train_locked(run: RunFolder, agent_config: AgentConfig, env_config: EnvConf
 
 
 def check_controlled_vehicles(agent_config: AgentConfig, env_config: EnvConfig) -> None:
-    """``training.controlled_vehicles`` > 1 drives the ring's cars in one process (agents/agent_batch_env.py)."""
+    """``training.controlled_vehicles`` > 1 drives the ring's cars in one process (agents/torchrl_env.py)."""
     tr = agent_config.training
     if tr.controlled_vehicles == 1:
         return

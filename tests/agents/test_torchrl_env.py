@@ -1,11 +1,14 @@
-"""The ring's agents as one torchrl env of batch [K] (agents/agent_batch_env.py), in real SUMO."""
+"""The torchrl adapter (agents/torchrl_env.py), in real SUMO: one env's steps and the ring's agents as one env of
+batch [K] carry the same info keys, and both take their episode seeds from one stream."""
 
 import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from highway_sumo.agents.agent_batch_env import AgentBatchEnv
-from highway_sumo.agents.torchrl_env import INFO_KEYS
+from tensordict import TensorDict
+
+from highway_sumo.agents.dqn import ACTION_MASK_KEY
+from highway_sumo.agents.torchrl_env import INFO_KEYS, AgentBatchEnv, InfoReader, SeededEpisodes, info_tensors
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.parallel_env import RingParallelEnv
 
@@ -65,3 +68,15 @@ def test_one_agent_that_collides_ends_the_episode_of_all(make_batch):
     assert td["collision"].tolist() == [False, True, False]
     with pytest.raises(RuntimeError, match="reset together"):
         env.reset(td.set("_reset", torch.tensor([[True], [False], [False]])))
+
+
+def test_one_env_and_a_batch_of_agents_carry_the_same_info_tensors(make_env):
+    env = SeededEpisodes(make_env(**{"simulation.episode_s": 3.0, "traffic.vehicles": 4}), first_seed=11, stride=3)
+    infos = [env.reset()[1] for _ in range(2)]
+    assert [info["seed"] for info in infos] == [11, 14]  # the stream's seeds, whatever reset is given
+    single = InfoReader()(infos[0], TensorDict({}, batch_size=[]))
+    batch = info_tensors(infos)
+    assert set(single.keys()) == set(batch) == {*INFO_KEYS, ACTION_MASK_KEY}
+    for key, value in batch.items():
+        assert value.shape[0] == 2 and value.dtype == single[key].dtype
+        assert torch.equal(single[key], value[0])
