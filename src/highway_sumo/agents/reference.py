@@ -22,15 +22,11 @@ On the ring road, ``human`` lets the ring's human model (IDM with its noise) dri
 
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
 
 from highway_sumo.config import PACKAGED_CONFIGS, load_yaml
-from highway_sumo.env.actions import MetaAction
+from highway_sumo.env.actions import MetaAction, Policy
 from highway_sumo.errors import ConfigError
-
-Policy = Callable[[np.ndarray, dict], int]
 
 REFERENCE_OVERRIDES = {"ego.driver": "reference"}
 COMPETENT_OVERRIDES = {"ego.driver": "competent"}  # also the judge's baseline of every sample (rollout/samples.py)

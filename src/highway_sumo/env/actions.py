@@ -1,4 +1,5 @@
-"""The five meta-actions and the upper level that turns one into a target lane and speed.
+"""The five meta-actions, the type of a policy that chooses them, and the upper level that turns one into a
+target lane and speed.
 
 Lanes are road lanes (sim/road/frame.py), counted as SUMO counts them: 0 is the rightmost, so
 LANE_LEFT raises the index. FASTER and
@@ -11,6 +12,7 @@ road or during a lane change, FASTER at the top of the grid, SLOWER at its botto
 from __future__ import annotations
 
 from enum import IntEnum
+from typing import Callable
 
 import numpy as np
 
@@ -24,6 +26,10 @@ class MetaAction(IntEnum):
 
 
 N_ACTIONS = len(MetaAction)
+
+# Every driver, rule-based, planned or learned: (observation, info) -> a meta-action's index. The rollout layer
+# drives any of them; evaluation/policy.py loads one by name or from a run folder.
+Policy = Callable[[np.ndarray, dict], int]
 
 
 def nearest_speed_index(grid: tuple[float, ...], speed: float) -> int:

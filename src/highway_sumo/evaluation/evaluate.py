@@ -23,7 +23,8 @@ from typing import Sequence
 import pandas as pd
 from tqdm import tqdm
 
-from highway_sumo.agents.reference import Policy, check_fits
+from highway_sumo.agents.reference import check_fits
+from highway_sumo.env.actions import Policy
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config, with_agent_view,
 )

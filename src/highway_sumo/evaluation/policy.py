@@ -14,7 +14,8 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
-from highway_sumo.agents.reference import FIXED_POLICIES, Policy, fixed_policy
+from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
+from highway_sumo.env.actions import Policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ArgumentError
 from highway_sumo.training.run_files import RunFolder, RunFolderError

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from highway_sumo.agents.reference import Policy
+from highway_sumo.env.actions import Policy
 from highway_sumo.config import EnvConfig
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.metrics import summarise_episode

@@ -15,8 +15,9 @@ from typing import Callable, Sequence
 from tqdm import tqdm
 
 from highway_sumo.config import EnvConfig, make_config
+from highway_sumo.env.actions import Policy
 from highway_sumo.env.scenarios import ConcreteScenario
-from highway_sumo.rollout.episode import Policy, drive
+from highway_sumo.rollout.episode import drive
 from highway_sumo.rollout.pool import check_workers, map_chunked, on_cluster
 from highway_sumo.rollout.samples import competent_baseline, play_sample
 

@@ -18,9 +18,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from highway_sumo.agents.reference import COMPETENT_OVERRIDES
 from highway_sumo.config import EnvConfig
+from highway_sumo.env.actions import Policy
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.scenarios import ConcreteScenario, Criteria, scenario_config
-from highway_sumo.rollout.episode import Policy, run_episode
+from highway_sumo.rollout.episode import run_episode
 from highway_sumo.rollout.following_distance import short_gap_share
 # What the baseline row contributes to a judged row, under these names.
 BASELINE_COLUMNS = {"distance": "competent_distance", "rear_braking_mps2": "competent_rear_braking_mps2",

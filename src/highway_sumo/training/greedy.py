@@ -14,8 +14,7 @@ import numpy as np
 import torch
 
 from highway_sumo.agents.qnets import build_qnet
-from highway_sumo.agents.reference import Policy
-from highway_sumo.env.actions import N_ACTIONS
+from highway_sumo.env.actions import N_ACTIONS, Policy
 from highway_sumo.env.observation import Observer
 from highway_sumo.errors import ConfigError
 from highway_sumo.training.run_files import RunFolder, RunFolderError

@@ -37,7 +37,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ensemble_actor_state
-from highway_sumo.agents.reference import Policy
+from highway_sumo.env.actions import Policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo import interrupts
