@@ -220,3 +220,32 @@ def test_tuning_on_a_task_writes_its_winner_into_the_task_file(tmp_path):
     written = yaml.safe_load(task.read_text())
     assert isinstance(written["tuned_reference"], dict) and written["description"].startswith("a short")
     assert "# tuned_reference: candidate" in task.read_text() and (tmp_path / "tuning" / "search.csv").exists()
+
+
+def test_learned_rows_pair_a_run_with_the_committed_baselines_of_its_task(tmp_path, agent_yaml):
+    import pandas as pd
+
+    from highway_sumo.cli import main
+
+    task = tmp_path / "tiny.yaml"
+    task.write_text(TINY_TASK)
+    baselines = tmp_path / "rows"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "benchmark_rows.py"), "--out", str(baselines),
+                           "--tasks", str(task), "--episodes", "2", "--runs", str(tmp_path / "runs"),
+                           "--drivers", "reference", "tuned_reference", "frontier"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    run = tmp_path / "run"
+    assert main(["train", "--config", str(agent_yaml()), "--task", str(task), "--out", str(run), "--no-progress"]) == 0
+    command = [sys.executable, str(SCRIPTS / "results" / "learned_rows.py"), "--task", str(task), "--method",
+               f"smoke={run}", "--out", str(tmp_path / "learned"), "--baselines", str(baselines / "episodes"),
+               "--runs", str(tmp_path / "learned_runs"), "--workers", "1"]
+    for _ in range(2):  # a second look replaces the run's row
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+    table = pd.read_csv(tmp_path / "learned" / "development.csv")
+    assert len(table) == 1 and table.loc[0, "method"] == "smoke" and table.loc[0, "episodes"] == 2
+    assert {"paired_vs_tuned_low", "paired_vs_tuned_high", "judge_pass_rate", "share_of_headroom"} <= set(table)
+    tuned = pd.read_csv(baselines / "episodes" / "tiny" / "tuned_reference.csv")
+    own = pd.read_csv(tmp_path / "learned" / "episodes" / "tiny" / f"smoke_seed{table.loc[0, 'training_seed']}.csv")
+    assert table.loc[0, "paired_vs_tuned"] == pytest.approx((own["progress"] - tuned["progress"]).mean())
