@@ -249,7 +249,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "tuned_reference, competent, lookahead, frontier (with --task: the task's own tuned_reference and "
                    "planner), the degenerate idle, random, brake, crawl, the blind "
                    "controls timer, idle_layer, timer_layer (the last two on the safety layer), or the ring road's "
-                   "human and follower_stopper")
+                   "human and follower_stopper; or a Stable-Baselines3 model's .zip (MaskablePPO, QRDQN, DQN, "
+                   "PPO, ...)")
     p.add_argument("--episodes", type=int, default=None, help="default: evaluation.episodes of the run (50)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit test seeds (>= 1e9)")
@@ -283,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "and samples. The baselines are computed once and kept in --baselines for the next scorecard "
                        "of the same seeds, families and code (at the defaults that first run takes tens of minutes, "
                        "mostly the look-ahead planner; --episodes 2 --samples 1 about two).")
-    p.add_argument("--policy", required=True, help="a run folder, or a fixed policy (see evaluate)")
+    p.add_argument("--policy", required=True, help="a run folder, a fixed policy or an SB3 model's .zip (see evaluate)")
     p.add_argument("--episodes", type=int, default=50, help="random-traffic episodes, the development test seeds "
                    "from 1e9 (default: %(default)s)")
     p.add_argument("--samples", type=int, default=20, help="development samples of every family (default: %(default)s)")
@@ -305,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "privileged and slow: at the defaults the first benchmark computes the baselines for tens of "
                        "minutes and keeps them in --baselines; --episodes 3 takes a few).")
     p.add_argument("--list", action="store_true", help="list the tasks and stop")
-    p.add_argument("--policy", default=None, help="a run folder, or a fixed policy (see evaluate)")
+    p.add_argument("--policy", default=None, help="a run folder, a fixed policy or an SB3 model's .zip (see evaluate)")
     p.add_argument("--tasks", nargs="+", default=None, help="shipped task names or task files (default: every "
                    "shipped task)")
     p.add_argument("--episodes", type=int, default=None, help="the first N development seeds of each task "

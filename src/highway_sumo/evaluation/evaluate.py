@@ -245,7 +245,8 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
 
     table = pd.DataFrame(rows)
     summary = summarise([table], SUMMARY_METRICS + ([] if task is None else ["progress", "passed"]))
-    about = {"policy": name, "network": spec.fixed or str(spec.run / spec.model), "road": env_config.road.network,
+    about = {"policy": name, "network": spec.fixed or str(spec.sb3 or spec.run / spec.model),
+             "road": env_config.road.network,
              "task": None if task is None else task.name,
              "episodes": len(seed_list),
              "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,

@@ -24,11 +24,12 @@ COLUMNS = ["date", "policy", "config_hash", "command", "range", "episodes", "res
 
 
 def config_hash(spec: PolicySpec) -> str:
-    """sha256 (first 16 hex digits) of a run's config.yaml and network file; a fixed policy's name."""
+    """sha256 (first 16 hex digits) of a run's config.yaml and network file, or of an SB3 model's zip; a fixed
+    policy's name."""
     if spec.fixed is not None:
         return spec.fixed
     digest = hashlib.sha256()
-    for path in (spec.run / "config.yaml", spec.run / spec.model):
+    for path in (spec.sb3,) if spec.sb3 is not None else (spec.run / "config.yaml", spec.run / spec.model):
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -73,7 +74,7 @@ def record(ledger: str | Path, spec: PolicySpec, command: str, first: int, last:
     path = check(ledger)
     table = pd.read_csv(path) if path.exists() else pd.DataFrame(columns=COLUMNS)
     row = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-           "policy": str(spec.fixed or spec.run), "config_hash": config_hash(spec), "command": command,
+           "policy": str(spec.fixed or spec.run or spec.sb3), "config_hash": config_hash(spec), "command": command,
            "range": f"{first}..{last}", "episodes": episodes, "result": result}
     table = pd.concat([table, pd.DataFrame([row])], ignore_index=True)
     atomic_write_text(path, table.to_csv(index=False))

@@ -1,7 +1,9 @@
-"""What drives the ego in an evaluation, named once: a trained run folder or a named fixed policy.
+"""What drives the ego in an evaluation, named once: a trained run folder, a named fixed policy, or a
+Stable-Baselines3 model.
 
-``PolicySpec.parse`` turns the command line's ``--policy`` into one of the two: the bare names
-``reference``, ``idle`` and ``random`` are the fixed policies of agents/reference.py; anything else
+``PolicySpec.parse`` turns the command line's ``--policy`` into one of the three: the bare names
+``reference``, ``idle`` and ``random`` are the fixed policies of agents/reference.py; a ``.zip`` file is an
+SB3 model (agents/sb3_policy.py: it drives wherever it is put, as a fixed policy does); anything else
 is a run folder (a folder literally called ``reference`` is reached as ``./reference``).
 ``load_policy`` then gives the function that acts, the scenario it drives in by default, and
 where its results go.
@@ -15,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
+from highway_sumo.agents.sb3_policy import check_sb3_model, sb3_policy
 from highway_sumo.env.actions import Policy
 from highway_sumo.config import EnvConfig, EvaluationConfig
 from highway_sumo.errors import ArgumentError
@@ -29,10 +32,11 @@ class PolicySpec:
     run: Path | None = None  # a run folder holding config.yaml and model.pt
     model: str = "model.pt"  # the run's network file (model_last.pt: the last one where model.pt was selected)
     task: str | None = None  # a benchmark task: tuned_reference and frontier drive with that task's own parameters
+    sb3: Path | None = None  # a Stable-Baselines3 model's .zip
 
     def __post_init__(self):
-        if (self.fixed is None) == (self.run is None):
-            raise ValueError("a PolicySpec is either a fixed policy or a run folder")
+        if sum(kind is not None for kind in (self.fixed, self.run, self.sb3)) != 1:
+            raise ValueError("a PolicySpec is one of a fixed policy, a run folder and an SB3 model")
         if self.fixed is not None and self.fixed not in FIXED_POLICIES:
             raise ValueError(f"unknown fixed policy {self.fixed!r}: one of {', '.join(FIXED_POLICIES)}")
 
@@ -46,6 +50,10 @@ class PolicySpec:
             return cls(fixed=policy)
         if isinstance(policy, str) and "/" not in policy and not Path(policy).exists():  # a bare name: a typo?
             raise ArgumentError("policy", policy, unknown_policy(policy))
+        if Path(policy).suffix == ".zip":
+            if model is not None:
+                raise ArgumentError("model", model, "names a network file of a run folder, not of an SB3 model")
+            return cls(sb3=Path(policy))
         return cls(run=Path(policy), model=model or "model.pt")
 
 
@@ -75,6 +83,10 @@ def load_policy(spec: PolicySpec, seed: int = 0, act: bool = True) -> LoadedPoli
         act, overrides = fixed_policy(spec.fixed, seed, spec.task)
         return LoadedPolicy(act, spec.fixed, None, overrides, Path("runs") / spec.fixed / "evaluation",
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
+    if spec.sb3 is not None:
+        check_sb3_model(spec.sb3)  # said now, not by every worker
+        return LoadedPolicy(sb3_policy(spec.sb3) if act else None, spec.sb3.stem, None, {},
+                            spec.sb3.with_name(f"{spec.sb3.stem}_evaluation"), EvaluationConfig().episodes)
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
     if run.state != "finished":  # a kill, an interrupted selection: say which network drives
