@@ -222,19 +222,26 @@ def test_tuning_on_a_task_writes_its_winner_into_the_task_file(tmp_path):
     assert "# tuned_reference: candidate" in task.read_text() and (tmp_path / "tuning" / "search.csv").exists()
 
 
-def test_learned_rows_pair_a_run_with_the_committed_baselines_of_its_task(tmp_path, agent_yaml):
+@pytest.fixture(scope="module")
+def tiny_baselines(tmp_path_factory):
+    """TINY_TASK's file and its baselines' episodes (reference, tuned_reference, frontier) on 2 seeds."""
+    folder = tmp_path_factory.mktemp("tiny_baselines")
+    task = folder / "tiny.yaml"
+    task.write_text(TINY_TASK)
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "benchmark_rows.py"), "--out",
+                           str(folder / "rows"), "--tasks", str(task), "--episodes", "2", "--runs", str(folder / "runs"),
+                           "--drivers", "reference", "tuned_reference", "frontier"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return task, folder / "rows"
+
+
+def test_learned_rows_pair_a_run_with_the_committed_baselines_of_its_task(tmp_path, agent_yaml, tiny_baselines):
     import pandas as pd
 
     from highway_sumo.cli import main
 
-    task = tmp_path / "tiny.yaml"
-    task.write_text(TINY_TASK)
-    baselines = tmp_path / "rows"
-    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "benchmark_rows.py"), "--out", str(baselines),
-                           "--tasks", str(task), "--episodes", "2", "--runs", str(tmp_path / "runs"),
-                           "--drivers", "reference", "tuned_reference", "frontier"],
-                          capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, proc.stderr[-2000:]
+    task, baselines = tiny_baselines
     run = tmp_path / "run"
     assert main(["train", "--config", str(agent_yaml()), "--task", str(task), "--out", str(run), "--no-progress"]) == 0
     command = [sys.executable, str(SCRIPTS / "results" / "learned_rows.py"), "--task", str(task), "--method",
@@ -249,3 +256,25 @@ def test_learned_rows_pair_a_run_with_the_committed_baselines_of_its_task(tmp_pa
     tuned = pd.read_csv(baselines / "episodes" / "tiny" / "tuned_reference.csv")
     own = pd.read_csv(tmp_path / "learned" / "episodes" / "tiny" / f"smoke_seed{table.loc[0, 'training_seed']}.csv")
     assert table.loc[0, "paired_vs_tuned"] == pytest.approx((own["progress"] - tuned["progress"]).mean())
+
+
+def test_an_sb3_method_trains_on_a_task_with_its_agents_observation_and_is_paired(tmp_path, agent_yaml,
+                                                                                  tiny_baselines):
+    import pandas as pd
+
+    pytest.importorskip("sb3_contrib")
+    task, baselines = tiny_baselines
+    agent = agent_yaml(env={"config": None, "overrides": {"observation": {"vehicles": 8}}})  # not the task's 5
+    model = tmp_path / "sb3" / "mppo_seed0.zip"
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "train_sb3.py"), "--task", str(task),
+                           "--algorithm", "MaskablePPO", "--agent", str(agent), "--steps", "32", "--seed", "0",
+                           "--out", str(model)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert model.exists() and model.with_name("mppo_seed0.env.yaml").exists()
+    proc = subprocess.run([sys.executable, str(SCRIPTS / "results" / "learned_rows.py"), "--task", str(task),
+                           "--method", f"maskable_ppo={model}", "--out", str(tmp_path / "learned"), "--baselines",
+                           str(baselines / "episodes"), "--runs", str(tmp_path / "learned_runs"), "--workers", "1"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]  # drove with its 8-car observation on the task
+    row = pd.read_csv(tmp_path / "learned" / "development.csv").iloc[0]
+    assert row["method"] == "maskable_ppo" and row["training_seed"] == 0 and row["episodes"] == 2

@@ -3,17 +3,18 @@
     python scripts/results/learned_rows.py --task merge_from_ramp --method ddqn_best=runs/learned/RUN \
         --out docs/results/learned --workers 2
 
-Each run drives the task's development seeds as ``highway-sumo evaluate --task TASK --policy RUN`` would (into
-``--runs``, reused where whole), judged against the committed reference's episode of each seed, and is paired
-(analysis/benchmark.py's benchmark_row) with the committed episodes of tuned_reference and the frontier estimate in
-``--baselines`` (docs/results/benchmark/episodes/TASK/, made by benchmark_rows.py), so the frontier planner is not
-run again. Writes ``OUT/episodes/TASK/METHOD_seedS.csv`` and the rows of ``OUT/development.csv`` (the columns of
+Each run (a run folder, or a Stable-Baselines3 model of train_sb3.py) drives the task's development seeds as
+``highway-sumo evaluate --task TASK --policy RUN`` would (into ``--runs``, reused where whole), judged against the
+committed reference's episode of each seed, and is paired (analysis/benchmark.py's benchmark_row) with the
+committed episodes of tuned_reference and the frontier estimate in ``--baselines``
+(docs/results/benchmark/episodes/TASK/, made by benchmark_rows.py), so the frontier planner is not run again. Writes ``OUT/episodes/TASK/METHOD_seedS.csv`` and the rows of ``OUT/development.csv`` (the columns of
 methods.csv and the bars' measures; a run's earlier row is replaced).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 from pathlib import Path
 
@@ -30,10 +31,15 @@ KEY = ["task", "method", "training_seed"]
 def learned_row(task, method: str, run: Path, own: pd.DataFrame, baselines: dict[str, pd.DataFrame]) -> dict:
     """The methods.csv columns of one run on one task, with what the pre-registered bars read."""
     row = benchmark_row(task, method, own, baselines)
-    agent = yaml.safe_load((run / "config.yaml").read_text())["agent"]
-    metrics = pd.read_csv(run / "metrics.csv")
+    if run.suffix == ".zip":  # a Stable-Baselines3 model (train_sb3.py): its record beside it
+        record = json.loads(run.with_suffix(".json").read_text())
+        seed, training_episodes, minutes = record["seed"], float("nan"), record["wall_time_s"] / 60
+    else:
+        agent = yaml.safe_load((run / "config.yaml").read_text())["agent"]
+        metrics = pd.read_csv(run / "metrics.csv")
+        seed, training_episodes, minutes = agent["training"]["seed"], len(metrics), metrics["wall_time_s"].iloc[-1] / 60
     tuned = baselines["tuned_reference"]
-    return {"task": task.name, "method": method, "training_seed": agent["training"]["seed"],
+    return {"task": task.name, "method": method, "training_seed": seed,
             "progress": row["progress"], "paired_vs_tuned": row["vs_tuned"],
             "paired_vs_tuned_low": row["vs_tuned_low"], "paired_vs_tuned_high": row["vs_tuned_high"],
             "judge_pass_rate": row["pass_rate"], "collisions": row["collisions"],
@@ -41,7 +47,7 @@ def learned_row(task, method: str, run: Path, own: pd.DataFrame, baselines: dict
             "tuned_reference": row["tuned_reference"], "tuned_reference_pass_rate": row["tuned_reference_pass_rate"],
             "frontier": row["frontier"], "lane_changes_per_min": float(own["lane_changes_per_min"].mean()),
             "tuned_lane_changes_per_min": float(tuned["lane_changes_per_min"].mean()),
-            "training_episodes": len(metrics), "training_minutes": float(metrics["wall_time_s"].iloc[-1]) / 60,
+            "training_episodes": training_episodes, "training_minutes": float(minutes),
             "run": str(run)}
 
 

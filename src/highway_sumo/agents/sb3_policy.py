@@ -3,7 +3,9 @@ meta-action (``deterministic=True``) for each observation, MaskablePPO's given t
 
 The algorithm is found from the model's own policy class (stored in the zip), among the discrete-action ones a
 user trains on this env: MaskablePPO, QRDQN and TRPO (sb3-contrib), DQN, PPO and A2C. The model drives in
-whatever env it is put in (as a fixed policy does); an observation of another shape than it was trained on is
+whatever env it is put in (as a fixed policy does), unless its env config was saved beside it
+(``NAME.env.yaml`` for ``NAME.zip``, :func:`sb3_env_file`): then it drives with that config's observation and
+controller in any scenario, as a trained run does. An observation of another shape than it was trained on is
 refused at the first step, naming both. ``pip install 'highway-sumo[sb3]'``.
 """
 
@@ -20,6 +22,11 @@ from highway_sumo.errors import ConfigError
 
 ALGORITHMS = (("sb3_contrib", "MaskablePPO"), ("sb3_contrib", "QRDQN"), ("sb3_contrib", "TRPO"),
               ("stable_baselines3", "DQN"), ("stable_baselines3", "PPO"), ("stable_baselines3", "A2C"))
+
+
+def sb3_env_file(path: Path) -> Path:
+    """Where the env config a model was trained in is kept, beside it: ``NAME.env.yaml`` for ``NAME.zip``."""
+    return path.with_name(f"{path.stem}.env.yaml")
 
 
 def check_sb3_model(path: Path) -> None:

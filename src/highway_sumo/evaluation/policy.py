@@ -3,7 +3,8 @@ Stable-Baselines3 model.
 
 ``PolicySpec.parse`` turns the command line's ``--policy`` into one of the three: the bare names
 ``reference``, ``idle`` and ``random`` are the fixed policies of agents/reference.py; a ``.zip`` file is an
-SB3 model (agents/sb3_policy.py: it drives wherever it is put, as a fixed policy does); anything else
+SB3 model (agents/sb3_policy.py: it drives wherever it is put, as a fixed policy does, or, saved beside its
+env config, with that config's observation and controller, as a run does); anything else
 is a run folder (a folder literally called ``reference`` is reached as ``./reference``).
 ``load_policy`` then gives the function that acts, the scenario it drives in by default, and
 where its results go.
@@ -17,9 +18,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
-from highway_sumo.agents.sb3_policy import check_sb3_model, sb3_policy
+from highway_sumo.agents.sb3_policy import check_sb3_model, sb3_env_file, sb3_policy
 from highway_sumo.env.actions import Policy
-from highway_sumo.config import EnvConfig, EvaluationConfig
+from highway_sumo.config import EnvConfig, EvaluationConfig, load_config
 from highway_sumo.errors import ArgumentError
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 
@@ -85,7 +86,9 @@ def load_policy(spec: PolicySpec, seed: int = 0, act: bool = True) -> LoadedPoli
                             EvaluationConfig().episodes)  # a run's own: its evaluation.episodes
     if spec.sb3 is not None:
         check_sb3_model(spec.sb3)  # said now, not by every worker
-        return LoadedPolicy(sb3_policy(spec.sb3) if act else None, spec.sb3.stem, None, {},
+        trained_in = sb3_env_file(spec.sb3)  # where it was saved with its env, it drives as a run does
+        return LoadedPolicy(sb3_policy(spec.sb3) if act else None, spec.sb3.stem,
+                            load_config(trained_in) if trained_in.exists() else None, {},
                             spec.sb3.with_name(f"{spec.sb3.stem}_evaluation"), EvaluationConfig().episodes)
     run = RunFolder(spec.run)
     agent_config, env_config = run.read_config()
