@@ -161,7 +161,7 @@ def benchmark(policy: str | Path, tasks: Sequence[str] | None = None, episodes: 
     loaded = load_policy(spec, act=False)  # a bad policy: said now, before any episode
     resolved = resolve_tasks(tasks)
     seed_lists = {task.name: task_seeds(task, episodes, seeds) for _, task in resolved}  # too many: said now
-    out = Path(out_dir) if out_dir else Path("runs") / f"benchmark_{Path(str(policy)).name}"
+    out = Path(out_dir) if out_dir else Path("runs") / f"benchmark_{Path(str(policy)).name.removesuffix('.zip')}"
 
     def task_row(task_file: str, task: TaskConfig) -> dict:
         seed_list = seed_lists[task.name]

@@ -24,11 +24,11 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.agents.reference import check_fits
-from highway_sumo.env.actions import Policy
 from highway_sumo.config import (
     AGENT_VIEW_KEYS, EnvConfig, config_path, config_value, load_config, load_yaml, make_config, with_agent_view,
 )
 from highway_sumo.config.task import TaskConfig, load_task, task_env
+from highway_sumo.env.actions import Policy
 from highway_sumo.env.controlled_share import refuse_controlled_share
 from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ArgumentError, ConfigError

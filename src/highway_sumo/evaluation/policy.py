@@ -19,8 +19,8 @@ from pathlib import Path
 
 from highway_sumo.agents.reference import FIXED_POLICIES, fixed_policy
 from highway_sumo.agents.sb3_policy import check_sb3_model, sb3_env_file, sb3_policy
-from highway_sumo.env.actions import Policy
 from highway_sumo.config import EnvConfig, EvaluationConfig, load_config
+from highway_sumo.env.actions import Policy
 from highway_sumo.errors import ArgumentError
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 

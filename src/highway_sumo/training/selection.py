@@ -37,10 +37,10 @@ import pandas as pd
 from tqdm import tqdm
 
 from highway_sumo.agents.dqn import ensemble_actor_state
-from highway_sumo.env.actions import Policy
 from highway_sumo.agents.torchrl_env import env_spaces
 from highway_sumo.config import AgentConfig, EnvConfig, ValidationConfig
 from highway_sumo import interrupts
+from highway_sumo.env.actions import Policy
 from highway_sumo.env.scenarios import load_scenarios, sample
 from highway_sumo.errors import ArgumentError
 from highway_sumo.files import atomic_write_bytes, atomic_write_text, write_json
