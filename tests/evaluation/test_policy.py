@@ -21,8 +21,11 @@ def test_parse_tells_fixed_policies_from_run_folders(text, fixed, run):
 
 
 def test_a_spec_is_one_thing_or_the_other():
-    with pytest.raises(ValueError, match="either a fixed policy or a run folder"):
+    with pytest.raises(ValueError, match="one of a fixed policy, a run folder and an SB3 model"):
         PolicySpec(fixed="idle", run=Path("x"))
+    with pytest.raises(ValueError, match="one of a fixed policy, a run folder and an SB3 model"):
+        PolicySpec(run=Path("x"), sb3=Path("m.zip"))
+    assert PolicySpec.parse("models/m.zip").sb3 == Path("models/m.zip")
     with pytest.raises(ValueError, match="unknown fixed policy 'greedy'"):
         PolicySpec(fixed="greedy")
 
