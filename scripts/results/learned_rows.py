@@ -79,6 +79,8 @@ def main() -> None:
         same = (table[KEY].astype(str) == pd.Series({k: str(row[k]) for k in KEY})).all(axis=1) if len(table) else []
         table = pd.concat([table[~pd.Series(same, index=table.index, dtype=bool)], pd.DataFrame([row])],
                           ignore_index=True)
+    counts = ["training_seed", "collisions", "stranded", "episodes"]
+    table[counts] = table[counts].astype(int)  # an empty table's first concat makes them floats
     atomic_write_text(table_file, table.to_csv(index=False))
     print(markdown(table.drop(columns=["run"]), ".4g"))
 
