@@ -256,7 +256,9 @@ def _on_cluster(task: Callable, arguments: list[tuple], bar: tqdm, sizes: Sequen
     ray = _ray
     if _ray_stop.is_set():
         raise RuntimeError("the Ray chunks were cancelled: the benchmark stopped")
-    remote = _ray_remotes.setdefault(task, ray.remote(num_cpus=1)(task))
+    if task not in _ray_remotes:
+        _ray_remotes[task] = ray.remote(num_cpus=1)(task)
+    remote = _ray_remotes[task]
     pending = {remote.remote(*a): k for k, a in enumerate(arguments)}
     results: list = [None] * len(arguments)
     try:
