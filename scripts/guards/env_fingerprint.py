@@ -34,6 +34,10 @@ def configurations() -> dict:
         "merge_from_ramp": load_config("merge_from_ramp",
                                        observation={"features": ["presence", "x", "y", "vx", "vy", "lane_end"]}),
         "exit_reference": load_config("exit", ego={"driver": "reference"}),
+        # the ring's own start (its warm-up drives the ego too), shortened; two of its cars controlled
+        "ring": load_config("ring", simulation={"episode_s": 30.0}, traffic={"warmup_s": 20.0}),
+        "ring_controlled": load_config("ring", simulation={"episode_s": 30.0},
+                                       traffic={"warmup_s": 20.0, "controlled_vehicles": 2}),
     }
     out = {name: (config, False) for name, config in cases.items()}
     for scenario in load_scenarios():
