@@ -10,6 +10,7 @@ import highway_sumo
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.errors import ConfigError, SumoError
+from highway_sumo.sim.scene import check_all_inserted
 
 
 def test_gym_make_with_overrides():
@@ -50,7 +51,7 @@ def test_vehicle_missing_after_reset_fails_loudly(make_env):
     env.reset(seed=0)
     env.sim.traci.vehicle.remove("car4")  # as if SUMO had refused to insert it
     with pytest.raises(SumoError, match=r"did not insert 1 of 7 vehicles.*car4"):
-        env.sim._check_all_inserted(env.sim.traffic_plan)
+        check_all_inserted(env.sim)
 
 
 def _rollout(env, seed, actions):

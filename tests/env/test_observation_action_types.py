@@ -9,7 +9,7 @@ from highway_sumo.env.highway_env_actions import AccelerationActions
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
 from highway_sumo.errors import ConfigError
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 
 def table(rows):

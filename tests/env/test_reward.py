@@ -94,7 +94,7 @@ def test_headway_term_shapes_the_reward_but_not_the_reported_one(make_env):
 
 
 def test_follower_time_gap_is_the_nearest_follower_in_the_ego_lane():
-    from highway_sumo.sim.simulation import VehicleTable
+    from highway_sumo.sim.vehicle_table import VehicleTable
     # ego at 100 m in lane 1; followers in lane 1 at 70 m (20 m/s) and 40 m; a car alongside in lane 0.
     table = VehicleTable(ids=["ego", "a", "b", "c"], x=np.array([100.0, 70.0, 40.0, 99.0]),
                          lateral=np.zeros(4), vx=np.array([25.0, 20.0, 30.0, 25.0]), vy=np.zeros(4),
@@ -136,7 +136,7 @@ def test_unsafe_lane_change_cost_is_taken_only_for_an_unsafe_start(make_env):
 
 
 def test_time_to_collision_is_to_the_leader_closed_in_on():
-    from highway_sumo.sim.simulation import VehicleTable
+    from highway_sumo.sim.vehicle_table import VehicleTable
     # ego at 100 m, 25 m/s, lane 1; leader in lane 1 at 140 m, 15 m/s; a slower car in lane 0 nearer.
     table = VehicleTable(ids=["ego", "a", "b"], x=np.array([100.0, 140.0, 110.0]), lateral=np.zeros(3),
                          vx=np.array([25.0, 15.0, 5.0]), vy=np.zeros(3), lane=np.array([1, 1, 0]))
@@ -175,7 +175,7 @@ def test_forced_braking_cost_charges_the_worst_excess_once():
 def test_the_reward_object_keeps_its_episode_state_and_returns_its_parts():
     """Reward.step is all the env asks: the forced-braking term charges only the growth of the episode's
     worst, reset() starts it over, and the parts add up to the reward the agent gets."""
-    from highway_sumo.sim.simulation import VehicleTable
+    from highway_sumo.sim.vehicle_table import VehicleTable
 
     table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
                          vy=np.zeros(1), lane=np.zeros(1, int))
@@ -195,7 +195,7 @@ def test_the_reward_object_keeps_its_episode_state_and_returns_its_parts():
 def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(make_env):
     """Off by default (the paper's reward, no safety measures read); on, it charges the excess of the episode's
     worst rear braking once, and an env measures it at every step, as the judge does."""
-    from highway_sumo.sim.simulation import VehicleTable
+    from highway_sumo.sim.vehicle_table import VehicleTable
 
     assert make_env().unwrapped.sim.safety is None
     table = VehicleTable(ids=["ego"], x=np.array([100.0]), lateral=np.zeros(1), vx=np.array([30.0]),
@@ -218,7 +218,7 @@ def test_the_rear_braking_term_charges_the_growth_of_the_braking_asked_behind(ma
 
 def test_the_traffic_speed_term_pays_for_the_whole_traffic_speed():
     """reward.traffic_speed_weight: the same ego speed earns more on a road whose other cars move."""
-    from highway_sumo.sim.simulation import VehicleTable
+    from highway_sumo.sim.vehicle_table import VehicleTable
 
     config = make_config(reward={"traffic_speed_weight": 2.0})
     reward = Reward(config)

@@ -25,7 +25,7 @@ from highway_sumo.env.actions import MetaAction  # noqa: E402
 from highway_sumo.env.render import FrameRenderer  # noqa: E402
 from highway_sumo.files import atomic_write_with  # noqa: E402
 from highway_sumo.sim.sumo_files import EGO_ID  # noqa: E402
-from highway_sumo.sim.simulation import VehicleTable  # noqa: E402
+from highway_sumo.sim.vehicle_table import VehicleTable  # noqa: E402
 
 EGO_COLOUR = "tab:orange"
 RING_SPEED_SCALE_MPS = 10.0

@@ -27,7 +27,7 @@ from gymnasium import spaces
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.road.frame import StraightRoad, lanes_present
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 
 class OccupancyGridObserver:

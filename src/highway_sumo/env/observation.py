@@ -32,7 +32,7 @@ from gymnasium import spaces
 from highway_sumo.config import EnvConfig
 from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
 from highway_sumo.sim.road.frame import StraightRoad
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 
 LANE_SLOTS = 6  # leader and follower in the left, own and right lanes

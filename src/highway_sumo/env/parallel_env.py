@@ -36,7 +36,7 @@ from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.reward import Reward, needs_rear_braking, needs_safety_measures
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.road.ring import centred
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 from highway_sumo.sim.sumo_files import EGO_ID
 
 

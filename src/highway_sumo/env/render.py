@@ -14,7 +14,7 @@ import numpy as np
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.road.frame import StraightRoad, lanes_present
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 WIDTH_PX, HEIGHT_PX = 600, 150  # highway-env's default screen
 PX_PER_M = 5.0

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.safety import SafetyRecord
-from highway_sumo.sim.simulation import VehicleTable
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 
 @dataclass(frozen=True)

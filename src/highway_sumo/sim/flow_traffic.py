@@ -13,28 +13,26 @@ from __future__ import annotations
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.snapshot import TrafficSnapshot
-from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.traffic import EgoStart
 from highway_sumo.sim.view import SimulationView
 
 
 class FlowTraffic:
-    def __init__(self, config: EnvConfig):
+    source = "flows"
+
+    def __init__(self, config: EnvConfig, mobil: Mobil):
         self.warmup_steps = round(config.traffic.warmup_s / config.simulation.step_s)
 
-    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
-        return [], ego  # SUMO inserts the cars: none is planned
-
-    def warm_up(self, traci) -> None:
-        """Run the traffic alone before the ego enters."""
+    def enter(self, sim: SimulationView, rng: np.random.Generator, ego: EgoStart) -> EgoStart:
+        """SUMO inserts the cars (none is planned); they run alone before the ego enters."""
         for _ in range(self.warmup_steps):
-            traci.simulationStep()
+            sim.traci.simulationStep()
+        return ego
 
-    def added(self, vehicle, car: SpawnedVehicle) -> None:
-        pass
-
-    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
-        pass
+    def entered(self, sim: SimulationView, ego: EgoStart) -> EgoStart:
+        return ego
 
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         return snap  # LC2013 and SUMO's IDM drive them

@@ -16,10 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
+from highway_sumo.config import EnvConfig
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.fcd import read_fcd
+from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
 from highway_sumo.sim.sumo_files import EGO_ID
+from highway_sumo.sim.scene import place_cars
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.view import SimulationView
@@ -73,24 +76,27 @@ class RecordedTraffic:
     """Drives the replayed cars of one episode from its :class:`Recording` (a traffic source of
     sim/traffic_source.py)."""
 
-    def __init__(self, path: str | Path, dt: float, lane_change_duration: float):
-        self.recording = load_recording(str(Path(path).resolve()), dt)
-        self.lane_change_duration = lane_change_duration
+    source = "fcd"
 
-    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+    def __init__(self, config: EnvConfig, mobil: Mobil):
+        sim = config.simulation
+        self.recording = load_recording(str(Path(config.traffic.replay_fcd).resolve()), sim.step_s)
+        self.lane_change_duration = sim.lane_change_duration_s
+
+    def enter(self, sim: SimulationView, rng: np.random.Generator, ego: EgoStart) -> EgoStart:
         """The recorded cars; the ego starts as it did in the recording, where it was recorded."""
+        place_cars(sim, self.recording.vehicles, self._added)
         recorded_ego = self.recording.ego
-        if recorded_ego is not None:
-            ego = EgoStart(recorded_ego.lane, recorded_ego.position, recorded_ego.speed)
-        return self.recording.vehicles, ego
+        return ego if recorded_ego is None else EgoStart(recorded_ego.lane, recorded_ego.position, recorded_ego.speed)
 
-    def added(self, vehicle, car: SpawnedVehicle) -> None:
+    @staticmethod
+    def _added(vehicle, car: SpawnedVehicle) -> None:
         # Told every speed and lane change: never safe by itself.
         vehicle.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
         vehicle.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
 
-    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
-        pass
+    def entered(self, sim: SimulationView, ego: EgoStart) -> EgoStart:
+        return ego
 
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         self.apply(sim.traci, sim.step_index, set(sim.traci.vehicle.getIDList()))

@@ -29,6 +29,8 @@ import numpy as np
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel
 from highway_sumo.sim.idm import Idm
+from highway_sumo.sim.mobil import Mobil
+from highway_sumo.sim.scene import place_cars
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
@@ -43,7 +45,9 @@ def controlled_ids(config: EnvConfig) -> list[str]:
 
 
 class RingTraffic:
-    def __init__(self, config: EnvConfig):
+    source = "ring"
+
+    def __init__(self, config: EnvConfig, mobil: Mobil):
         self.config = config
         self.idm = Idm(config)
         self.length = config.road.length_m
@@ -63,7 +67,8 @@ class RingTraffic:
         self.acc = config.ego.longitudinal_safety == "idm"
         self.top_speed = config.ego.max_speed_mps
 
-    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+    def enter(self, sim: SimulationView, rng: np.random.Generator, ego: EgoStart) -> EgoStart:
+        """The cars evenly spaced round the ring ahead of the ego, each with its drawn speed."""
         t = self.config.traffic
         count = t.vehicles
         spacing = self.length / (count + 1)  # that they fit, the config checked
@@ -81,14 +86,19 @@ class RingTraffic:
         self.noise = np.random.default_rng(int(rng.integers(2**63 - 1)))
         self.ids = [c.id for c in cars] + [EGO_ID]
         self.targets, self.collided = {}, {}  # human until the warm-up is over
-        return cars, ego
+        place_cars(sim, cars, self._added)
+        return ego
 
-    def added(self, vehicle, car: SpawnedVehicle) -> None:
+    @staticmethod
+    def _added(vehicle, car: SpawnedVehicle) -> None:
         vehicle.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
         vehicle.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
 
-    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
-        pass
+    def entered(self, sim: SimulationView, ego: EgoStart) -> EgoStart:
+        """Every car drives as the ring's traffic does until its waves have formed; the ego's episode starts then."""
+        self._warm_up(sim)
+        v = sim.traci.vehicle
+        return EgoStart(ego.lane, sim.road.position(v, EGO_ID), v.getSpeed(EGO_ID))
 
     def accelerations(self, snap: TrafficSnapshot) -> dict[str, float]:
         """Every car's next acceleration by the ring's model, the ego's included, behind the car ahead."""
@@ -135,7 +145,7 @@ class RingTraffic:
                 if vid in self.targets and vid not in self.collided:
                     self.collided[vid] = (partner, c.type)
 
-    def warm_up(self, sim: SimulationView) -> None:
+    def _warm_up(self, sim: SimulationView) -> None:
         """Every car, the ego too, drives by the ring's model for ``traffic.warmup_s``."""
         vehicle = sim.traci.vehicle
         for _ in range(self.warmup_steps):

@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from highway_sumo.config import ActorConfig, EnvConfig
+from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
+from highway_sumo.sim.scene import place_cars
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.view import SimulationView
@@ -32,28 +34,33 @@ class _ActorState:
 
 
 class ScriptedTraffic:
-    def __init__(self, config: EnvConfig):
+    source = "scripted"
+
+    def __init__(self, config: EnvConfig, mobil: Mobil):
         self.config = config
         self.dt = config.simulation.step_s
         self.states: dict[str, _ActorState] = {}
 
-    def start(self, rng: np.random.Generator, ego: EgoStart) -> tuple[list[SpawnedVehicle], EgoStart]:
+    def enter(self, sim: SimulationView, rng: np.random.Generator, ego: EgoStart) -> EgoStart:
         actors = self.config.traffic.actors
         self.states = {a.id: _ActorState(a) for a in actors}
-        return [SpawnedVehicle(a.id, a.lane, ego.position + a.position_m, a.speed_mps,
-                               a.desired_speed_mps or a.speed_mps, 0) for a in actors], ego
+        place_cars(sim, [SpawnedVehicle(a.id, a.lane, ego.position + a.position_m, a.speed_mps,
+                                        a.desired_speed_mps or a.speed_mps, 0) for a in actors], self._added)
+        return ego
 
-    def added(self, vehicle, car: SpawnedVehicle) -> None:
+    def _added(self, vehicle, car: SpawnedVehicle) -> None:
         vehicle.setLaneChangeMode(car.id, LANE_CHANGE_MODE_NO_CHECKS)
         if self.states[car.id].actor.driver == "scripted":
             vehicle.setSpeedMode(car.id, SPEED_MODE_NO_CHECKS)
 
-    def inserted(self, vehicle, traffic: list[SpawnedVehicle]) -> None:
-        for car in traffic:
+    def entered(self, sim: SimulationView, ego: EgoStart) -> EgoStart:
+        vehicle = sim.traci.vehicle
+        for car in sim.traffic_plan:
             if self.states[car.id].actor.driver == "scripted":
                 vehicle.setSpeed(car.id, car.speed)
             else:  # IDM's v0, set after insertion (SUMO refuses to insert a car faster than its maximum)
                 vehicle.setMaxSpeed(car.id, car.desired_speed)
+        return ego
 
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """Fire the events that are due at this step and move each scripted speed one step on."""

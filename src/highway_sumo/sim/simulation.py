@@ -2,9 +2,10 @@
 
 This is the whole ``sim`` layer behind one object. The environment resets it, gives the ego a
 target lane and speed (or lets the reference model drive), and advances it a number of
-simulation steps; it reports collisions, arrival and the state of every vehicle. Its two modes
-are objects chosen at construction: the traffic source (planned or recorded,
-sim/traffic_source.py) and the ego driver (agent or reference, sim/ego_driver.py).
+simulation steps; it reports collisions, arrival and the state of every vehicle. What varies is an
+object chosen at construction: the road (sim/road/), the traffic source (sim/traffic_source.py) and
+the ego driver (agent or reference, sim/ego_driver.py). An episode starts by one path whatever they are:
+the traffic source and the road each own their part of it (sim/scene.py).
 """
 
 from __future__ import annotations
@@ -18,15 +19,13 @@ from pathlib import Path
 import numpy as np
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.errors import ConfigError, SumoError
-from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel, LaneChange
+from highway_sumo.errors import SumoError
+from highway_sumo.sim.ego import EgoLowLevel, LaneChange
 from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.episode_files import EpisodeFiles
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
-from highway_sumo.sim.sumo_files import (
-    EGO_ID, EGO_ROUTE_ID, EGO_TYPE, TRAFFIC_TYPE, ego_route, scenario_files,
-)
+from highway_sumo.sim.sumo_files import EGO_ID, ego_route, scenario_files
 from highway_sumo.sim.road.network import NetworkRoad
 from highway_sumo.sim.road.ring import RingRoad
 from highway_sumo.sim.road.frame import StraightRoad, VehicleReads
@@ -36,9 +35,9 @@ from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
 from highway_sumo.sim.traffic_source import make_traffic_source
+from highway_sumo.sim.vehicle_table import VehicleTable
 
 
-ENTRY_WAIT_S = 5.0  # a network's: how long the ego may wait for SUMO to find it room at its start
 SUMO_EXCEPTIONS = ("TraCIException", "FatalTraCIError")  # libsumo's and TraCI's, by name (two modules)
 
 
@@ -71,55 +70,6 @@ class AdvanceResult:
     stranded: bool = False  # a network's: the ego reached the end of a lane that does not lead along its route
     lane_changes: list[tuple[int, int]] = field(default_factory=list)  # (from, to) lanes
     accelerations: list[float] = field(default_factory=list)
-
-
-@dataclass(frozen=True)
-class VehicleTable:
-    """Every vehicle's kinematics at one instant; row 0 is the ego."""
-
-    ids: list[str]
-    x: np.ndarray  # along the road, front bumper
-    lateral: np.ndarray  # from the centre of lane 0, positive to the left
-    vx: np.ndarray
-    vy: np.ndarray
-    lane: np.ndarray
-    # a network's: for each road lane of the ego's edge, how far ahead of the ego it goes on along the
-    # ego's route (a lane not listed: as far as the route, or not beside the ego)
-    lane_end: dict[int, float] = field(default_factory=dict)
-
-    def _ego_leader(self) -> int | None:
-        """The row of the nearest vehicle ahead of the ego in its lane (None: nobody)."""
-        ahead = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] > self.x[0])) + 1
-        return int(ahead[np.argmin(self.x[ahead])]) if ahead.size else None
-
-    def ego_time_gap(self, vehicle_length: float) -> float:
-        """Bumper gap to the nearest leader in the ego's lane over the ego's speed (inf: none)."""
-        leader = self._ego_leader()
-        if leader is None:
-            return math.inf
-        gap = float(self.x[leader]) - vehicle_length - float(self.x[0])
-        return max(gap, 0.0) / max(float(self.vx[0]), 0.1)
-
-    def ego_time_to_collision(self, vehicle_length: float) -> float:
-        """Bumper gap to the nearest leader in the ego's lane over the speed the ego closes in on it
-        with (inf: none, or not closing in)."""
-        leader = self._ego_leader()
-        if leader is None:
-            return math.inf
-        closing = float(self.vx[0]) - float(self.vx[leader])
-        if closing <= 0:
-            return math.inf
-        return max(float(self.x[leader]) - vehicle_length - float(self.x[0]), 0.0) / closing
-
-    def follower_time_gap(self, vehicle_length: float) -> float:
-        """Bumper gap from the nearest follower in the ego's lane to the ego, over the follower's
-        speed (inf: none)."""
-        behind = np.flatnonzero((self.lane[1:] == self.lane[0]) & (self.x[1:] <= self.x[0])) + 1
-        if behind.size == 0:
-            return math.inf
-        nearest = behind[np.argmax(self.x[behind])]
-        gap = float(self.x[0]) - vehicle_length - float(self.x[nearest])
-        return max(gap, 0.0) / max(float(self.vx[nearest]), 0.1)
 
 
 class HighwaySimulation:
@@ -191,94 +141,13 @@ class HighwaySimulation:
         self.session.load(sumo_arguments(cfg, self.files, sumo_seed, fcd, ssm))
         self.episode_files.loaded()  # the load closed the episode before's FCD
         self._reset_state()
-        v = self.traci.vehicle
-        ego_speed = float(rng.uniform(*cfg.ego.initial_speed_mps))
-        if cfg.road.network not in ("straight", "ring"):  # its flows warm up first; the ego then waits for a gap
-            self._enter_network(ego_speed)
-            return
-        ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m, ego_speed)
-        traffic, ego = self.traffic.start(rng, ego)
-        self.ego_start = ego.position
-        beyond = [c for c in traffic if c.position > cfg.road.length_m]
-        if beyond:
-            raise SumoError(
-                f"{len(beyond)} of {len(traffic)} cars do not fit on the road: the last would start at "
-                f"{max(c.position for c in beyond):.0f} m but road.length_m is {cfg.road.length_m:g}; "
-                "lower traffic.vehicles (or vehicles_per_lane), raise traffic.density, or lengthen the road"
-            )
-        departs = {car.id: self.road.depart(car.position) for car in traffic}
-        for car in traffic:
-            route, position = departs[car.id]
-            v.add(car.id, route, typeID=TRAFFIC_TYPE, departLane=str(car.lane),
-                  departPos=f"{position:.6f}", departSpeed=f"{car.speed:.6f}")
-            self.traffic.added(v, car)
-            self.desired_speed[car.id] = car.desired_speed
-        route, position = self.road.depart(ego.position)
-        v.add(EGO_ID, route, typeID=EGO_TYPE, departLane=str(ego.lane),
-              departPos=f"{position:.6f}", departSpeed=f"{ego.speed:.6f}")
-        v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
-        v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
-        self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
-        self.traci.simulationStep()  # inserts everyone at t = 0
-        self.traffic_plan = traffic
-        self._check_all_inserted(traffic)
-        self.traffic.inserted(v, traffic)
-        self.target_lane, self.target_speed = ego.lane, ego.speed
-        if cfg.traffic.source == "ring":  # every car drives as the ring's traffic does until its waves have formed
-            self.traffic.warm_up(self)
-            self.ego_start, self.target_speed = self.ego_position(), self.ego_speed()
-
-    def _enter_network(self, ego_speed: float) -> None:
-        """A network's episode: the flows run alone for traffic.warmup_s, then the ego enters at the start
-        of its route, where no car is nearer than ego.start_clearance_m in its lane."""
-        cfg, v = self.config, self.traci.vehicle
-        self.traffic.warm_up(self.traci)
-        first, lanes = self.road.route[0], self.road.first_edge_lanes
-        lane = cfg.ego.start_lane if cfg.ego.start_lane is not None else lanes // 2
-        if lane >= lanes:
-            raise ConfigError(f"ego.start_lane {lane} does not exist on edge {first!r}, the first of the ego's "
-                              f"route ({lanes} lane{'s' if lanes > 1 else ''})")
-        front = cfg.ego.start_position_m + cfg.vehicle.length_m
-        if front > self.road.first_edge_length:
-            raise ConfigError(f"ego.start_position_m {cfg.ego.start_position_m:g} puts the ego beyond edge {first!r}, "
-                              f"the first of its route ({self.road.first_edge_length:.0f} m long)")
-        # It enters at its drawn speed, or slower where the traffic there is slower (SUMO's highest safe
-        # speed: "max", under a top speed lowered to the draw until it is in).
-        v.add(EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE, departLane=str(lane), departPos=f"{front:.6f}", departSpeed="max")
-        v.setMaxSpeed(EGO_ID, ego_speed)
-        self.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
-        # SUMO lets it in where its checks pass; the cars taken off are gone from the next step on, and the
-        # flows go on entering behind it meanwhile.
-        start_lane, clearance = f"{first}_{lane}", cfg.ego.start_clearance_m
-        for _ in range(round(ENTRY_WAIT_S / self.dt)):
-            for vid in v.getIDList():
-                if v.getLaneID(vid) == start_lane and abs(v.getLanePosition(vid) - front) < clearance:
-                    v.remove(vid)
-            self.traci.simulationStep()
-            if EGO_ID in v.getIDList():
-                break
-        else:
-            raise SumoError(f"SUMO did not let the ego enter edge {first!r} lane {lane} at {front:g} m within "
-                            f"{ENTRY_WAIT_S:g} s (no safe gap); raise ego.start_clearance_m")
-        v.setMaxSpeed(EGO_ID, cfg.ego.max_speed_mps)
-        ego_speed = v.getSpeed(EGO_ID)
-        v.setSpeedMode(EGO_ID, SPEED_MODE_NO_CHECKS)
-        v.setLaneChangeMode(EGO_ID, LANE_CHANGE_MODE_NO_CHECKS)
-        self.ego_start = self.road.position(v, EGO_ID)
-        self.road.entered_edge(v, EGO_ID)  # the edge it entered on
-        self.target_lane, self.target_speed = self.road.lane(v, EGO_ID), ego_speed
-
-    def _check_all_inserted(self, traffic: list[SpawnedVehicle]) -> None:
-        v, depart = self.traci.vehicle, self.road.depart
-        present = set(v.getIDList())
-        missing = [c.id for c in traffic if c.id not in present] + ([EGO_ID] if EGO_ID not in present else [])
-        missing += [c.id for c in traffic if c.id in present and abs(v.getLanePosition(c.id) - depart(c.position)[1]) > 1e-3]
-        if missing:
-            raise SumoError(
-                f"SUMO did not insert {len(missing)} of {len(traffic) + 1} vehicles where planned at t = 0 "
-                f"({', '.join(missing[:5])}{'...' if len(missing) > 5 else ''}); the scenario would be thinner "
-                "than configured: check road.length_m against the traffic count and spacing"
-            )
+        ego = EgoStart(cfg.ego_start_lane, cfg.ego.start_position_m + cfg.vehicle.length_m,
+                       float(rng.uniform(*cfg.ego.initial_speed_mps)))
+        # the scene (sim/scene.py): the traffic's part, the ego's entry, what the traffic does once it is in
+        ego = self.traffic.enter(self, rng, ego)
+        ego = self.road.enter(self, ego)
+        ego = self.traffic.entered(self, ego)
+        self.ego_start, self.target_lane, self.target_speed = ego.position, ego.lane, ego.speed
 
     # ----------------------------------------------------------------------------- state
     @property

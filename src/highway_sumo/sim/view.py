@@ -11,18 +11,24 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
+from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import LaneChange
 from highway_sumo.sim.road.frame import Road
 from highway_sumo.sim.snapshot import TrafficSnapshot
+from highway_sumo.sim.traffic import SpawnedVehicle
 
 
 class SimulationView(Protocol):
+    config: EnvConfig
     step_index: int  # simulation steps since reset
     maneuvers: dict[str, LaneChange]  # the lane changes under way, by vehicle
     target_lane: int  # the ego's, as the upper level set it
     target_speed: float
     target_accel: float | None  # an acceleration action's, which replaces the speed control; None: none
     road: Road  # the road's coordinates (sim/road/frame.py): the straight road or a network's
+    # the episode's start (sim/scene.py): each car's IDM v0 (the ego's its top speed), the cars a source placed
+    desired_speed: dict[str, float]
+    traffic_plan: list[SpawnedVehicle]
 
     @property
     def traci(self) -> Any:

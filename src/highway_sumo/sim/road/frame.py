@@ -16,8 +16,10 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import ROUTE_ID
+from highway_sumo.sim.traffic import EgoStart
 
 
 class VehicleReads(NamedTuple):
@@ -57,6 +59,9 @@ class Road(Protocol):
 
     def start_episode(self) -> None:
         """Forget the episode before (the edge the ego was on)."""
+
+    def enter(self, sim, ego: EgoStart) -> EgoStart:
+        """The ego's entry, once the traffic source has entered (sim/scene.py); returns where it is on the road."""
 
     def entered_edge(self, v, vid: str) -> bool:
         """Whether ``vid`` is on another edge than at the last call: a lane change under way is then said
@@ -125,6 +130,9 @@ class StraightRoad:
 
     def start_episode(self) -> None:
         pass
+
+    def enter(self, sim, ego: EgoStart) -> EgoStart:
+        return place_ego(sim, ego)  # beside the placed cars, all inserted at t = 0
 
     def entered_edge(self, v, vid: str) -> bool:
         return False  # one edge

@@ -25,10 +25,14 @@ from pathlib import Path
 
 import sumolib
 
-from highway_sumo.errors import ConfigError
+from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.sim.road.frame import VehicleReads
+from highway_sumo.sim.scene import take_ego_control
 from highway_sumo.sim.session import FastCalls
+from highway_sumo.sim.sumo_files import EGO_ID, EGO_ROUTE_ID, EGO_TYPE
+from highway_sumo.sim.traffic import EgoStart
 
+ENTRY_WAIT_S = 5.0  # how long the ego may wait for SUMO to find it room at its start
 MAX_PLACED_M = 3000.0  # edges farther than this before or beyond the route are not on the road
 
 
@@ -203,6 +207,44 @@ class NetworkRoad:
 
     def start_episode(self) -> None:
         self._ego_edge = ""
+
+    def enter(self, sim, ego: EgoStart) -> EgoStart:
+        """The ego enters at the start of its route, once the flows have warmed up, where no car is nearer than
+        ego.start_clearance_m in its lane (``ego``: its drawn speed; the lane and position are the config's)."""
+        cfg, v = sim.config, sim.traci.vehicle
+        first, lanes = self.route[0], self.first_edge_lanes
+        lane = cfg.ego.start_lane if cfg.ego.start_lane is not None else lanes // 2
+        if lane >= lanes:
+            raise ConfigError(f"ego.start_lane {lane} does not exist on edge {first!r}, the first of the ego's "
+                              f"route ({lanes} lane{'s' if lanes > 1 else ''})")
+        front = cfg.ego.start_position_m + cfg.vehicle.length_m
+        if front > self.first_edge_length:
+            raise ConfigError(f"ego.start_position_m {cfg.ego.start_position_m:g} puts the ego beyond edge {first!r}, "
+                              f"the first of its route ({self.first_edge_length:.0f} m long)")
+        # It enters at its drawn speed, or slower where the traffic there is slower (SUMO's highest safe
+        # speed: "max", under a top speed lowered to the draw until it is in).
+        v.add(EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE, departLane=str(lane), departPos=f"{front:.6f}", departSpeed="max")
+        v.setMaxSpeed(EGO_ID, ego.speed)
+        sim.desired_speed[EGO_ID] = cfg.ego.max_speed_mps
+        # SUMO lets it in where its checks pass; the cars taken off are gone from the next step on, and the
+        # flows go on entering behind it meanwhile.
+        start_lane, clearance = f"{first}_{lane}", cfg.ego.start_clearance_m
+        for _ in range(round(ENTRY_WAIT_S / cfg.simulation.step_s)):
+            for vid in v.getIDList():
+                if v.getLaneID(vid) == start_lane and abs(v.getLanePosition(vid) - front) < clearance:
+                    v.remove(vid)
+            sim.traci.simulationStep()
+            if EGO_ID in v.getIDList():
+                break
+        else:
+            raise SumoError(f"SUMO did not let the ego enter edge {first!r} lane {lane} at {front:g} m within "
+                            f"{ENTRY_WAIT_S:g} s (no safe gap); raise ego.start_clearance_m")
+        v.setMaxSpeed(EGO_ID, cfg.ego.max_speed_mps)
+        speed = v.getSpeed(EGO_ID)
+        take_ego_control(sim)
+        position = self.position(v, EGO_ID)
+        self.entered_edge(v, EGO_ID)  # the edge it entered on
+        return EgoStart(self.lane(v, EGO_ID), position, speed)
 
     def entered_edge(self, v, vid: str) -> bool:
         edge = v.getRoadID(vid)

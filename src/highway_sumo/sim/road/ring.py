@@ -15,8 +15,10 @@ import math
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.road.built_in_nets import RING_EDGES
 from highway_sumo.sim.road.frame import VehicleReads
+from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID
+from highway_sumo.sim.traffic import EgoStart
 
 
 def centred(ring_position, origin: float, at: float, length: float):
@@ -103,6 +105,9 @@ class RingRoad:
 
     def start_episode(self) -> None:
         self._ego_origin = None
+
+    def enter(self, sim, ego: EgoStart) -> EgoStart:
+        return place_ego(sim, ego)  # beside the placed cars, all inserted at t = 0
 
     def entered_edge(self, v, vid: str) -> bool:
         return False  # no lane change to say again: the ring has one lane
