@@ -233,13 +233,14 @@ class TrafficConfig(Section):
     the ego's front with ``vehicles_per_lane`` cars at random bumper gaps (``first_gap_m``, ``gap_m``).
     """
 
-    source: Literal["idm_mobil", "fcd", "scripted", "flows", "ring"] = Field(
+    source: Literal["idm_mobil", "fcd", "scripted", "flows", "ring", "platoon"] = Field(
         "idm_mobil", description="idm_mobil: reactive IDM + MOBIL traffic; fcd: replay the cars of replay_fcd "
         "exactly (non-reactive log replay); scripted: the vehicles of actors, placed around the ego and "
         "driven by their scripts (a critical scenario, see highway_sumo.env.scenarios); flows: a network's "
         "streams of cars (flows, routes_file), inserted by SUMO, changing lanes by SUMO's LC2013; ring: the "
         "ring road's cars (road.network ring), `vehicles` of them evenly spaced with the ego, driven by IDM "
-        "with accel_noise_mps2 (sim/ring_traffic.py)"
+        "with accel_noise_mps2 (sim/ring_traffic.py); platoon: `vehicles` cars in the ego's lane ahead of it, "
+        "first_gap_m then gap_m apart, all at one initial_speed_mps draw, never changing lanes (sim/platoon_traffic.py)"
     )
     flows: tuple[FlowConfig, ...] = Field((), description="source flows: the streams of cars")
     routes_file: str | None = Field(None, description="source flows: a SUMO .rou.xml of your own (flows, "
@@ -291,10 +292,11 @@ class TrafficConfig(Section):
         "hard above v0)"
     )
     first_gap_m: tuple[float, float] = Field(
-        (20.0, 50.0), description="placement per_lane: bumper gap from the ego's front to the first car of each lane"
+        (20.0, 50.0), description="placement per_lane: bumper gap from the ego's front to the first car of each lane; "
+        "source platoon: to its last car"
     )
     gap_m: tuple[float, float] = Field(
-        (20.0, 50.0), description="placement per_lane: bumper gap between consecutive cars of a lane"
+        (20.0, 50.0), description="placement per_lane and source platoon: bumper gap between consecutive cars of a lane"
     )
 
     @model_validator(mode="after")

@@ -12,6 +12,7 @@ keys in config/env.py's ``TrafficConfig``). The sources:
   its script;
 - ``FlowTraffic`` (sim/flow_traffic.py, ``flows``): a network's flows, inserted and driven by SUMO;
 - ``RingTraffic`` (sim/ring_traffic.py, ``ring``): the ring road's cars, IDM with noise, driven by our code;
+- ``PlatoonTraffic`` (sim/platoon_traffic.py, ``platoon``): one slow platoon in the ego's lane.
 """
 
 from __future__ import annotations
