@@ -18,7 +18,8 @@ from highway_sumo.errors import ConfigError
 from highway_sumo.evaluation.evaluate import evaluate
 from highway_sumo.training.collector_start import CollectorStartError, start_within
 from highway_sumo.training.run_files import RunFolder, RunFolderError
-from highway_sumo.training.train import METRIC_COLUMNS, train
+from highway_sumo.training.episode_rows import METRIC_COLUMNS
+from highway_sumo.training.train import train
 
 
 def test_smoke_training_writes_metrics_checkpoint_and_model(agent_yaml, tmp_path):
