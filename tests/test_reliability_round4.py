@@ -107,7 +107,8 @@ def test_every_episodes_fcd_is_whole_under_traci(tmp_path):
 
 # ------------------------------------------------------------------ 5, 6, 12: what evaluate refuses at once
 @pytest.mark.parametrize("policy, config, overrides, message", [
-    ("reference", "merge", {"traffic.controlled_share": 0.5}, "traffic.controlled_share 0.5: evaluate drives the ego"),
+    ("reference", "merge", {"traffic.controlled_share": 0.5},
+     "traffic.controlled_share 0.5: --policy reference drives the ego through the simulation"),
     ("competent", "ring", {}, "--policy competent does not fit the road 'ring'"),
     ("lookahead", "ring", {}, "--policy lookahead does not fit the road 'ring'"),
     ("brake", "ring", {}, "--policy brake does not fit the road 'ring'"),

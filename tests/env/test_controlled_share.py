@@ -70,3 +70,34 @@ def test_a_policy_sees_the_merge_with_its_own_observation_and_grid(make_env):
     seen = share.observe()
     assert seen and all(obs.shape == (4, 5) for obs, _ in seen.values())  # its 3 vehicles and itself
     assert {info["target_speed"] for _, info in seen.values()} <= {12.0, 18.0, 24.0}
+
+
+def test_evaluate_drives_the_share_with_the_policy_and_says_so(tmp_path):
+    """`evaluate --config merge --set traffic.controlled_share=0.25 --policy P`: P drives the share's cars too
+    (here crawl: down the grid to its floor), the ego as ever, and the tables count the cars."""
+    import json
+
+    import pandas as pd
+
+    from highway_sumo.evaluation.evaluate import evaluate
+    from highway_sumo.sim.fcd import read_fcd
+
+    overrides = {"traffic.warmup_s": 30.0, "simulation.episode_s": 12.0, "traffic.controlled_share": 0.25}
+    summary, out = evaluate("crawl", episodes=1, env_config="merge", env_overrides=overrides,
+                            out_dir=tmp_path / "crawl", fcd_dir=tmp_path / "fcd")
+    episodes = pd.read_csv(out / "episodes.csv")
+    assert episodes["controlled_cars"].iloc[0] > 0
+    assert "controlled_cars" in set(summary["metric"])
+    assert json.loads((out / "evaluation.json").read_text())["controlled_share"] == 0.25
+    fcd = read_fcd(tmp_path / "fcd" / "fcd_1000000000.xml")
+    last = fcd[fcd["time"] == fcd["time"].max()]
+    main = last[last["id"].str.startswith("flow0.")]
+    index = main["id"].str.split(".").str[1].astype(int)
+    controlled = (np.floor((index + 1) * 0.25) > np.floor(index * 0.25)).to_numpy()
+    early = fcd[np.isclose(fcd["time"], fcd["time"].max() - 11.0)]  # the FCD's first 30 s are the warm-up
+    seen_long = main["id"].isin(early["id"]).to_numpy()  # on the road (and driven) from the episode's start
+    assert main["speed"][controlled & seen_long].max() < 11.0  # crawl took them to the grid's floor, 10 m/s
+    assert main["speed"][~controlled].mean() > 12.0  # the humans drive on
+    # a policy that drives the ego through the simulation cannot drive the share's cars
+    with pytest.raises(ConfigError, match="--policy reference drives the ego through the simulation"):
+        evaluate("reference", episodes=1, env_config="merge", env_overrides=overrides, out_dir=tmp_path / "ref")

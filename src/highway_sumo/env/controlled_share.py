@@ -19,6 +19,9 @@ included), until it leaves the road; until the policy's first action it drives a
     while ...:
         share.apply({car: policy(o, i) for car, (o, i) in share.observe().items()})
         obs, reward, terminated, truncated, info = env.step(ego_policy(obs, info))
+
+The rollout layer's episodes (rollout/episode.py) do this with the evaluated policy for the cars, so that
+``evaluate``, ``benchmark`` and the study drive a share as they drive the ego.
 """
 
 from __future__ import annotations
@@ -34,14 +37,30 @@ from highway_sumo.env.observation import make_observer
 from highway_sumo.errors import ConfigError
 
 
+# fixed policies that cannot drive a share's cars: they drive the ego through the simulation (ego.driver), or
+# plan with the ego's privileged view
+NOT_SHARE_DRIVERS = ("reference", "tuned_reference", "competent", "lookahead", "frontier", "human",
+                     "follower_stopper")
+
+
 def refuse_controlled_share(config: EnvConfig, command: str) -> None:
-    """A ConfigError where ``command`` (evaluate, train) would run ``config`` with a controlled share it does not
-    drive: those cars would silently stay human."""
+    """A ConfigError where ``command`` (train) would run ``config`` with a controlled share it does not drive:
+    those cars would silently stay human."""
     share = config.traffic.controlled_share
     if share:
         raise ConfigError(f"traffic.controlled_share {share:g}: {command} drives the ego only, and the share's cars "
-                          "would stay human; ControlledShare drives them (scripts/results/merge_share.py), or set "
-                          "it to 0")
+                          "would stay human; evaluate drives them with the policy, or set it to 0")
+
+
+def check_share_driver(spec, config: EnvConfig) -> None:
+    """A ConfigError where the policy of ``spec`` (evaluation/policy.py's PolicySpec) cannot drive the cars of
+    ``config``'s controlled share: a network or a fixed policy from its observation can, those that drive
+    through the simulation or plan cannot."""
+    share = config.traffic.controlled_share
+    if share and spec.fixed in NOT_SHARE_DRIVERS:
+        raise ConfigError(f"traffic.controlled_share {share:g}: --policy {spec.fixed} drives the ego through the "
+                          "simulation or plans for it, and cannot drive the share's cars from their observations; "
+                          "use a run folder, an SB3 model or a fixed policy such as idle or crawl (or set it to 0)")
 
 
 class ControlledShare:

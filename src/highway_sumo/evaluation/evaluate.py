@@ -29,7 +29,7 @@ from highway_sumo.config import (
 )
 from highway_sumo.config.task import TaskConfig, load_task, task_env
 from highway_sumo.env.actions import Policy
-from highway_sumo.env.controlled_share import refuse_controlled_share
+from highway_sumo.env.controlled_share import check_share_driver
 from highway_sumo.env.metrics import SUMMARISED
 from highway_sumo.errors import ArgumentError, ConfigError
 from highway_sumo.evaluation.ledger import DEFAULT_LEDGER, record
@@ -118,7 +118,7 @@ def evaluate(policy: str | Path | PolicySpec, episodes: int | None = None, seeds
         if trained_in is not None and _agent_view(env_config) != _agent_view(trained_in):
             raise ConfigError(f"the overrides change {' or '.join(AGENT_VIEW_KEYS)}: a policy can only be evaluated "
                               "with the observation and controller it was trained with")
-    refuse_controlled_share(env_config, "evaluate")
+    check_share_driver(spec, env_config)
     if spec.fixed is not None:
         check_fits(spec.fixed, env_config.road.network)
     if episodes is not None and episodes < 1:
@@ -244,9 +244,12 @@ def _evaluate_into(out: Path, name: str, spec: PolicySpec, act: Policy, env_conf
     test_time = time.perf_counter() - t0
 
     table = pd.DataFrame(rows)
-    summary = summarise([table], SUMMARY_METRICS + ([] if task is None else ["progress", "passed"]))
+    share = env_config.traffic.controlled_share
+    summary = summarise([table], SUMMARY_METRICS + ([] if task is None else ["progress", "passed"])
+                        + (["controlled_cars"] if share else []))
     about = {"policy": name, "network": spec.fixed or str(spec.sb3 or spec.run / spec.model),
              "road": env_config.road.network,
+             "controlled_share": share,  # of the main road's cars, driven by the policy too (controlled_cars)
              "task": None if task is None else task.name,
              "episodes": len(seed_list),
              "seeds": [seed_list[0], seed_list[-1]], "test_time_s": test_time,

@@ -28,9 +28,16 @@ def _config(config_json: dict | None) -> EnvConfig | None:
     return None if config_json is None else make_config(config_json, source="the rollout's scenario")
 
 
+def _share_policy(make_policy: MakePolicy, config: EnvConfig | None) -> Policy | None:
+    """The policy's own instance for the cars of ``traffic.controlled_share`` (None: no share)."""
+    return make_policy() if config is not None and config.traffic.controlled_share else None
+
+
 def _episode_chunk(make_policy: MakePolicy, config_json: dict, overrides: dict, fcd: str | None,
                    measure_safety: bool, seeds: list[int]) -> list[tuple[dict, list[dict]]]:
-    return list(drive(_config(config_json), make_policy(), seeds, fcd, overrides, measure_safety=measure_safety))
+    config = _config(config_json)
+    return list(drive(config, make_policy(), seeds, fcd, overrides, _share_policy(make_policy, config),
+                      measure_safety=measure_safety))
 
 
 def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, seeds: Sequence[int],
@@ -41,7 +48,8 @@ def episodes(make_policy: MakePolicy, env_config: EnvConfig, overrides: dict, se
     seeds = list(seeds)
     if check_workers(workers) == 1 and act is not None and not on_cluster():
         out = []
-        for played in drive(env_config, act, seeds, fcd, overrides, measure_safety=measure_safety):
+        for played in drive(env_config, act, seeds, fcd, overrides, _share_policy(make_policy, env_config),
+                            measure_safety=measure_safety):
             out.append(played)
             bar.set_postfix(collisions=sum(summary["collision"] for summary, _ in out), refresh=False)
             bar.update()
