@@ -235,3 +235,16 @@ def test_the_traffic_speed_term_pays_for_the_whole_traffic_speed():
     assert moving.shaping == pytest.approx(2.0 * (1 - (20.0 + 60.0) / 3 / 40.0))
     assert stopped.shaping == pytest.approx(2.0 * (1 - 20.0 / 3 / 40.0))
     assert moving.reward > stopped.reward and moving.normalised == stopped.normalised  # eq. (27) alone unchanged
+
+
+def test_the_stranding_cost_is_taken_once_where_the_ego_is_stranded():
+    """reward.stranded_cost: the step that strands the ego at a lane's end costs it; eq. (27) stays as it was."""
+    from highway_sumo.sim.vehicle_table import VehicleTable
+
+    reward = Reward(make_config(reward={"stranded_cost": 3.0}))
+    table = VehicleTable(ids=["ego"], x=np.zeros(1), lateral=np.zeros(1), vx=np.array([20.0]), vy=np.zeros(1),
+                         lane=np.zeros(1, dtype=np.int64))
+    stranded = reward.step(False, 20.0, 0, table, False, False, None, False, 10, stranded=True)
+    driving = reward.step(False, 20.0, 0, table, False, False, None, False, 10, stranded=False)
+    assert stranded.shaping == pytest.approx(3.0) and driving.shaping == 0.0
+    assert stranded.reward == pytest.approx(driving.reward - 3.0) and stranded.normalised == driving.normalised

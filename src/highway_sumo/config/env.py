@@ -694,6 +694,11 @@ class RewardConfig(Section):
     rear_braking_threshold_mps2: float = Field(
         3.0, ge=0, description="rear braking above which the rear-braking term acts (the judge's bar: 3 m/s2)"
     )
+    stranded_cost: float = Field(
+        0.0, ge=0, description="beyond eq. (27), a training lever for the networks: subtracted, once, in the step "
+        "where the ego is stranded at the end of a lane that does not lead along its route (the episode ends there "
+        "as after a collision, but without collision_weight's cost)"
+    )
     traffic_speed_weight: float = Field(
         0.0, ge=0, description="beyond eq. (27), a training lever for mixed autonomy: each step loses "
         "traffic_speed_weight * (1 - the mean speed of every car on the road / ego.max_speed_mps), so that the "
@@ -872,7 +877,7 @@ TRAINING_ONLY_KEYS = ("reward.headway_weight", "reward.headway_threshold_s", "re
                       "reward.lane_change_cost", "reward.unsafe_lane_change_cost", "reward.ttc_weight",
                       "reward.ttc_threshold_s", "reward.forced_braking_weight",
                       "reward.forced_braking_threshold_mps2", "reward.rear_braking_weight",
-                      "reward.rear_braking_threshold_mps2", "reward.traffic_speed_weight")
+                      "reward.rear_braking_threshold_mps2", "reward.traffic_speed_weight", "reward.stranded_cost")
 
 
 def _dig(data: dict, dotted: str) -> tuple[dict, str]:

@@ -172,7 +172,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             step = self.reward_model.step(
                 result.collision is not None, speed, sim.ego_lane_from_right(), table, started,
                 started and self.upper.lane in risky_lanes,  # the lane it set out for
-                None if sim.safety is None else sim.safety.record, result.arrived, remaining)
+                None if sim.safety is None else sim.safety.record, result.arrived, remaining, result.stranded)
             terminated = result.collision is not None or result.arrived or result.stranded
             truncated = not terminated and remaining <= 0
             self._running = not (terminated or truncated)

@@ -103,12 +103,14 @@ class Reward:
         self._forced_braking_excess = self._rear_braking_excess = 0.0
 
     def step(self, collided: bool, speed: float, lane: int, table: VehicleTable, lane_change_started: bool,
-             unsafe_lane_change: bool, safety: SafetyRecord | None, arrived: bool, remaining_steps: int) -> StepReward:
+             unsafe_lane_change: bool, safety: SafetyRecord | None, arrived: bool, remaining_steps: int,
+             stranded: bool = False) -> StepReward:
         """One policy step's reward from what it measured: the collision, the ego's speed and lane from the right
         (eq. 27); for the shaping, this instant's vehicle ``table``, whether the step's action started a lane
         change and whether into a lane where it was unsafe, and the episode's safety measures so far (sim/safety.py;
         None where nothing measures them): its worst forced and rear braking, read where their terms are on;
-        whether it arrived and how many steps the episode had left (the arrival bonus)."""
+        whether it arrived and how many steps the episode had left (the arrival bonus); whether it was stranded
+        at a lane's end (the stranding cost)."""
         terms = self.terms(collided, speed, lane)
         reward = self.step_reward(terms)
         shaping = 0.0
@@ -127,6 +129,8 @@ class Reward:
                 shaping += self.weights.rear_braking_weight * growth
             if self.weights.traffic_speed_weight > 0:  # apart, as the rear-braking term
                 shaping += self.weights.traffic_speed_weight * (1.0 - float(table.vx.mean()) / self.v_max)
+            if self.weights.stranded_cost > 0:  # apart, as the rear-braking term
+                shaping += self.weights.stranded_cost * float(stranded)
             reward -= shaping
         bonus = self.arrival_bonus(reward, remaining_steps) if arrived else 0.0
         return StepReward(float(reward + bonus), self.normalised(terms), terms, shaping, bonus)
@@ -151,7 +155,7 @@ class Reward:
         w = self.weights
         return (w.headway_weight > 0 or w.follower_headway_weight > 0 or w.lane_change_cost > 0
                 or w.unsafe_lane_change_cost > 0 or w.ttc_weight > 0 or w.forced_braking_weight > 0
-                or w.rear_braking_weight > 0 or w.traffic_speed_weight > 0)
+                or w.rear_braking_weight > 0 or w.traffic_speed_weight > 0 or w.stranded_cost > 0)
 
     def headway_penalty(self, time_gap_s: float, weight: float | None = None) -> float:
         """Grows linearly to ``weight`` (default ``headway_weight``) as a time gap falls below
