@@ -1,5 +1,5 @@
 # An on-ramp merge (registered as HighwaySumo-merge-v0; highway-env's merge-v0 on SUMO): the ego drives
-# the main road past an on-ramp whose cars merge in from an acceleration lane (sim/road/built_in_nets.py).
+# the main road past an on-ramp whose cars merge in from an acceleration lane (sim/road/merge.py).
 # The traffic is SUMO's: flows, inserted by SUMO, changing lanes by LC2013 (sim/flow_traffic.py).
 # Every other key is paper.yaml's.
 road:

@@ -8,7 +8,7 @@ from highway_sumo.config import load_config
 from highway_sumo.errors import ConfigError
 from highway_sumo.sim.ego_driver import FollowerStopperDriver
 from highway_sumo.sim.ego import EgoLowLevel
-from highway_sumo.sim.road.built_in_nets import RING_EDGES
+from highway_sumo.sim.road.ring import RING_EDGES
 from highway_sumo.sim.simulation import HighwaySimulation
 from highway_sumo.sim.sumo_files import EGO_ID
 

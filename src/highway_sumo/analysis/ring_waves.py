@@ -1,6 +1,6 @@
 """The ring road's FCD and its traffic-level measures: how strong its stop-and-go waves are.
 
-:func:`on_ring` maps a ring's FCD (sim/road/built_in_nets.py: edges ``bottom``, ``right``, ``top``,
+:func:`on_ring` maps a ring's FCD (sim/road/ring.py: edges ``bottom``, ``right``, ``top``,
 ``left``) onto the coordinates the simulation uses (sim/road/ring.py): ``ring_pos``, the distance round
 the ring, and ``pos``, centred on the ego (the ego's grows without end, every other car within half a
 ring of it), so that the replay's metrics, space-time diagram and animation read it as a straight
@@ -28,7 +28,7 @@ import pandas as pd
 import sumolib
 
 from highway_sumo.sim.fcd import per_km
-from highway_sumo.sim.road.built_in_nets import RING_EDGES
+from highway_sumo.sim.road.ring import RING_EDGES
 from highway_sumo.sim.road.ring import centred
 from highway_sumo.sim.sumo_files import EGO_ID
 

@@ -21,8 +21,9 @@ from highway_sumo.errors import ConfigError
 
 class RoadConfig(Section):
     """The road: the paper's straight highway of one edge (``network: straight``), a built-in network
-    made with netconvert (``merge``, ``lane_drop``, ``exit``, ``ring``: sim/road/built_in_nets.py) or a SUMO
-    network of your own (``file``: ``net_file`` and ``ego_route``). SUMO lane 0 is the rightmost."""
+    made with netconvert (``merge``, ``lane_drop``, ``exit``, ``ring``: each a road kind in its
+    module of sim/road/, sim/road/kind.py) or a SUMO network of your own (``file``: ``net_file`` and ``ego_route``).
+    SUMO lane 0 is the rightmost."""
 
     network: Literal["straight", "merge", "lane_drop", "exit", "ring", "file"] = Field(
         "straight", description="straight: one edge of `lanes` lanes; merge: an on-ramp with an acceleration lane; "

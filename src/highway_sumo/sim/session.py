@@ -21,6 +21,7 @@ from sumolib.miscutils import getFreeSocketPort
 
 from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
+from highway_sumo.sim.road.kind import road_kind
 from highway_sumo.sim.sumo_files import ScenarioFiles
 
 _active_session: "SumoSession | None" = None
@@ -81,11 +82,7 @@ def sumo_arguments(config: EnvConfig, files: ScenarioFiles, seed: int, fcd_outpu
         "-n", str(files.net), "-r", files.route_files,
         "--step-length", f"{sim.step_s:g}",
         "--lanechange.duration", f"{sim.lane_change_duration_s:g}",
-        # The straight road's cars are placed apart already. A network's flows enter where SUMO finds room,
-        # each lane for itself (eager), and a car that found none in 5 s is dropped, so that a backlog at
-        # the road's start never blocks the ego's own entry.
-        *(["--insertion-checks", "none"] if config.road.network == "straight" else
-          ["--eager-insert", "true", "--max-depart-delay", "5"]),
+        *road_kind(config.road).insertion_args,  # placed cars as they are told, flows where SUMO finds room
         "--collision.action", "warn",
         "--collision.mingap-factor", "0",
         "--time-to-teleport", "-1",

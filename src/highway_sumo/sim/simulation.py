@@ -25,10 +25,9 @@ from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.episode_files import EpisodeFiles
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
-from highway_sumo.sim.sumo_files import EGO_ID, ego_route, scenario_files
-from highway_sumo.sim.road.network import NetworkRoad
-from highway_sumo.sim.road.ring import RingRoad
-from highway_sumo.sim.road.frame import StraightRoad, VehicleReads
+from highway_sumo.sim.sumo_files import EGO_ID, scenario_files
+from highway_sumo.sim.road.frame import VehicleReads
+from highway_sumo.sim.road.kind import road_kind
 from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments
@@ -83,10 +82,7 @@ class HighwaySimulation:
         self.config = config
         self.episode_files = EpisodeFiles(fcd_output, config.sumo.ssm_output)
         self.files = scenario_files(config)
-        # positions and lanes in the road's own coordinates
-        road = config.road
-        self.road = (StraightRoad(config) if road.network == "straight" else RingRoad(config) if road.network == "ring"
-                     else NetworkRoad(self.files.net, ego_route(road), road.lane_width_m, road.destination_m))
+        self.road = road_kind(config.road).make_road(config, self.files.net)  # positions, lanes in its own terms
         self.session = SumoSession(config.sumo.backend, gui=gui)
         self.idm = Idm(config)
         # Off by default: it reads every vehicle at every step (a critical scenario's measures).

@@ -25,7 +25,7 @@ import sumolib
 from highway_sumo.config import EnvConfig, RoadConfig
 from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.files import atomic_write_text, ensure_writable
-from highway_sumo.sim.road import built_in_nets
+from highway_sumo.sim.road.kind import road_kind
 
 EDGE_ID = "highway"
 ROUTE_ID = "highway_route"
@@ -58,32 +58,13 @@ def sumo_binary(name: str) -> Path:
 
 
 def network_sources(road: RoadConfig) -> dict[str, str]:
-    """The plain-XML sources of the road (the straight highway, or a built-in network), by file name."""
-    if road.network != "straight":
-        return built_in_nets.built_in_sources(road, NET_BASENAME)
-    nodes = (
-        "<nodes>\n"
-        '    <node id="start" x="0.00" y="0.00"/>\n'
-        f'    <node id="end" x="{road.length_m:.2f}" y="0.00"/>\n'
-        "</nodes>\n"
-    )
-    edges = (
-        "<edges>\n"
-        f'    <edge id="{EDGE_ID}" from="start" to="end" numLanes="{road.lanes}" '
-        f'speed="{road.speed_limit_mps:.2f}" width="{road.lane_width_m:.2f}"/>\n'
-        "</edges>\n"
-    )
-    netccfg = built_in_nets.netconvert_config(NET_BASENAME)
-    return {
-        f"{NET_BASENAME}.nod.xml": nodes,
-        f"{NET_BASENAME}.edg.xml": edges,
-        f"{NET_BASENAME}.netccfg": netccfg,
-    }
+    """The plain-XML sources of the road's network (its kind's, sim/road/kind.py), by file name."""
+    return road_kind(road).sources(NET_BASENAME)
 
 
 def ego_route(road: RoadConfig) -> tuple[str, ...]:
     """The ego's route on a network: ``road.ego_route``, or the built-in network's main route."""
-    return road.ego_route or built_in_nets.main_route(road.network)
+    return road_kind(road).ego_route
 
 
 def routes_xml(config: EnvConfig) -> str:
@@ -98,25 +79,12 @@ def routes_xml(config: EnvConfig) -> str:
     )
     ego = f'    <vType id="{EGO_TYPE}" {common} maxSpeed="{config.ego.max_speed_mps:g}" color="1,0.5,0"/>\n'
     limit = config.road.speed_limit_mps
-    if config.road.network == "ring":
-        # A car's route goes round as many times as the longest episode could need (from its quarter of the ring).
-        sim = config.simulation
-        laps = math.ceil((config.traffic.warmup_s + sim.episode_s) * limit / config.road.length_m) + 1
-        routes = "".join(f'    <route id="{rid}" edges="{" ".join(edges)}" repeat="{laps}"/>\n'
-                         for rid, edges in built_in_nets.ring_routes().items())
+    rows = road_kind(config.road).route_rows(config)
+    if rows is not None:  # the road's own routes (the straight road's one, the ring's laps): the cars are placed
         return (
             "<routes>\n"
             f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" color="0.2,0.7,0.3"/>\n'
-            f"{ego}{routes}"
-            "</routes>\n"
-        )
-    if config.road.network == "straight":
-        # Surrounding cars get their own desired speed per vehicle (vehicle.setMaxSpeed at reset).
-        return (
-            "<routes>\n"
-            f'    <vType id="{TRAFFIC_TYPE}" {common} maxSpeed="{limit:g}" color="0.2,0.7,0.3"/>\n'
-            f"{ego}"
-            f'    <route id="{ROUTE_ID}" edges="{EDGE_ID}"/>\n'
+            f"{ego}{rows}"
             "</routes>\n"
         )
     # A flow's cars draw their desired speed (IDM's v0) as a factor of the lane's limit: SUMO's own draw,

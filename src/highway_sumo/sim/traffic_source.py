@@ -17,7 +17,6 @@ keys in config/env.py's ``TrafficConfig``). The sources:
 
 from __future__ import annotations
 
-import importlib
 from functools import cache
 from pathlib import Path
 from typing import Protocol
@@ -25,6 +24,7 @@ from typing import Protocol
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.by_name import classes_by_name
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.traffic import EgoStart
@@ -52,13 +52,7 @@ class TrafficSource(Protocol):
 @cache
 def traffic_sources() -> dict[str, type]:
     """``traffic.source`` -> its class: each class with a ``source`` name in a module sim/*_traffic.py."""
-    found = {}
-    for path in sorted(Path(__file__).parent.glob("*_traffic.py")):
-        module = importlib.import_module(f"{__package__}.{path.stem}")
-        for cls in vars(module).values():
-            if isinstance(cls, type) and cls.__module__ == module.__name__ and isinstance(getattr(cls, "source", None), str):
-                found[cls.source] = cls
-    return found
+    return classes_by_name(__package__, Path(__file__).parent, "*_traffic.py", "source")
 
 
 def make_traffic_source(config: EnvConfig, mobil: Mobil) -> TrafficSource:

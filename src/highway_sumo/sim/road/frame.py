@@ -5,7 +5,8 @@ works in these coordinates: a *position* is the front bumper's distance along th
 *road lane* counts the road's lanes from the rightmost. :class:`Road` is what every road offers, so
 that no caller asks which road it has. :class:`StraightRoad` is the one-edge highway, where both are
 SUMO's own lane position and lane index, and no lane ever ends. The road of a network
-(sim/road/network.py) maps every lane of the net onto them.
+(sim/road/network.py) maps every lane of the net onto them. :class:`StraightNetwork` is the road kind
+``road.network: straight`` (sim/road/kind.py): the one edge ``highway``, ``road.length_m`` long.
 """
 
 from __future__ import annotations
@@ -16,9 +17,11 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.road import net_xml
+from highway_sumo.sim.road.kind import RoadKind
 from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
-from highway_sumo.sim.sumo_files import ROUTE_ID
+from highway_sumo.sim.sumo_files import EDGE_ID, ROUTE_ID
 from highway_sumo.sim.traffic import EgoStart
 
 
@@ -136,6 +139,36 @@ class StraightRoad:
 
     def entered_edge(self, v, vid: str) -> bool:
         return False  # one edge
+
+
+class StraightNetwork(RoadKind):
+    network = "straight"
+    # The straight road's cars are placed apart already (sim/scene.py): SUMO inserts them where they are told.
+    insertion_args = ("--insertion-checks", "none")
+
+    def sources(self, basename: str) -> dict[str, str]:
+        road = self.road
+        nodes = (
+            "<nodes>\n"
+            '    <node id="start" x="0.00" y="0.00"/>\n'
+            f'    <node id="end" x="{road.length_m:.2f}" y="0.00"/>\n'
+            "</nodes>\n"
+        )
+        edges = (
+            "<edges>\n"
+            f'    <edge id="{EDGE_ID}" from="start" to="end" numLanes="{road.lanes}" '
+            f'speed="{road.speed_limit_mps:.2f}" width="{road.lane_width_m:.2f}"/>\n'
+            "</edges>\n"
+        )
+        return {f"{basename}.nod.xml": nodes, f"{basename}.edg.xml": edges,
+                f"{basename}.netccfg": net_xml.netconvert_config(basename)}
+
+    def route_rows(self, config: EnvConfig) -> str:
+        # every car drives the one edge; each gets its own desired speed at reset (vehicle.setMaxSpeed)
+        return f'    <route id="{ROUTE_ID}" edges="{EDGE_ID}"/>\n'
+
+    def make_road(self, config: EnvConfig, net_file):
+        return StraightRoad(config)
 
 
 def lanes_present(road, lane: int, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:

@@ -25,8 +25,10 @@ from pathlib import Path
 
 import sumolib
 
+from highway_sumo.config import EnvConfig
 from highway_sumo.errors import ConfigError, SumoError
 from highway_sumo.sim.road.frame import VehicleReads
+from highway_sumo.sim.road.kind import RoadKind
 from highway_sumo.sim.scene import take_ego_control
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID, EGO_ROUTE_ID, EGO_TYPE
@@ -45,6 +47,20 @@ class RoadLane:
 
 
 MIN_ROUTE_M = 100.0  # a route shorter than this cannot hold an episode
+
+
+class NetworkKind(RoadKind):
+    """A road kind whose road is a SUMO network's along the ego's route (the built-in networks subclass it)."""
+
+    def make_road(self, config: EnvConfig, net_file: Path) -> "NetworkRoad":
+        return NetworkRoad(net_file, self.ego_route, self.road.lane_width_m, self.road.destination_m)
+
+
+class FileNetwork(NetworkKind):
+    """``road.network: file``: a SUMO network of the user's (``road.net_file``), driven along ``road.ego_route``
+    (sim/sumo_files.py reads the file; there are no sources to build)."""
+
+    network = "file"
 
 
 class NetworkRoad:

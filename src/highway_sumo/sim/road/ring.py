@@ -6,6 +6,11 @@ end (its distance driven since it entered, from where it entered), and every oth
 a ring of it, ahead or behind, where it is nearer. So the leader and the follower the snapshots, the
 observation and the ego's drivers find are the cars just ahead and just behind on the ring, and
 distances never jump when someone passes the end of an edge.
+
+:class:`RingNetwork` is the road kind (sim/road/kind.py): Flow's and Sugiyama's ring road, no main road but
+a closed one-lane ring ``road.length_m`` around: four quarter arcs ``bottom``, ``right``, ``top``, ``left``
+(Flow's names), each told its length, so that the four add up to the ring's exactly. Every car starts on
+one of four routes, one lap from each quarter, repeated as many times as the longest episode could need.
 """
 
 from __future__ import annotations
@@ -13,12 +18,16 @@ from __future__ import annotations
 import math
 
 from highway_sumo.config import EnvConfig
-from highway_sumo.sim.road.built_in_nets import RING_EDGES
+from highway_sumo.sim.road import net_xml
+from highway_sumo.sim.road.kind import RoadKind
 from highway_sumo.sim.road.frame import VehicleReads
 from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.traffic import EgoStart
+
+RING_EDGES = ("bottom", "right", "top", "left")  # counter-clockwise from the bottom, each a quarter of the ring
+RING_ARC_POINTS = 12  # shape points per quarter arc (the drawing only: each edge is told its length)
 
 
 def centred(ring_position, origin: float, at: float, length: float):
@@ -26,6 +35,47 @@ def centred(ring_position, origin: float, at: float, length: float):
     plus the offset round the ring to it, within half a ring ahead or behind (arrays too)."""
     half = length / 2
     return at + (ring_position - origin + half) % length - half
+
+
+def ring_routes() -> dict[str, tuple[str, ...]]:
+    """The ring's routes, one lap from each quarter (``ring_bottom``, ...), by id; SUMO repeats them."""
+    return {f"ring_{name}": tuple(RING_EDGES[(k + j) % 4] for j in range(4)) for k, name in enumerate(RING_EDGES)}
+
+
+class RingNetwork(RoadKind):
+    network = "ring"
+
+    def sources(self, basename: str) -> dict[str, str]:
+        """The ring's four nodes on a circle of circumference ``road.length_m`` and its four quarter arcs."""
+        road = self.road
+        radius, quarter = road.length_m / (2 * math.pi), road.length_m / 4
+        angles = [-math.pi / 2 + k * math.pi / 2 for k in range(5)]  # bottom, right, top, left, bottom again
+        nodes = [(f"n_{name}", radius * math.cos(a), radius * math.sin(a)) for name, a in zip(RING_EDGES, angles)]
+        edges = ""
+        for k, name in enumerate(RING_EDGES):
+            start, end = angles[k], angles[k + 1]
+            shape = " ".join(f"{radius * math.cos(start + (end - start) * j / RING_ARC_POINTS):.3f},"
+                             f"{radius * math.sin(start + (end - start) * j / RING_ARC_POINTS):.3f}"
+                             for j in range(RING_ARC_POINTS + 1))
+            edges += net_xml.edge(name, nodes[k][0], nodes[(k + 1) % 4][0], 1, road, shape).replace(
+                "/>", f' length="{quarter:.4f}"/>')
+        node_rows = "".join(f'    <node id="{i}" x="{x:.3f}" y="{y:.3f}"/>\n' for i, x, y in nodes)
+        return {
+            f"{basename}.nod.xml": f"<nodes>\n{node_rows}</nodes>\n",
+            f"{basename}.edg.xml": f"<edges>\n{edges}</edges>\n",
+            f"{basename}.netccfg": net_xml.netconvert_config(basename, (), ("no-internal-links",
+                                                                            "offset.disable-normalization")),
+        }
+
+    def route_rows(self, config: EnvConfig) -> str:
+        # A car's route goes round as many times as the longest episode could need (from its quarter of the ring).
+        laps = math.ceil((config.traffic.warmup_s + config.simulation.episode_s) * config.road.speed_limit_mps
+                         / config.road.length_m) + 1
+        return "".join(f'    <route id="{rid}" edges="{" ".join(edges)}" repeat="{laps}"/>\n'
+                       for rid, edges in ring_routes().items())
+
+    def make_road(self, config: EnvConfig, net_file):
+        return RingRoad(config)
 
 
 class RingRoad:
