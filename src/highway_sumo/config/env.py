@@ -21,13 +21,14 @@ from highway_sumo.errors import ConfigError
 
 class RoadConfig(Section):
     """The road: the paper's straight highway of one edge (``network: straight``), a built-in network
-    made with netconvert (``merge``, ``lane_drop``, ``exit``, ``ring``: each a road kind in its
+    made with netconvert (``merge``, ``lane_drop``, ``exit``, ``weave``, ``ring``: each a road kind in its
     module of sim/road/, sim/road/kind.py) or a SUMO network of your own (``file``: ``net_file`` and ``ego_route``).
     SUMO lane 0 is the rightmost."""
 
-    network: Literal["straight", "merge", "lane_drop", "exit", "ring", "file"] = Field(
+    network: Literal["straight", "merge", "lane_drop", "exit", "weave", "ring", "file"] = Field(
         "straight", description="straight: one edge of `lanes` lanes; merge: an on-ramp with an acceleration lane; "
-        "lane_drop: the rightmost lane ends; exit: a deceleration lane and an off-ramp; ring: a closed one-lane "
+        "lane_drop: the rightmost lane ends; exit: a deceleration lane and an off-ramp; weave: an on-ramp whose "
+        "auxiliary lane becomes an off-ramp; ring: a closed one-lane "
         "ring of length_m around (traffic.source ring; the ego never arrives); file: net_file"
     )
     net_file: str | None = Field(None, description="network file: a SUMO .net.xml (a path, or relative to the "
@@ -62,7 +63,7 @@ class RoadConfig(Section):
             raise ValueError("network file needs net_file (a .net.xml) and ego_route (its edge ids, in driving order)")
         if self.network != "file" and self.net_file:
             raise ValueError(f"net_file belongs to network file (network is {self.network})")
-        if self.network in ("merge", "lane_drop", "exit"):
+        if self.network in ("merge", "lane_drop", "exit", "weave"):
             end = self.junction_at_m + (0.0 if self.network == "lane_drop" else self.auxiliary_lane_m)
             if end > self.length_m - 100:
                 raise ValueError(f"network {self.network}: junction_at_m + auxiliary_lane_m ({end:g} m) must end 100 m "

@@ -7,7 +7,7 @@ flows, sim/sumo_files.py), how SUMO inserts cars on it, and which :class:`~highw
 gives positions and lanes in its own coordinates (a network's kind subclasses sim/road/network.py's
 :class:`NetworkKind`: its road along the ego's route). :func:`road_kind` finds every such class, so that a new road is one new module (and
 its name and keys in config/env.py's ``RoadConfig``). The kinds: ``straight`` (frame.py), ``merge``
-(merge.py), ``lane_drop`` (lane_drop.py), ``exit`` (exit.py), ``ring`` (ring.py), ``file`` (network.py: a
+(merge.py), ``lane_drop`` (lane_drop.py), ``exit`` (exit.py), ``weave`` (weave.py), ``ring`` (ring.py), ``file`` (network.py: a
 network of the user's).
 """
 
