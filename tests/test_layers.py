@@ -72,3 +72,25 @@ def test_no_module_imports_itself_through_others():
                 seen.add(module)
                 todo += graph[module]
     assert circles == [], f"modules in an import circle: {circles}"
+
+
+# private names of the libraries we drive that a module may reach (argparse's parsed actions, os._exit in a worker,
+# libsumo's C functions)
+LIBRARY_PRIVATES = {"_exit", "_actions", "_SubParsersAction", "_libsumo"}
+
+
+def test_no_module_reads_another_modules_private_attributes():
+    """``obj._name`` off ``self``/``cls`` only for a name the module itself defines (its own class's, reached
+    through another instance): never another module's private state."""
+    reads = []
+    for path in PACKAGE.rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        own = {n.name for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.ClassDef))} | \
+            {t.attr for n in ast.walk(tree) if isinstance(n, (ast.Assign, ast.AnnAssign))
+             for t in (n.targets if isinstance(n, ast.Assign) else [n.target]) if isinstance(t, ast.Attribute)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__") \
+                    and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls")) \
+                    and node.attr not in own and node.attr not in LIBRARY_PRIVATES:
+                reads.append(f"{path.relative_to(PACKAGE)}:{node.lineno} .{node.attr}")
+    assert reads == [], reads

@@ -32,6 +32,16 @@ N_ACTIONS = len(MetaAction)
 Policy = Callable[[np.ndarray, dict], int]
 
 
+def action_index(action) -> int:
+    """A meta-action as an int in 0..4: ints and one-element integer arrays (collectors pass those); a bool, a
+    float, a string or anything else is refused, as Gymnasium's Discrete refuses it."""
+    value = np.asarray(action)
+    if value.dtype.kind not in "iu" or value.size != 1 or not 0 <= int(value.reshape(())) < N_ACTIONS:
+        raise ValueError(f"action {action!r} is not one of the integers 0..{N_ACTIONS - 1} "
+                         f"({', '.join(m.name for m in MetaAction)})")
+    return int(value.reshape(()))
+
+
 def nearest_speed_index(grid: tuple[float, ...], speed: float) -> int:
     return int(np.argmin([abs(g - speed) for g in grid]))
 

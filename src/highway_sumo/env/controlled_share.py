@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from highway_sumo.config import EnvConfig, with_agent_view
-from highway_sumo.env.actions import UpperLevel
+from highway_sumo.env.actions import UpperLevel, action_index
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.observation import make_observer
 from highway_sumo.errors import ConfigError
@@ -135,7 +135,7 @@ class ControlledShare:
             raise ValueError(f"ControlledShare.apply: {', '.join(unknown)} is not a controlled car on the road "
                              f"(observe() gives them: {', '.join(sorted(self.upper)) or 'none yet'})")
         # every action checked before any is applied (1.7 is no action, not 1)
-        indices = {vid: self.env._action_index(action) for vid, action in actions.items()}
+        indices = {vid: action_index(action) for vid, action in actions.items()}
         vehicle = self.env.sim.traci.vehicle
         for vid, index in indices.items():
             upper = self.upper[vid]

@@ -29,7 +29,7 @@ import numpy as np
 from highway_sumo.config import EnvConfig, load_config, make_config
 from highway_sumo.errors import ConfigError
 from highway_sumo.env.highway_env_actions import AccelerationActions
-from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, nearest_speed_index
+from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, action_index, nearest_speed_index
 from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer
 from highway_sumo.env.reward import Reward, StepReward, needs_rear_braking, needs_safety_measures
@@ -88,7 +88,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         self.upper = UpperLevel(self.sim.road.lanes, config.ego.target_speeds_mps)
         self._construction = (fcd_output, measure_safety)  # what configure() builds again with
         self._policy_steps = 0
-        self._episode_seed = -1
+        self.episode_seed = -1  # the reset seed of this episode (-1: reset without one)
         self._running = False  # an episode is under way: reset succeeded and it has not ended
         self._was_reset = False  # a reset succeeded once: there is a road to draw and a mask to read
         # Read once a policy step: the lanes the mask forbids (ego.lane_change_safety) and the lanes a
@@ -124,7 +124,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             raise ConfigError(f"reset(seed={seed!r}): a seed is an integer >= 0")
         seed = None if seed is None else int(seed)  # a numpy integer too (Gymnasium takes a Python int)
         super().reset(seed=seed)
-        self._episode_seed = -1 if seed is None else seed
+        self.episode_seed = -1 if seed is None else seed
         sim = self._simulation()
         self._running = False  # stays so if the reset fails
         sim.reset(self.np_random, seed)
@@ -142,7 +142,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
     def step(self, action):
         sim = self._simulation()
         command = self.accel_actions.decode(action) if self.accel_actions else None
-        action = self._action_index(action) if command is None else None
+        action = action_index(action) if command is None else None
         if not self._running:
             raise RuntimeError("no episode is running: call reset() first (after the end of an episode, or a "
                                "failed reset)")
@@ -196,15 +196,6 @@ class HighwaySumoEnv(gym.Env, EzPickle):
             self.sim = None
 
     # ----------------------------------------------------------------------------- helpers
-    def _action_index(self, action) -> int:
-        """The action as an int in 0..4: ints and one-element integer arrays (collectors pass those);
-        a bool, a float, a string or anything else is refused, as Gymnasium's Discrete refuses it."""
-        value = np.asarray(action)
-        if value.dtype.kind not in "iu" or value.size != 1 or not 0 <= int(value.reshape(())) < N_ACTIONS:
-            raise ValueError(f"action {action!r} is not one of the integers 0..{N_ACTIONS - 1} "
-                             f"({', '.join(m.name for m in MetaAction)})")
-        return int(value.reshape(()))
-
     def _speed_index(self) -> int:
         """The ego's target-speed index (the TTC grid's middle row): the meta-actions' own, else the grid
         speed nearest to the ego's."""
@@ -277,7 +268,7 @@ class HighwaySumoEnv(gym.Env, EzPickle):
         c = result.collision
         terms = None if step is None else step.terms
         info = {
-            "seed": self._episode_seed,  # the reset seed of this episode (-1: reset without one)
+            "seed": self.episode_seed,  # the reset seed of this episode (-1: reset without one)
             "time": sim.time,
             "speed": sim.ego_speed(),
             "mean_speed": sim.ego_mean_speed(),  # time average since reset

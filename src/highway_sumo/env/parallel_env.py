@@ -31,7 +31,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel
+from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, action_index
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.env.reward import Reward, needs_rear_braking, needs_safety_measures
 from highway_sumo.errors import ConfigError
@@ -128,7 +128,7 @@ class RingParallelEnv(ParallelEnv):
         if unknown:
             raise ValueError(f"actions for agents that are not on the road: {sorted(unknown)} (agents: {self.agents})")
         # every action checked before any is applied: a refused step leaves every car as it was
-        indices = {vid: self._env._action_index(actions.get(vid, MetaAction.IDLE)) for vid in self.agents}
+        indices = {vid: action_index(actions.get(vid, MetaAction.IDLE)) for vid in self.agents}
         executed = {}
         for vid in (a for a in self.agents if a != EGO_ID):
             executed[vid] = self._upper[vid].apply(indices[vid], 0, False)
@@ -181,7 +181,7 @@ class RingParallelEnv(ParallelEnv):
         upper = self._upper[vid]
         obs = self._env.observer.observe(seen, self._start[vid], upper.speed_index)
         elapsed = self._steps * self.config.simulation.policy_period_s
-        info = {"seed": self._env._episode_seed, "speed": float(seen.vx[0]), "lane": 0,
+        info = {"seed": self._env.episode_seed, "speed": float(seen.vx[0]), "lane": 0,
                 "mean_speed": self._distance[vid] / elapsed if elapsed else float(seen.vx[0]),  # since reset
                 "target_speed": upper.target_speed, "distance": self._distance[vid],
                 "action": -1 if executed is None else int(executed), "collision": collided,
