@@ -3,7 +3,7 @@
 # run before and after a restructuring and diff the output (identical = behaviour unchanged).
 #   PYTHON=.venv/bin/python scripts/guards/fingerprint.sh /tmp/fp_before > before.txt   # then change the code, and
 #   PYTHON=.venv/bin/python scripts/guards/fingerprint.sh /tmp/fp_after > after.txt; diff before.txt after.txt
-# metrics.csv is compared without its wall-time column, FCD without its header (date, paths).
+# metrics.csv is compared without its wall-time column, FCD without its header (date, paths: the run's and the net's).
 set -e
 out=$1; rm -rf $out; mkdir -p $out
 cat > $out/agent.yaml <<'Y'
@@ -23,4 +23,4 @@ nice $PY -m highway_sumo.cli evaluate --policy idle --episodes 2 --out $out/repl
 cut -d, -f1-20 $out/run/metrics.csv | md5sum | cut -c1-32
 md5sum $out/run/model.pt | cut -c1-32
 for d in ref eval replayed; do md5sum $out/$d/episodes.csv $out/$d/actions.csv | cut -c1-32; done
-for f in $out/fcd/*.xml; do grep -v "generated on\|fcd-output value" $f | md5sum | cut -c1-32; done
+for f in $out/fcd/*.xml; do grep -v "generated on\|fcd-output value\|net-file value" $f | md5sum | cut -c1-32; done
