@@ -28,7 +28,7 @@ from highway_sumo.config import load_config
 from highway_sumo.env.highway_env import HighwaySumoEnv
 from highway_sumo.sim.sumo_files import EGO_ID, EGO_TYPE, ROUTE_ID, TRAFFIC_TYPE, scenario_files
 from highway_sumo.sim.session import sumo_arguments
-from highway_sumo.sim.traffic import EgoStart, plan_traffic
+from highway_sumo.sim.traffic_plan import EgoStart, plan_traffic
 
 
 IDLE = 1  # the same index in highway-env's DiscreteMetaAction

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from highway_sumo.config import make_config
-from highway_sumo.env.highway_env_actions import AccelerationActions
+from highway_sumo.env.acceleration_actions import AccelerationActions
 from highway_sumo.env.actions import MetaAction
 from highway_sumo.env.grid_observations import OccupancyGridObserver, TimeToCollisionObserver
 from highway_sumo.errors import ConfigError

@@ -7,7 +7,7 @@ import pytest
 
 from highway_sumo.config import make_config
 from highway_sumo.sim.idm import Idm
-from highway_sumo.sim.traffic import EgoStart, plan_traffic
+from highway_sumo.sim.traffic_plan import EgoStart, plan_traffic
 
 EGO = EgoStart(lane=1, position=55.0, speed=24.0)
 

@@ -226,7 +226,7 @@ class FlowConfig(Section):
 
 
 class TrafficConfig(Section):
-    """Where the surrounding cars start (see sim/traffic.py) and how they drive.
+    """Where the surrounding cars start (see sim/traffic_plan.py) and how they drive.
 
     ``placement: highway_env`` (the paper default) places ``vehicles`` cars one after another, each
     ahead of the last one placed, in a random lane, as highway-env's ``Vehicle.create_random`` does
@@ -338,7 +338,7 @@ class TrafficConfig(Section):
 
     def placement_offset_m(self, speed: float, lanes: int) -> float:
         """placement highway_env: the front-to-front offset of a car at ``speed`` from the car placed
-        before it, before the spacing_jitter draw (sim/traffic.py)."""
+        before it, before the spacing_jitter draw (sim/traffic_plan.py)."""
         return (self.spacing_base_m + self.spacing_per_speed_s * speed) * (math.exp(-5.0 / 40.0 * lanes) / self.density)
 
 
@@ -611,7 +611,7 @@ class ObservationConfig(Section):
 
 
 class ActionConfig(Section):
-    """How the agent drives the ego (env/highway_env_actions.py): highway-env's DiscreteMetaAction (meta, the
+    """How the agent drives the ego (env/acceleration_actions.py): highway-env's DiscreteMetaAction (meta, the
     paper's), ContinuousAction or DiscreteAction."""
 
     type: Literal["meta", "continuous", "discrete"] = Field(
@@ -808,7 +808,7 @@ class EnvConfig(Section):
 
     def _check_spacing(self) -> None:
         """Without safe_start nothing moves a car placed too close: the smallest offset between two
-        consecutive cars (sim/traffic.py) must exceed a car's length, or cars start on top of each other."""
+        consecutive cars (sim/traffic_plan.py) must exceed a car's length, or cars start on top of each other."""
         t = self.traffic
         if t.source != "idm_mobil" or t.placement != "highway_env" or t.safe_start or t.vehicles == 0:
             return

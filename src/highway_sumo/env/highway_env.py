@@ -12,7 +12,7 @@ traffic) drives the ego and the action passed to ``step`` is ignored; ``info["ac
 records the meta-action that matches what the reference did, so both compare one to one. The same
 holds for ``ego.driver: competent`` (UN R157's careful and competent driver, sim/ego_driver.py),
 and for highway-env's acceleration actions (``action.type`` continuous or discrete,
-env/highway_env_actions.py). ``observation.type`` picks highway-env's Kinematics-like rows (the default),
+env/acceleration_actions.py). ``observation.type`` picks highway-env's Kinematics-like rows (the default),
 OccupancyGrid or TimeToCollision (env/observation.py). As in highway-env,
 ``env.unwrapped.configure({...})`` changes the configuration, validated, from the next reset.
 """
@@ -28,7 +28,7 @@ import numpy as np
 
 from highway_sumo.config import EnvConfig, load_config, make_config
 from highway_sumo.errors import ConfigError
-from highway_sumo.env.highway_env_actions import AccelerationActions
+from highway_sumo.env.acceleration_actions import AccelerationActions
 from highway_sumo.env.actions import N_ACTIONS, MetaAction, UpperLevel, action_index, nearest_speed_index
 from highway_sumo.env.observation import make_observer
 from highway_sumo.env.render import FrameRenderer

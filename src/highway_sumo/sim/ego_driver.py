@@ -2,7 +2,7 @@
 
 - :class:`AgentDriver`: the targets the meta-actions set (env/actions.py), tracked by the lower
   level's P control on speed (sim/ego.py), or an acceleration action's acceleration
-  (env/highway_env_actions.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
+  (env/acceleration_actions.py); with ``ego.longitudinal_safety: idm`` never harder than IDM would
   accelerate behind the ego's leaders, with ``rss`` never faster than RSS's safe speed behind them
   (sim/rss.py: the safety layer; beyond the paper);
 - :class:`ReferenceDriver`: the paper's reference model, IDM for speed and MOBIL for lanes with the
@@ -30,7 +30,7 @@ from highway_sumo.sim.sumo_files import EGO_ID
 from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
 from highway_sumo.sim.view import SimulationView
-from highway_sumo.sim.traffic import decision_period_steps
+from highway_sumo.sim.traffic_plan import decision_period_steps
 
 
 
@@ -93,7 +93,7 @@ class AgentDriver:
         self.dt = config.simulation.step_s
 
     def control(self, sim: SimulationView, snap: TrafficSnapshot | None, speed: float) -> tuple[int, float]:
-        if sim.target_accel is not None:  # an acceleration action (env/highway_env_actions.py)
+        if sim.target_accel is not None:  # an acceleration action (env/acceleration_actions.py)
             accel = self.low.clip_accel(sim.target_accel)
         else:
             accel = self.low.speed_accel(speed, sim.target_speed)

@@ -15,7 +15,7 @@ import numpy as np
 from highway_sumo.config import EnvConfig
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.snapshot import TrafficSnapshot
-from highway_sumo.sim.traffic import EgoStart
+from highway_sumo.sim.traffic_plan import EgoStart
 from highway_sumo.sim.view import SimulationView
 
 

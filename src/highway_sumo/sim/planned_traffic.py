@@ -1,5 +1,5 @@
 """The paper's traffic (``traffic.source: idm_mobil``): cars drawn from the episode's random stream
-(sim/traffic.py), driven by SUMO's IDM, changing lanes by our MOBIL on its decision schedule (or by SUMO's
+(sim/traffic_plan.py), driven by SUMO's IDM, changing lanes by our MOBIL on its decision schedule (or by SUMO's
 LC2013, ``mobil.model: lc2013``)."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.scene import place_cars
 from highway_sumo.sim.snapshot import TrafficSnapshot
-from highway_sumo.sim.traffic import (
+from highway_sumo.sim.traffic_plan import (
     LANE_CHANGE_MODE_LC2013, LANE_CHANGE_MODE_MOBIL, DecisionSchedule, EgoStart, SpawnedVehicle, plan_traffic,
 )
 from highway_sumo.sim.view import SimulationView

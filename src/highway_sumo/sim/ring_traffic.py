@@ -33,7 +33,7 @@ from highway_sumo.sim.mobil import Mobil
 from highway_sumo.sim.scene import place_cars
 from highway_sumo.sim.snapshot import TrafficSnapshot
 from highway_sumo.sim.sumo_files import EGO_ID
-from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.traffic_plan import EgoStart, SpawnedVehicle
 from highway_sumo.sim.view import SimulationView
 
 

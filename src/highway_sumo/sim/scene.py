@@ -22,7 +22,7 @@ from collections.abc import Callable
 from highway_sumo.errors import SumoError
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS
 from highway_sumo.sim.sumo_files import EGO_ID, EGO_TYPE, TRAFFIC_TYPE
-from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.traffic_plan import EgoStart, SpawnedVehicle
 
 
 def place_cars(sim, cars: list[SpawnedVehicle], added: Callable[[object, SpawnedVehicle], None]) -> None:

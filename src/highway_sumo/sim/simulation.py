@@ -32,7 +32,7 @@ from highway_sumo.sim.rss import Rss
 from highway_sumo.sim.safety import SafetyMonitor
 from highway_sumo.sim.session import FastCalls, SumoSession, sumo_arguments
 from highway_sumo.sim.snapshot import TrafficSnapshot, VehicleState
-from highway_sumo.sim.traffic import EgoStart, SpawnedVehicle
+from highway_sumo.sim.traffic_plan import EgoStart, SpawnedVehicle
 from highway_sumo.sim.traffic_source import make_traffic_source
 from highway_sumo.sim.vehicle_table import VehicleTable
 

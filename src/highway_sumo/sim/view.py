@@ -15,7 +15,7 @@ from highway_sumo.config import EnvConfig
 from highway_sumo.sim.ego import LaneChange
 from highway_sumo.sim.road.frame import Road
 from highway_sumo.sim.snapshot import TrafficSnapshot
-from highway_sumo.sim.traffic import SpawnedVehicle
+from highway_sumo.sim.traffic_plan import SpawnedVehicle
 
 
 class SimulationView(Protocol):

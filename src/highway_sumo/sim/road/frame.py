@@ -22,7 +22,7 @@ from highway_sumo.sim.road.kind import RoadKind
 from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EDGE_ID, ROUTE_ID
-from highway_sumo.sim.traffic import EgoStart
+from highway_sumo.sim.traffic_plan import EgoStart
 
 
 class VehicleReads(NamedTuple):

@@ -32,7 +32,7 @@ from highway_sumo.sim.road.kind import RoadKind
 from highway_sumo.sim.scene import take_ego_control
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID, EGO_ROUTE_ID, EGO_TYPE
-from highway_sumo.sim.traffic import EgoStart
+from highway_sumo.sim.traffic_plan import EgoStart
 
 ENTRY_WAIT_S = 5.0  # how long the ego may wait for SUMO to find it room at its start
 MAX_PLACED_M = 3000.0  # edges farther than this before or beyond the route are not on the road

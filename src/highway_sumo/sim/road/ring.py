@@ -24,7 +24,7 @@ from highway_sumo.sim.road.frame import VehicleReads
 from highway_sumo.sim.scene import place_ego
 from highway_sumo.sim.session import FastCalls
 from highway_sumo.sim.sumo_files import EGO_ID
-from highway_sumo.sim.traffic import EgoStart
+from highway_sumo.sim.traffic_plan import EgoStart
 
 RING_EDGES = ("bottom", "right", "top", "left")  # counter-clockwise from the bottom, each a quarter of the ring
 RING_ARC_POINTS = 12  # shape points per quarter arc (the drawing only: each edge is told its length)
