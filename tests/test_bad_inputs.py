@@ -18,13 +18,12 @@ from pathlib import Path
 import gymnasium as gym
 import pytest
 import torch
-import yaml
 
 from highway_sumo.cli import main
 from highway_sumo.config import (
-    AgentConfig, EnvConfig, experiment_with_seeds, load_agent_config, load_config, load_experiment_config,
+    experiment_with_seeds, load_agent_config, load_config, load_experiment_config,
 )
-from highway_sumo.errors import ConfigError, HighwaySumoError
+from highway_sumo.errors import ConfigError
 from highway_sumo.sim.fcd import FcdError, read_fcd
 from highway_sumo.training.run_files import RunFolder, RunFolderError
 

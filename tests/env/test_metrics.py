@@ -1,6 +1,5 @@
 """The episode-metric table (env/metrics.py) against the env that fills it and the tables that read it."""
 
-import gymnasium as gym
 import pytest
 
 import highway_sumo  # noqa: F401  (registers the env)

@@ -12,7 +12,6 @@ d0 -> minGap (bumper to bumper; see IdmConfig for the centre-to-centre reading o
 from __future__ import annotations
 
 import hashlib
-import math
 import os
 import re
 import subprocess
