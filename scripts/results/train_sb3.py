@@ -44,8 +44,14 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--checkpoint-steps", type=int, default=10_000)
     parser.add_argument("--out", required=True, help="the model's .zip")
+    parser.add_argument("--torch-threads", type=int, default=1, help="torch's threads (default 1: a small network "
+                        "gains nothing from more, and on a shared machine more threads spin against each other)")
     args = parser.parse_args()
     import importlib
+
+    import torch
+
+    torch.set_num_threads(args.torch_threads)
 
     from stable_baselines3.common.callbacks import CheckpointCallback
 
@@ -67,7 +73,7 @@ def main() -> None:
     atomic_write_text(sb3_env_file(out), yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
     atomic_write_text(out.with_suffix(".json"), json.dumps(
         {"command": " ".join(sys.argv), "algorithm": args.algorithm, "steps": int(model.num_timesteps),
-         "seed": args.seed, "task": args.task, "agent": args.agent,
+         "seed": args.seed, "task": args.task, "agent": args.agent, "torch_threads": args.torch_threads,
          "wall_time_s": time.perf_counter() - t0}, indent=2) + "\n")
     print(f"{args.algorithm} trained {model.num_timesteps} steps on {args.task} into {out} "
           f"({(time.perf_counter() - t0) / 60:.1f} min)")
