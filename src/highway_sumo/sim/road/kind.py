@@ -5,10 +5,10 @@ picks it), defined in any module of this package. It says how its SUMO network i
 plain-XML sources), the ego's default route on it, the routes its traffic drives (or None: the traffic's
 flows, sim/sumo_files.py), how SUMO inserts cars on it, and which :class:`~highway_sumo.sim.road.frame.Road`
 gives positions and lanes in its own coordinates (a network's kind subclasses sim/road/network.py's
-:class:`NetworkKind`: its road along the ego's route). :func:`road_kind` finds every such class, so that a new road is one new module (and
-its name and keys in config/env.py's ``RoadConfig``). The kinds: ``straight`` (frame.py), ``merge``
-(merge.py), ``lane_drop`` (lane_drop.py), ``exit`` (exit.py), ``weave`` (weave.py), ``ring`` (ring.py), ``file`` (network.py: a
-network of the user's).
+:class:`NetworkKind`: its road along the ego's route). :func:`road_kind` finds every such class, so that a
+new road is one new module (and its name and keys in config/env.py's ``RoadConfig``). The kinds:
+``straight`` (frame.py), ``merge`` (merge.py), ``lane_drop`` (lane_drop.py), ``exit`` (exit.py), ``weave``
+(weave.py), ``ring`` (ring.py), ``file`` (network.py: a network of the user's).
 """
 
 from __future__ import annotations

@@ -37,7 +37,7 @@ def shifted(a: str, b: str, lanes: int, shift: int) -> list[tuple[str, str, int,
 
 def widened_main_road(road: RoadConfig, names: tuple[str, str, str]) -> tuple[list[tuple[str, float, float]], str]:
     """The main road's nodes n0..n3 and its three edges ``names``, the middle one (from junction_at_m,
-    auxiliary_lane_m long) with the extra lane on the right: the merge's and the exit's common part."""
+    auxiliary_lane_m long) with the extra lane on the right: the merge's, the exit's and the weave's common part."""
     end = road.junction_at_m + road.auxiliary_lane_m
     nodes = [("n0", 0.0, 0.0), ("n1", road.junction_at_m, 0.0), ("n2", end, 0.0), ("n3", road.length_m, 0.0)]
     first, middle, last = names

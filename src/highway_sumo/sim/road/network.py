@@ -52,7 +52,7 @@ MIN_ROUTE_M = 100.0  # a route shorter than this cannot hold an episode
 class NetworkKind(RoadKind):
     """A road kind whose road is a SUMO network's along the ego's route (the built-in networks subclass it)."""
 
-    def make_road(self, config: EnvConfig, net_file: Path) -> "NetworkRoad":
+    def make_road(self, config: EnvConfig, net_file: Path) -> NetworkRoad:
         return NetworkRoad(net_file, self.ego_route, self.road.lane_width_m, self.road.destination_m)
 
 
