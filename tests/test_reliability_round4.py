@@ -150,10 +150,10 @@ def test_a_refused_parallel_step_changes_nothing_and_the_small_ones():
         with pytest.raises(RuntimeError, match="call reset"):
             env.state()
         env.reset(seed=0)
-        targets = dict(env._traffic.targets)
+        targets = dict(env._env.sim.controlled.targets)
         with pytest.raises(ValueError, match="action 9 is not one of the integers"):
             env.step({"ego": 9, "car6": 3, "car14": 3})
-        assert env._traffic.targets == targets
+        assert env._env.sim.controlled.targets == targets
         with pytest.raises(NotImplementedError, match="draws nothing; write the episode's FCD"):
             env.render()
     finally:

@@ -111,6 +111,7 @@ class ControlledShare:
         on_road = [vid for vid in ids if self.is_controlled(vid)]
         for vid in set(self.upper) - set(on_road):  # it left the road
             del self.upper[vid], self.start[vid]
+            self.env.sim.controlled.release(vid)
         return on_road
 
     def _observe(self, vid: str) -> tuple[np.ndarray, dict]:
@@ -136,9 +137,9 @@ class ControlledShare:
                              f"(observe() gives them: {', '.join(sorted(self.upper)) or 'none yet'})")
         # every action checked before any is applied (1.7 is no action, not 1)
         indices = {vid: action_index(action) for vid, action in actions.items()}
-        vehicle = self.env.sim.traci.vehicle
+        cars = self.env.sim.controlled  # the flows' source tells SUMO each new target (sim/flow_traffic.py)
         for vid, index in indices.items():
             upper = self.upper[vid]
             lane = upper.lane
             upper.apply(index, lane, False, lane_bounds=(lane, lane))
-            vehicle.setSpeed(vid, upper.target_speed)
+            cars.set_target(vid, upper.target_speed)

@@ -80,8 +80,7 @@ class RingParallelEnv(ParallelEnv):
             self._env.close()
             raise ConfigError("parallel_env: reward.forced_braking_weight and reward.rear_braking_weight need the "
                               "ego's safety measures, which the other agents do not have: set them to 0")
-        self._traffic = self._env.sim.traffic
-        self.possible_agents = [EGO_ID, *self._traffic.controlled]
+        self.possible_agents = [EGO_ID, *self._env.sim.traffic.controlled]  # the ring's, spread evenly round it
         self.agents: list[str] = []
         self._observation_space = self._env.observation_space
         self._action_space = spaces.Discrete(N_ACTIONS)
@@ -113,7 +112,7 @@ class RingParallelEnv(ParallelEnv):
         observations, infos = {EGO_ID: obs}, {EGO_ID: info}
         for vid, upper in self._upper.items():
             upper.reset(0, speed[vid])
-            self._traffic.targets[vid] = upper.target_speed
+            self._env.sim.controlled.set_target(vid, upper.target_speed)
             self._reward[vid].reset()
             self._start[vid] = self._last_x[vid] = float(table.x[table.ids.index(vid)])
             self._distance[vid] = 0.0
@@ -132,12 +131,11 @@ class RingParallelEnv(ParallelEnv):
         executed = {}
         for vid in (a for a in self.agents if a != EGO_ID):
             executed[vid] = self._upper[vid].apply(indices[vid], 0, False)
-            self._traffic.targets[vid] = self._upper[vid].target_speed
+            self._env.sim.controlled.set_target(vid, self._upper[vid].target_speed)
         ego_action = indices.get(EGO_ID, MetaAction.IDLE)
         obs, reward, terminated, truncated, info = self._env.step(ego_action)
         self._steps += 1
         sim = self._env.sim
-        self._traffic.note_collisions(sim.traci)
         table = sim.vehicle_table()
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
         if EGO_ID in self.agents:
@@ -146,7 +144,7 @@ class RingParallelEnv(ParallelEnv):
         ended = terminated or truncated  # the simulation's episode is over: every agent leaves
         remaining = self.config.simulation.max_policy_steps - self._steps
         for vid in (a for a in self.agents if a != EGO_ID):
-            collided = vid in self._traffic.collided
+            collided = vid in sim.controlled.collided
             observations[vid], infos[vid] = self._observe(vid, table, executed[vid], remaining, collided)
             rewards[vid] = infos[vid].pop("_reward")
             terminations[vid] = collided
@@ -185,7 +183,7 @@ class RingParallelEnv(ParallelEnv):
                 "mean_speed": self._distance[vid] / elapsed if elapsed else float(seen.vx[0]),  # since reset
                 "target_speed": upper.target_speed, "distance": self._distance[vid],
                 "action": -1 if executed is None else int(executed), "collision": collided,
-                **dict(zip(("collision_partner", "collision_type"), self._traffic.collided.get(vid, ("", "")))),
+                **dict(zip(("collision_partner", "collision_type"), self._env.sim.controlled.collided.get(vid, ("", "")))),
                 "arrived": False, "stranded": False, "lane_changes": 0,  # the ring has one lane and no end
                 "normalised_reward": 0.0, "shaping": 0.0,
                 "action_mask": upper.action_mask(False, lane=0, lane_bounds=(0, 0))}

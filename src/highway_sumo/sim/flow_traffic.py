@@ -35,4 +35,8 @@ class FlowTraffic:
         return ego
 
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
-        return snap  # LC2013 and SUMO's IDM drive them
+        # LC2013 and SUMO's IDM drive them; a controlled car (env/controlled_share.py) is told its new target speed
+        set_speed = sim.traci.vehicle.setSpeed
+        for vid in sim.controlled.take_changed():
+            set_speed(vid, sim.controlled.targets[vid])
+        return snap

@@ -14,10 +14,10 @@ same noise.
 
 Mixed autonomy (``traffic.controlled_vehicles``): after the warm-up, that many of the cars, spread
 evenly round the ring (:func:`controlled_ids`), drive as an agent's ego does: toward the target speed
-in ``targets`` (the meta-actions', which env/parallel_env.py sets for each) by the ego's lower level,
-and with ``ego.longitudinal_safety: idm`` no harder than IDM toward ``ego.max_speed_mps`` behind their
-leader (the ego's ACC); their noise is drawn and left unused. A controlled car that collides is listed in
-``collided``, with its partner and SUMO's collision type.
+the simulation's controlled cars hold for each (sim/controlled_cars.py; the meta-actions', which
+env/parallel_env.py sets) by the ego's lower level, and with ``ego.longitudinal_safety: idm`` no harder
+than IDM toward ``ego.max_speed_mps`` behind their leader (the ego's ACC); their noise is drawn and left
+unused. The simulation lists a controlled car that collides, with its partner and SUMO's collision type.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.controlled_cars import ControlledCars
 from highway_sumo.sim.ego import LANE_CHANGE_MODE_NO_CHECKS, SPEED_MODE_NO_CHECKS, EgoLowLevel
 from highway_sumo.sim.idm import Idm
 from highway_sumo.sim.mobil import Mobil
@@ -61,8 +62,7 @@ class RingTraffic:
         self.desired: dict[str, float] = {}
         self.ego_accel = 0.0  # what the ring's model would do in the ego's place this step
         self.controlled = controlled_ids(config)
-        self.targets: dict[str, float] = {}  # each controlled car's target speed, once the warm-up is over
-        self.collided: dict[str, tuple[str, str]] = {}  # controlled cars that collided this episode: (partner, type)
+        self.cars = ControlledCars()  # the simulation's (enter takes it): their targets, once the warm-up is over
         self.low = EgoLowLevel(config)
         self.acc = config.ego.longitudinal_safety == "idm"
         self.top_speed = config.ego.max_speed_mps
@@ -85,7 +85,7 @@ class RingTraffic:
         self.desired[EGO_ID] = desired_speed()  # while the ring's model drives the ego: a human's v0
         self.noise = np.random.default_rng(int(rng.integers(2**63 - 1)))
         self.ids = [c.id for c in cars] + [EGO_ID]
-        self.targets, self.collided = {}, {}  # human until the warm-up is over
+        self.cars = sim.controlled  # none until the warm-up is over: every car human
         place_cars(sim, cars, self._added)
         return ego
 
@@ -109,7 +109,7 @@ class RingTraffic:
         for k, car in enumerate(ring):
             leader = ring[(k + 1) % len(ring)]
             gap = (leader.position - car.position) % self.length - self.car_length
-            target = self.targets.get(car.id)
+            target = self.cars.targets.get(car.id)
             if target is None:
                 accel[car.id] = self.idm.acceleration(car.speed, self.desired[car.id], gap, leader.speed)
             else:  # an agent's car: the ego's lower level toward its target, under the ego's ACC
@@ -126,24 +126,15 @@ class RingTraffic:
     def steer(self, sim: SimulationView, snap: TrafficSnapshot | None) -> TrafficSnapshot | None:
         """Tell every car but the ego its next speed; keep the ego's acceleration for ``ego.driver: human``."""
         snap = snap or sim.snapshot()
-        if self.targets:
-            self.note_collisions(sim.traci)
         accel = self.accelerations(snap)
         set_speed = sim.traci.vehicle.setSpeed
         for vid, a in accel.items():
             if vid == EGO_ID:
                 continue
             speed = snap.by_id[vid].speed
-            set_speed(vid, self.low.next_speed(speed, a) if vid in self.targets else max(0.0, speed + a * self.dt))
+            set_speed(vid, self.low.next_speed(speed, a) if vid in self.cars.targets else max(0.0, speed + a * self.dt))
         self.ego_accel = accel.get(EGO_ID, 0.0)
         return snap
-
-    def note_collisions(self, traci) -> None:
-        """The controlled cars in the last step's collisions (SUMO lists them until the next step)."""
-        for c in traci.simulation.getCollisions():
-            for vid, partner in ((c.collider, c.victim), (c.victim, c.collider)):
-                if vid in self.targets and vid not in self.collided:
-                    self.collided[vid] = (partner, c.type)
 
     def _warm_up(self, sim: SimulationView) -> None:
         """Every car, the ego too, drives by the ring's model for ``traffic.warmup_s``."""
@@ -154,4 +145,5 @@ class RingTraffic:
             sim.traci.simulationStep()
         # From now on the controlled cars hold the grid speed nearest to theirs, until an agent says otherwise.
         grid = self.config.ego.target_speeds_mps
-        self.targets = {vid: min(grid, key=lambda g: abs(g - vehicle.getSpeed(vid))) for vid in self.controlled}
+        for vid in self.controlled:
+            self.cars.set_target(vid, min(grid, key=lambda g: abs(g - vehicle.getSpeed(vid))))

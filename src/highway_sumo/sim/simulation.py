@@ -21,6 +21,7 @@ import numpy as np
 from highway_sumo.config import EnvConfig
 from highway_sumo.errors import SumoError
 from highway_sumo.sim.ego import EgoLowLevel, LaneChange
+from highway_sumo.sim.controlled_cars import ControlledCars
 from highway_sumo.sim.ego_driver import make_ego_driver
 from highway_sumo.sim.episode_files import EpisodeFiles
 from highway_sumo.sim.idm import Idm
@@ -96,6 +97,7 @@ class HighwaySimulation:
         self.traffic = make_traffic_source(config, self.mobil)
         self.driver = make_ego_driver(config, self.mobil, self.low, self.traffic)
         self.episode = 0
+        self.controlled = ControlledCars()  # the cars a policy drives besides the ego (mixed autonomy)
         self._calls = FastCalls()
         self._sharing_reads = False  # inside one_read_per_instant()
         self._reset_state()
@@ -114,6 +116,7 @@ class HighwaySimulation:
         # per vehicle, (start step, target lane) of each lane change it began: fault and forced braking
         self.lane_change_starts: dict[str, list[tuple[int, int]]] = {}
         self.traffic_plan: list[SpawnedVehicle] = []
+        self.controlled.reset()
         self.road.start_episode()
         self.target_lane = 0
         self.target_speed = 0.0
@@ -320,6 +323,8 @@ class HighwaySimulation:
             self.traci.simulationStep()
             self._reads = None
             self.step_index += 1
+            if self.controlled.targets:
+                self.controlled.note_collisions(self.traci.simulation)
             # Forget a finished lane change at once, so that the next meta-action may start another.
             for vid in [vid for vid, m in self.maneuvers.items() if m.end_step <= self.step_index]:
                 del self.maneuvers[vid]

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 from highway_sumo.config import EnvConfig
+from highway_sumo.sim.controlled_cars import ControlledCars
 from highway_sumo.sim.ego import LaneChange
 from highway_sumo.sim.road.frame import Road
 from highway_sumo.sim.snapshot import TrafficSnapshot
@@ -29,6 +30,7 @@ class SimulationView(Protocol):
     # the episode's start (sim/scene.py): each car's IDM v0 (the ego's its top speed), the cars a source placed
     desired_speed: dict[str, float]
     traffic_plan: list[SpawnedVehicle]
+    controlled: ControlledCars  # the cars a policy drives besides the ego (sim/controlled_cars.py)
 
     @property
     def traci(self) -> Any:
