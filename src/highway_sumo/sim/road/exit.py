@@ -16,14 +16,9 @@ class ExitNetwork(NetworkKind):
     main_route = ("approach", "decel", "exit")
 
     def sources(self, basename: str) -> dict[str, str]:
-        road, n = self.road, self.road.lanes
-        ramp_y, side = net_xml.ramp_y(road), net_xml.RAMP_SIDE_M
-        end = road.junction_at_m + road.auxiliary_lane_m
-        ramp_end = end + road.ramp_length_m * 0.7
-        nodes, edges = net_xml.widened_main_road(road, ("approach", "decel", "main_out"))
-        nodes.append(("x1", ramp_end, ramp_y - side))
-        edges += net_xml.edge("exit", "n2", "x1", 1, road, f"{end:.2f},{ramp_y:.2f} "
-                              f"{end + road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {ramp_end:.2f},{ramp_y - side:.2f}")
+        n = self.road.lanes
+        nodes, edges = net_xml.widened_main_road(self.road, ("approach", "decel", "main_out"))
+        exit_node, exit_edge = net_xml.off_ramp(self.road)
         pairs = (net_xml.shifted("approach", "decel", n, 1) + net_xml.shifted("decel", "main_out", n + 1, -1)
                  + [("decel", "exit", 0, 0)])
-        return net_xml.plain_xml(basename, nodes, edges, pairs)
+        return net_xml.plain_xml(basename, [*nodes, exit_node], edges + exit_edge, pairs)

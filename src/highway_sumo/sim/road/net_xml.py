@@ -46,6 +46,24 @@ def widened_main_road(road: RoadConfig, names: tuple[str, str, str]) -> tuple[li
     return nodes, edges
 
 
+def on_ramp(road: RoadConfig) -> tuple[tuple[str, float, float], str]:
+    """The on-ramp ``ramp`` (one lane) from its far end ``r0`` to the junction ``n1`` (widened_main_road's):
+    its node and its edge, curving in onto the extra lane's line."""
+    at, y, side = road.junction_at_m, ramp_y(road), RAMP_SIDE_M
+    start = at - road.ramp_length_m * 0.7
+    return ("r0", start, y - side), edge("ramp", "r0", "n1", 1, road, f"{start:.2f},{y - side:.2f} "
+                                         f"{at - road.ramp_length_m * 0.3:.2f},{y:.2f} {at:.2f},{y:.2f}")
+
+
+def off_ramp(road: RoadConfig) -> tuple[tuple[str, float, float], str]:
+    """The off-ramp ``exit`` (one lane) from the extra lane's end ``n2`` (widened_main_road's) to its far end
+    ``x1``: its node and its edge, curving away."""
+    end, y, side = road.junction_at_m + road.auxiliary_lane_m, ramp_y(road), RAMP_SIDE_M
+    far = end + road.ramp_length_m * 0.7
+    return ("x1", far, y - side), edge("exit", "n2", "x1", 1, road, f"{end:.2f},{y:.2f} "
+                                       f"{end + road.ramp_length_m * 0.3:.2f},{y:.2f} {far:.2f},{y - side:.2f}")
+
+
 def netconvert_config(basename: str, inputs: tuple[str, ...] = (), processing: tuple[str, ...] = ()) -> str:
     """netconvert's configuration: nodes, edges and the ``inputs`` named (``connection-files``) from
     ``basename``'s files, the ``processing`` options switched on, no turnarounds, no warnings."""

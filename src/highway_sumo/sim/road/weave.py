@@ -18,16 +18,9 @@ class WeaveNetwork(NetworkKind):
     main_route = ("main_in", "weave", "main_out")
 
     def sources(self, basename: str) -> dict[str, str]:
-        road, n = self.road, self.road.lanes
-        at, ramp_y, side = road.junction_at_m, net_xml.ramp_y(road), net_xml.RAMP_SIDE_M
-        end = at + road.auxiliary_lane_m
-        ramp_start, ramp_end = at - road.ramp_length_m * 0.7, end + road.ramp_length_m * 0.7
-        nodes, edges = net_xml.widened_main_road(road, ("main_in", "weave", "main_out"))
-        nodes += [("r0", ramp_start, ramp_y - side), ("x1", ramp_end, ramp_y - side)]
-        edges += net_xml.edge("ramp", "r0", "n1", 1, road, f"{ramp_start:.2f},{ramp_y - side:.2f} "
-                              f"{at - road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {at:.2f},{ramp_y:.2f}")
-        edges += net_xml.edge("exit", "n2", "x1", 1, road, f"{end:.2f},{ramp_y:.2f} "
-                              f"{end + road.ramp_length_m * 0.3:.2f},{ramp_y:.2f} {ramp_end:.2f},{ramp_y - side:.2f}")
+        n = self.road.lanes
+        nodes, edges = net_xml.widened_main_road(self.road, ("main_in", "weave", "main_out"))
+        (ramp_node, ramp), (exit_node, exit_edge) = net_xml.on_ramp(self.road), net_xml.off_ramp(self.road)
         pairs = (net_xml.shifted("main_in", "weave", n, 1) + [("ramp", "weave", 0, 0)]
                  + net_xml.shifted("weave", "main_out", n + 1, -1) + [("weave", "exit", 0, 0)])
-        return net_xml.plain_xml(basename, nodes, edges, pairs)
+        return net_xml.plain_xml(basename, [*nodes, ramp_node, exit_node], edges + ramp + exit_edge, pairs)
