@@ -179,11 +179,12 @@ class RingParallelEnv(ParallelEnv):
         upper = self._upper[vid]
         obs = self._env.observer.observe(seen, self._start[vid], upper.speed_index)
         elapsed = self._steps * self.config.simulation.policy_period_s
+        partner = self._env.sim.controlled.collided.get(vid, ("", ""))  # (partner, SUMO's type) of its collision
         info = {"seed": self._env.episode_seed, "speed": float(seen.vx[0]), "lane": 0,
                 "mean_speed": self._distance[vid] / elapsed if elapsed else float(seen.vx[0]),  # since reset
                 "target_speed": upper.target_speed, "distance": self._distance[vid],
                 "action": -1 if executed is None else int(executed), "collision": collided,
-                **dict(zip(("collision_partner", "collision_type"), self._env.sim.controlled.collided.get(vid, ("", "")))),
+                **dict(zip(("collision_partner", "collision_type"), partner)),
                 "arrived": False, "stranded": False, "lane_changes": 0,  # the ring has one lane and no end
                 "normalised_reward": 0.0, "shaping": 0.0,
                 "action_mask": upper.action_mask(False, lane=0, lane_bounds=(0, 0))}
